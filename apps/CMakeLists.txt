@@ -1,0 +1,11 @@
+add_executable(velbench
+  velbench/main.cpp
+  velbench/analyze_command.cpp
+  velbench/json_format.cpp
+)
+target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(velbench PRIVATE velbench_core nlohmann_json::nlohmann_json velbench_warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(velbench PRIVATE CLI11::CLI11)
+endif()
+set_target_properties(velbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,30 @@
+// velbench: the command-line front end (subcommands: analyze; more follow with their issues).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "velbench/analyze_command.hpp"
+#include "velbench/io/config_reader.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"velbench: VEL test-bench controller and simulator"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "velbench 0.1.0");
+  velbench::app::AnalyzeOptions analyze;
+  velbench::app::AddAnalyzeCommand(app, analyze);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("analyze")) return velbench::app::RunAnalyze(analyze);
+  } catch (const velbench::io::ConfigError& e) {
+    std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "velbench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

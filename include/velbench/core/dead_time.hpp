@@ -1,0 +1,48 @@
+#pragma once
+// Pure dead time e^(-sT) as a sampled delay line: Step(x[k]) returns x(t_k - T).
+// A delay that is not a whole number of steps is linearly interpolated between the two
+// neighbouring samples (T = (n + f) * step: (1 - f) x[k-n] + f x[k-n-1]).
+// The ring buffer is allocated once, in the constructor; Step never allocates.
+//
+// Usage:
+//   DeadTime measurement_delay(0.7e-3, 1e-4);   // T_m = 0.7 ms at 10 kHz: 7 samples
+//   double y_meas = measurement_delay.Step(omega_M);
+
+#include <cstddef>
+#include <vector>
+
+namespace velbench::core {
+
+class DeadTime {
+ public:
+  DeadTime() : DeadTime(0.0, 1.0) {}
+  /// delay_s >= 0, step_s > 0; the line starts filled with `initial`.
+  DeadTime(double delay_s, double step_s, double initial = 0.0);
+
+  /// Pushes x[k] and returns the delayed value for the same instant.
+  double Step(double x) {
+    head_ = head_ + 1 == buffer_.size() ? 0 : head_ + 1;
+    buffer_[head_] = x;
+    const double newer = buffer_[Index(whole_)];
+    if (fraction_ == 0.0) return newer;
+    const double older = buffer_[Index(whole_ + 1)];
+    return (1.0 - fraction_) * newer + fraction_ * older;
+  }
+
+  void Reset(double value);
+  double delay_s() const { return delay_s_; }
+  std::size_t whole_samples() const { return whole_; }
+  double fraction() const { return fraction_; }
+
+ private:
+  std::size_t Index(std::size_t back) const {
+    return head_ >= back ? head_ - back : head_ + buffer_.size() - back;
+  }
+  double delay_s_;
+  std::size_t whole_;
+  double fraction_;
+  std::vector<double> buffer_;
+  std::size_t head_ = 0;
+};
+
+}  // namespace velbench::core

@@ -1,0 +1,32 @@
+#pragma once
+// The bench configuration file (config/bench/*.yaml), parsed and validated once, at the edge.
+// Keys and units are documented in docs/configuration.md; every key is required unless the
+// documentation gives a default, and unknown keys are errors.
+//
+// Usage:
+//   BenchConfig cfg = LoadBenchConfig(DefaultBenchConfigPath());   // throws ConfigError
+
+#include <string>
+
+#include "velbench/bench/single_wheel_loop.hpp"
+#include "velbench/control/bench_controllers.hpp"
+
+namespace velbench::io {
+
+struct BenchConfig {
+  std::string source_file;
+  std::string name;
+  bench::LoopParams loop;
+  control::ControlConfig control;
+  bench::ThreeMassParams design_plant;  ///< the model inside the controllers (default: = plant)
+  control::PlantModel PlantModel() const;   ///< the true plant
+  control::PlantModel DesignModel() const;  ///< the controllers' design/observer model
+};
+
+BenchConfig LoadBenchConfig(const std::string& path);
+
+/// $VELBENCH_CONFIG_DIR (or the source tree's config/) + relative path.
+std::string ConfigPath(const std::string& relative);
+std::string DefaultBenchConfigPath();
+
+}  // namespace velbench::io

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Installs everything velbench needs on Debian bookworm (system packages as root, Python packages
+# from PyPI) and builds the release preset. Idempotent; silent when everything is in place.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libsundials-dev libceres-dev
+  liblcm-dev liblcm-bin libglib2.0-dev
+  libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  can-utils python3 python3-pip
+)
+PY_MODULES=(control lcm can cantools matplotlib numpy scipy)   # import names
+PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy)
+
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  echo "setup: installing Debian packages: ${missing[*]}"
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+PYTHON=${PYTHON:-python3}
+if ! "$PYTHON" - "${PY_MODULES[@]}" <<'PY' 2>/dev/null
+import importlib, sys
+for m in sys.argv[1:]:
+    importlib.import_module(m)
+PY
+then
+  echo "setup: installing Python packages: ${PY_PACKAGES[*]}"
+  "$PYTHON" -m pip install --quiet --disable-pip-version-check "${PY_PACKAGES[@]}" 2>&1 | grep -v "Running pip as the 'root' user" || true
+fi
+
+# Configure once, then build (ninja prints nothing useful when up to date).
+mkdir -p build
+if [[ ! -f build/release/build.ninja ]]; then
+  cmake --preset release >build/setup-configure.log 2>&1 || { cat build/setup-configure.log; exit 1; }
+fi
+if ! cmake --build --preset release >build/setup-build.log 2>&1; then
+  cat build/setup-build.log
+  echo "setup: build failed (log: build/setup-build.log)" >&2
+  exit 1
+fi

@@ -1,0 +1,24 @@
+add_library(velbench_core
+  core/dead_time.cpp
+  bench/driven_wheel.cpp
+  bench/encoder.cpp
+  control/zoh.cpp
+  control/care.cpp
+  control/pole_placement.cpp
+  control/design.cpp
+  control/speed_controllers.cpp
+  control/loop_analysis.cpp
+  control/bench_controllers.cpp
+  control/bench_analysis.cpp
+  io/config_reader.cpp
+  io/bench_config.cpp
+  bench/single_wheel_loop.cpp
+)
+target_include_directories(velbench_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(velbench_core PUBLIC Eigen3::Eigen PRIVATE velbench_warnings)
+target_link_libraries(velbench_core PUBLIC yaml-cpp)
+target_compile_definitions(velbench_core PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_CONFIG_DIR}")
+
+# Reference/stiff integration (SUNDIALS ARKODE): kept out of the loop library.
+add_library(velbench_ode core/arkode_integrator.cpp)
+target_link_libraries(velbench_ode PUBLIC velbench_core SUNDIALS::arkode SUNDIALS::nvecserial PRIVATE velbench_warnings)

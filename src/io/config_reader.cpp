@@ -1,0 +1,189 @@
+#include "velbench/io/config_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace velbench::io {
+namespace {
+
+std::string Format(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file, int line, const std::string& key,
+                         const std::string& message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": " + (key.empty() ? "" : key + ": ") +
+                         message),
+      file_(file),
+      line_(line),
+      key_(key) {}
+
+ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const std::string> file)
+    : node_(std::move(node)),
+      path_(std::move(path)),
+      file_(std::move(file)),
+      read_(std::make_shared<std::set<std::string>>()) {}
+
+int ConfigNode::line() const { return node_.Mark().line + 1; }
+
+std::string ConfigNode::KeyPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+int ConfigNode::LineOf(const std::string& key) const {
+  if (node_.IsMap()) {
+    for (const auto& kv : node_) {
+      if (kv.first.as<std::string>() == key) return kv.first.Mark().line + 1;
+    }
+  }
+  return line();
+}
+
+void ConfigNode::Fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(*file_, LineOf(key), KeyPath(key), message);
+}
+
+bool ConfigNode::Has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node ConfigNode::Get(const std::string& key) const {
+  if (!node_.IsMap()) {
+    throw ConfigError(*file_, line(), path_.empty() ? "(top level)" : path_, "expected a mapping");
+  }
+  read_->insert(key);
+  const YAML::Node child = node_[key];
+  if (!child.IsDefined() || child.IsNull()) {
+    throw ConfigError(*file_, line(), KeyPath(key), "missing key '" + key + "'" +
+                                                        (path_.empty() ? "" : " in '" + path_ + "'"));
+  }
+  return child;
+}
+
+ConfigNode ConfigNode::Child(const std::string& key) const {
+  const YAML::Node child = Get(key);
+  if (!child.IsMap()) Fail(key, "expected a mapping");
+  return ConfigNode(child, KeyPath(key), file_);
+}
+
+double ConfigNode::Number(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  double out = 0.0;
+  if (!v.IsScalar() || !YAML::convert<double>::decode(v, out) || !std::isfinite(out)) {
+    Fail(key, "expected a finite number, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+  }
+  return out;
+}
+
+double ConfigNode::NumberOr(const std::string& key, double fallback) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return Number(key);
+}
+
+double ConfigNode::Positive(const std::string& key) const {
+  const double v = Number(key);
+  if (!(v > 0.0)) Fail(key, "must be > 0 (got " + Format(v) + ")");
+  return v;
+}
+
+double ConfigNode::NonNegative(const std::string& key) const {
+  const double v = Number(key);
+  if (!(v >= 0.0)) Fail(key, "must be >= 0 (got " + Format(v) + ")");
+  return v;
+}
+
+long long ConfigNode::Integer(const std::string& key, long long min_value) const {
+  const YAML::Node v = Get(key);
+  long long out = 0;
+  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, out)) {
+    Fail(key, "expected an integer, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+  }
+  if (out < min_value) Fail(key, "must be >= " + std::to_string(min_value) + " (got " + std::to_string(out) + ")");
+  return out;
+}
+
+long long ConfigNode::IntegerOr(const std::string& key, long long fallback, long long min_value) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return Integer(key, min_value);
+}
+
+std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsSequence() || v.size() != size) {
+    Fail(key, "expected a list of " + std::to_string(size) + " numbers");
+  }
+  std::vector<double> out;
+  for (const auto& item : v) {
+    double x = 0.0;
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, x) || !std::isfinite(x)) {
+      Fail(key, "list entry '" + (item.IsScalar() ? item.Scalar() : std::string("<not a scalar>")) +
+                    "' is not a finite number");
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::string ConfigNode::Text(const std::string& key, const std::vector<std::string>& allowed) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsScalar()) Fail(key, "expected a text value");
+  const std::string s = v.Scalar();
+  if (!allowed.empty()) {
+    bool ok = false;
+    std::string list;
+    for (const auto& a : allowed) {
+      ok = ok || a == s;
+      list += (list.empty() ? "" : ", ") + a;
+    }
+    if (!ok) Fail(key, "'" + s + "' is not one of: " + list);
+  }
+  return s;
+}
+
+std::string ConfigNode::TextOr(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return Text(key, allowed);
+}
+
+void ConfigNode::RejectUnknownKeys() const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (read_->count(key) == 0) {
+      std::string known;
+      for (const auto& k : *read_) known += (known.empty() ? "" : ", ") + k;
+      throw ConfigError(*file_, kv.first.Mark().line + 1, KeyPath(key),
+                        "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+    }
+  }
+}
+
+ConfigFile::ConfigFile(const std::string& path)
+    : path_(path), root_(YAML::Node(), "", std::make_shared<const std::string>(path)) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 0, "", "cannot open file");
+  try {
+    YAML::Node node = YAML::Load(in);
+    if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
+    root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+}  // namespace velbench::io

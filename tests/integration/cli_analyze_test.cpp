@@ -1,0 +1,93 @@
+// `velbench analyze` as a separate process: exit codes, JSON keys, configuration errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;
+};
+
+Result RunCli(const std::string& args) {
+  const std::string cmd = std::string(VELBENCH_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int raw = pipe != nullptr ? pclose(pipe) : -1;
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
+}
+
+std::string Source(const std::string& rel) { return std::string(VELBENCH_SOURCE_DIR) + "/" + rel; }
+
+TEST(CliAnalyze, DefaultBenchJsonHasDocumentedKeys) {
+  const Result r = RunCli("analyze --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["plant"]["poles"].size(), 5u);
+  for (const char* c : {"PI", "LQ", "LQI"}) {
+    const auto& cj = j["controllers"][c];
+    for (const char* key : {"closed_loop_poles", "Ms", "phase_margin_deg", "gain_margin_db", "max_stable_Tm_s", "stable"}) {
+      EXPECT_TRUE(cj.contains(key)) << c << "." << key;
+    }
+    EXPECT_TRUE(cj["stable"].get<bool>()) << c;
+  }
+  EXPECT_EQ(j["controllers"]["LQ"]["K"].size(), 5u);
+  EXPECT_EQ(j["controllers"]["LQI"]["K"].size(), 6u);
+  EXPECT_NEAR(j["controllers"]["PI"]["Ms"].get<double>(), 2.38, 0.01);  // ch4a §7.2
+}
+
+// ch4a §3.3: `analyze` flags the published gains on the J_W = 0.464 plant as unstable.
+TEST(CliAnalyze, DetectsPublishedGainsUnstableOnTableHubInertia) {
+  const Result r = RunCli("analyze --json --config " + Source("config/bench/table_jw0464.yaml"));
+  EXPECT_EQ(r.status, 3) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["all_stable"].get<bool>());
+  EXPECT_FALSE(j["controllers"]["LQ"]["stable"].get<bool>());
+  EXPECT_FALSE(j["controllers"]["LQI"]["stable"].get<bool>());
+  const Result text = RunCli("analyze --config " + Source("config/bench/table_jw0464.yaml"));
+  EXPECT_NE(text.out.find("NO (unstable)"), std::string::npos) << text.out;
+}
+
+class CliConfigErrors : public ::testing::TestWithParam<std::array<std::string, 3>> {};
+
+TEST_P(CliConfigErrors, ExitNonZeroNamingFileLineAndKey) {
+  const auto& [match, replacement, expected] = GetParam();
+  std::ifstream in(Source("config/bench/default.yaml"));
+  std::string line, text;
+  while (std::getline(in, line)) {
+    if (line.find(match) != std::string::npos) {
+      if (!replacement.empty()) text += replacement + "\n";
+    } else {
+      text += line + "\n";
+    }
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_cli_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << text;
+  const Result r = RunCli("analyze --config " + path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(path + ":"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadConfigs, CliConfigErrors,
+    ::testing::Values(std::array<std::string, 3>{"J_M_kgm2:", "  J_M_kgm2: -0.6", ":7: plant.J_M_kgm2: must be > 0"},
+                      std::array<std::string, 3>{"D_Ax_nms_per_rad:", "", "plant.D_Ax_nms_per_rad: missing key"},
+                      std::array<std::string, 3>{"T_m_s:", "  T_m_s: 7.0e-4\n  T_n_s: 1", ":28: sensor.T_n_s: unknown key"}));
+
+TEST(CliAnalyze, UnknownOptionAndMissingFileFailCleanly) {
+  EXPECT_NE(RunCli("analyze --frobnicate").status, 0);
+  EXPECT_NE(RunCli("analyze --config /nonexistent.yaml").status, 0);
+}
+
+}  // namespace
