@@ -7,12 +7,16 @@ add_library(velbench_core
   control/pole_placement.cpp
   control/design.cpp
   control/speed_controllers.cpp
+  control/moment_controller.cpp
+  control/axle_controller.cpp
   control/loop_analysis.cpp
   control/bench_controllers.cpp
   control/bench_analysis.cpp
   io/config_reader.cpp
   io/bench_config.cpp
-  bench/single_wheel_loop.cpp
+  io/csv_writer.cpp
+  bench/simulated_wheel.cpp
+  bench/safety_monitor.cpp
 )
 target_include_directories(velbench_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(velbench_core PUBLIC Eigen3::Eigen PRIVATE velbench_warnings)
@@ -22,3 +26,7 @@ target_compile_definitions(velbench_core PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH
 # Reference/stiff integration (SUNDIALS ARKODE): kept out of the loop library.
 add_library(velbench_ode core/arkode_integrator.cpp)
 target_link_libraries(velbench_ode PUBLIC velbench_core SUNDIALS::arkode SUNDIALS::nvecserial PRIVATE velbench_warnings)
+
+# Scenarios (ch. 4.3.4-4.3.7): lockstep runs of the two-wheel bench, Monte Carlo studies.
+add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp)
+target_link_libraries(velbench_scenario PUBLIC velbench_core PRIVATE velbench_warnings)

@@ -1,9 +1,10 @@
-// velbench: the command-line front end (subcommands: analyze; more follow with their issues).
+// velbench: the command-line front end (subcommands: analyze, scenario; more follow with their issues).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
 #include "velbench/analyze_command.hpp"
+#include "velbench/scenario_command.hpp"
 #include "velbench/io/config_reader.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "velbench 0.1.0");
   velbench::app::AnalyzeOptions analyze;
   velbench::app::AddAnalyzeCommand(app, analyze);
+  velbench::app::ScenarioCommandOptions scenario;
+  velbench::app::AddScenarioCommand(app, scenario);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,6 +22,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("analyze")) return velbench::app::RunAnalyze(analyze);
+    if (app.got_subcommand("scenario")) return velbench::app::RunScenarioCommand(scenario);
   } catch (const velbench::io::ConfigError& e) {
     std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());
     return 2;

@@ -27,6 +27,26 @@ sensor:                     # eq. 4.6
   T_m_s: 7.0e-4             # measurement dead time
   encoder_counts_per_rev: 0 # 0 = ideal speed measurement
 
+differential:               # eq. 4.1 (optional section; these are the defaults)
+  M_F0_nm: 0.5
+  k_M: 0.06
+  k_dw_nms_per_rad: 0.06
+  sign_smoothing_rad_s: 0.05  # sgn smoothed as tanh(dw / 0.05 rad/s), docs/design-notes.md
+
+limits:                     # optional; saturation with anti-windup in every integrator
+  machine_moment_nm: 2500   # loading machine nominal moment, Table 4.1
+  drive_moment_nm: 2100     # powertrain at the differential output: 210 N·m (Table 2.2) x ig iD
+
+moment_control:             # eq. 4.30, the moment loop of LQI*
+  k_FF: 0.2
+  k_I_per_s: 8
+
+safety:                     # trips latch a safe state: commands ramp to zero
+  max_speed_rad_s: 230      # 2000 rpm machine limit (Table 4.1) + 10 %
+  max_tracking_error_rad_s: 25
+  max_saturation_s: 0.5
+  ramp_nm_per_s: 25000
+
 control:
   gains: design             # design: LQ/LQI from Q, R on this plant; fixed: the gains below
   lq:  {Q_diag: [1.0e8, 1, 5.0e6, 1, 1.0e7], R: 1500}             # eq. 4.18

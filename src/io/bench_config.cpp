@@ -123,9 +123,37 @@ BenchConfig LoadBenchConfig(const std::string& path) {
   cfg.loop.encoder.counts_per_rev = sensor.IntegerOr("encoder_counts_per_rev", 0, 0);
   sensor.RejectUnknownKeys();
   cfg.control = ReadControl(root.Child("control"), cfg.loop.plant, &cfg.design_plant);
+  cfg.differential.i_D = cfg.loop.plant.i_D;
+  if (const auto d = root.OptionalChild("differential")) {
+    cfg.differential.M_F0_nm = d->NonNegativeOr("M_F0_nm", cfg.differential.M_F0_nm);
+    cfg.differential.k_M = d->NonNegativeOr("k_M", cfg.differential.k_M);
+    cfg.differential.k_dw_nms_per_rad = d->NonNegativeOr("k_dw_nms_per_rad", cfg.differential.k_dw_nms_per_rad);
+    cfg.differential.sign_smoothing_rad_s = d->PositiveOr("sign_smoothing_rad_s", cfg.differential.sign_smoothing_rad_s);
+    d->RejectUnknownKeys();
+  }
+  if (const auto l = root.OptionalChild("limits")) {
+    cfg.limits.machine_moment_nm = l->PositiveOr("machine_moment_nm", cfg.limits.machine_moment_nm);
+    cfg.limits.drive_moment_nm = l->PositiveOr("drive_moment_nm", cfg.limits.drive_moment_nm);
+    l->RejectUnknownKeys();
+  }
+  if (const auto m = root.OptionalChild("moment_control")) {
+    cfg.moment.k_FF = m->NonNegativeOr("k_FF", cfg.moment.k_FF);
+    cfg.moment.k_I_per_s = m->NonNegativeOr("k_I_per_s", cfg.moment.k_I_per_s);
+    m->RejectUnknownKeys();
+  }
+  cfg.safety.machine_moment_limit_nm = cfg.limits.machine_moment_nm;
+  if (const auto s = root.OptionalChild("safety")) {
+    cfg.safety.max_speed_rad_s = s->PositiveOr("max_speed_rad_s", cfg.safety.max_speed_rad_s);
+    cfg.safety.max_tracking_error_rad_s = s->PositiveOr("max_tracking_error_rad_s", cfg.safety.max_tracking_error_rad_s);
+    cfg.safety.max_saturation_s = s->PositiveOr("max_saturation_s", cfg.safety.max_saturation_s);
+    cfg.safety.ramp_nm_per_s = s->PositiveOr("ramp_nm_per_s", cfg.safety.ramp_nm_per_s);
+    s->RejectUnknownKeys();
+  }
   root.RejectUnknownKeys();
   return cfg;
 }
+
+bench::TwoWheelParams BenchConfig::TwoWheel() const { return {loop, loop, differential}; }
 
 std::string ConfigPath(const std::string& relative) {
   const char* env = std::getenv("VELBENCH_CONFIG_DIR");

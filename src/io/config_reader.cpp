@@ -71,6 +71,30 @@ ConfigNode ConfigNode::Child(const std::string& key) const {
   return ConfigNode(child, KeyPath(key), file_);
 }
 
+std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return std::nullopt;
+  }
+  return Child(key);
+}
+
+double ConfigNode::PositiveOr(const std::string& key, double fallback) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return Positive(key);
+}
+
+double ConfigNode::NonNegativeOr(const std::string& key, double fallback) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return NonNegative(key);
+}
+
 double ConfigNode::Number(const std::string& key) const {
   const YAML::Node v = Get(key);
   double out = 0.0;

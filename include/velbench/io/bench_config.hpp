@@ -8,7 +8,9 @@
 
 #include <string>
 
-#include "velbench/bench/single_wheel_loop.hpp"
+#include "velbench/bench/safety_monitor.hpp"
+#include "velbench/bench/two_wheel_bench.hpp"
+#include "velbench/control/axle_controller.hpp"
 #include "velbench/control/bench_controllers.hpp"
 
 namespace velbench::io {
@@ -19,6 +21,12 @@ struct BenchConfig {
   bench::LoopParams loop;
   control::ControlConfig control;
   bench::ThreeMassParams design_plant;  ///< the model inside the controllers (default: = plant)
+  bench::DifferentialParams differential;     ///< optional section `differential`
+  control::AxleLimits limits;                 ///< optional section `limits`
+  control::MomentControllerParams moment;     ///< optional section `moment_control`
+  bench::SafetyParams safety;                 ///< optional section `safety`
+  /// Both driven sides with this configuration (mirrored design, ch4a §2.1).
+  bench::TwoWheelParams TwoWheel() const;
   control::PlantModel PlantModel() const;   ///< the true plant
   control::PlantModel DesignModel() const;  ///< the controllers' design/observer model
 };

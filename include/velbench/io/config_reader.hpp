@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -39,10 +40,13 @@ class ConfigNode {
 
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;  ///< must exist and be a map
+  std::optional<ConfigNode> OptionalChild(const std::string& key) const;  ///< a map, or absent
   double Number(const std::string& key) const;
   double NumberOr(const std::string& key, double fallback) const;
   double Positive(const std::string& key) const;      ///< > 0
   double NonNegative(const std::string& key) const;   ///< >= 0
+  double PositiveOr(const std::string& key, double fallback) const;
+  double NonNegativeOr(const std::string& key, double fallback) const;
   long long Integer(const std::string& key, long long min_value) const;
   long long IntegerOr(const std::string& key, long long fallback, long long min_value) const;
   std::vector<double> Numbers(const std::string& key, std::size_t size) const;

@@ -1,0 +1,238 @@
+#include "velbench/scenario_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "velbench/io/bench_config.hpp"
+#include "velbench/io/csv_writer.hpp"
+#include "velbench/json_format.hpp"
+#include "velbench/scenario/scenario_library.hpp"
+
+namespace velbench::app {
+namespace {
+
+using scenario::RunSummary;
+
+nlohmann::json SummaryJson(const RunSummary& r) {
+  return {{"scenario", r.scenario},
+          {"controller", control::ToString(r.controller)},
+          {"seed", r.seed},
+          {"steps", r.steps},
+          {"duration_s", r.duration_s},
+          {"wall_s", r.wall_s},
+          {"peak_error_rad_s", r.peak_error_rad_s},
+          {"peak_error_after_event_rad_s", r.peak_error_after_event_rad_s},
+          {"recovery_time_s", r.recovery_time_s},
+          {"offset_before_event_rad_s", r.offset_before_event_rad_s},
+          {"offset_end_rad_s", r.offset_end_rad_s},
+          {"rms_error_rad_s", r.rms_error_rad_s},
+          {"rms_error_after_event_rad_s", r.rms_error_after_event_rad_s},
+          {"max_machine_moment_nm", r.max_machine_moment_nm},
+          {"rms_machine_moment_nm", r.rms_machine_moment_nm},
+          {"max_command_nm", r.max_command_nm},
+          {"saturated", r.saturated},
+          {"machine_moment_std_end_nm", r.machine_moment_std_end_nm},
+          {"drive_moment_error_end_nm", r.drive_moment_error_end_nm},
+          {"oscillation_early_rad_s", r.oscillation_early_rad_s},
+          {"oscillation_late_rad_s", r.oscillation_late_rad_s},
+          {"stable", r.stable},
+          {"tripped", r.tripped},
+          {"trip_reason", bench::ToString(r.trip_reason)},
+          {"trip_time_s", r.tripped ? nlohmann::json(r.trip_time_s) : nlohmann::json()}};
+}
+
+void PrintSummary(const RunSummary& r) {
+  std::printf("scenario %s, controller %s, seed %llu: %lld steps (%.1f s simulated) in %.3f s wall\n",
+              r.scenario.c_str(), control::ToString(r.controller), static_cast<unsigned long long>(r.seed),
+              static_cast<long long>(r.steps), r.duration_s, r.wall_s);
+  std::printf("  speed error w_M - w_ref     peak %.3f rad/s, after event %.3f rad/s, RMS %.4f rad/s\n",
+              r.peak_error_rad_s, r.peak_error_after_event_rad_s, r.rms_error_rad_s);
+  std::printf("  steady offset               before event %+.4f rad/s, at end %+.4f rad/s\n",
+              r.offset_before_event_rad_s, r.offset_end_rad_s);
+  if (r.recovery_time_s >= 0.0) std::printf("  recovery after event        %.3f s (|e - e_end| < 0.1 rad/s)\n", r.recovery_time_s);
+  std::printf("  controller effort           max |M_M| %.1f N·m, RMS %.1f N·m, max |u| %.1f N·m%s\n",
+              r.max_machine_moment_nm, r.rms_machine_moment_nm, r.max_command_nm, r.saturated ? " (SATURATED)" : "");
+  std::printf("  moment fluctuation at end   std(M_M) %.2f N·m; drive-moment error %.3f N·m\n",
+              r.machine_moment_std_end_nm, r.drive_moment_error_end_nm);
+  std::printf("  result                      %s%s\n", r.stable ? "stable" : "UNSTABLE",
+              r.tripped ? (std::string(", safety trip (") + bench::ToString(r.trip_reason) + ") at " +
+                           std::to_string(r.trip_time_s) + " s").c_str()
+                        : "");
+}
+
+int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
+              const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+  scenario::TimeSeries series;
+  const RunSummary r = scenario::RunScenario(setup, spec, run, o.csv.empty() ? nullptr : &series);
+  if (!o.csv.empty()) {
+    io::CsvWriter csv(o.csv, series.columns);
+    for (std::size_t i = 0; i < series.rows(); ++i) csv.Row(&series.values[i * series.columns.size()], series.columns.size());
+    csv.Commit();
+  }
+  if (o.json) {
+    nlohmann::json j = SummaryJson(r);
+    if (!o.csv.empty()) j["csv"] = o.csv;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    PrintSummary(r);
+    if (!o.csv.empty()) std::printf("  time series                 %s (%zu rows)\n", o.csv.c_str(), series.rows());
+  }
+  return 0;
+}
+
+int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
+                  const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+  const int draws = o.draws > 0 ? o.draws : 200;
+  const auto result = scenario::RunDelaySweep(setup, spec, run, draws);
+  double largest_stable = 0.0, smallest_unstable = std::numeric_limits<double>::infinity();
+  int stable = 0;
+  double wall = 0.0;
+  for (const auto& d : result) {
+    wall += d.run.wall_s;
+    if (d.run.stable) { ++stable; largest_stable = std::max(largest_stable, d.T_m_s); }
+    else smallest_unstable = std::min(smallest_unstable, d.T_m_s);
+  }
+  if (!o.csv.empty()) {
+    io::CsvWriter csv(o.csv, {"draw", "T_m_s", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
+                              "oscillation_early_rad_s", "oscillation_late_rad_s", "tripped"});
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      const auto& r = result[i].run;
+      const double row[] = {static_cast<double>(i), result[i].T_m_s, r.stable ? 1.0 : 0.0, r.peak_error_after_event_rad_s,
+                            r.recovery_time_s, r.oscillation_early_rad_s, r.oscillation_late_rad_s, r.tripped ? 1.0 : 0.0};
+      csv.Row(row, 8);
+    }
+    csv.Commit();
+  }
+  if (o.json) {
+    nlohmann::json j = {{"scenario", spec.name.empty() ? "delay-sweep" : "delay-sweep"},
+                        {"controller", control::ToString(run.controller)}, {"seed", run.seed},
+                        {"draws", draws}, {"stable_draws", stable},
+                        {"largest_stable_Tm_s", largest_stable},
+                        {"smallest_unstable_Tm_s", std::isfinite(smallest_unstable) ? nlohmann::json(smallest_unstable) : nlohmann::json()},
+                        {"wall_s", wall}};
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& d : result) rows.push_back({{"T_m_s", d.T_m_s}, {"stable", d.run.stable},
+                                                 {"peak_error_after_event_rad_s", d.run.peak_error_after_event_rad_s}});
+    j["runs"] = rows;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("delay sweep (S1 per draw), controller %s, seed %llu: %d draws of T_m in 0.5-5 ms, %.2f s wall\n",
+                control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws, wall);
+    std::printf("  stable draws                %d of %d\n", stable, draws);
+    std::printf("  largest stable T_m          %.3f ms\n", largest_stable * 1e3);
+    if (std::isfinite(smallest_unstable)) std::printf("  smallest unstable T_m       %.3f ms\n", smallest_unstable * 1e3);
+    else std::printf("  smallest unstable T_m       none (stable over the whole range)\n");
+  }
+  return 0;
+}
+
+int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
+                   const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+  const int draws = o.draws > 0 ? o.draws : 50;
+  const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
+  if (!o.csv.empty()) {
+    io::CsvWriter csv(o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s",
+                              "recovery_time_s", "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
+    for (const auto& d : result) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%d", d.J_Pt2W_scale, d.K_Ax_scale,
+                    d.run.stable ? 1 : 0, d.run.peak_error_after_event_rad_s, d.run.recovery_time_s,
+                    d.run.rms_error_after_event_rad_s, d.run.max_machine_moment_nm, d.over_rating ? 1 : 0);
+      std::string rest = buf;
+      std::vector<std::string> cells = {d.group};
+      std::size_t start = 0;
+      for (std::size_t i = 0; i <= rest.size(); ++i) {
+        if (i == rest.size() || rest[i] == ',') { cells.push_back(rest.substr(start, i - start)); start = i + 1; }
+      }
+      csv.TextRow(cells);
+    }
+    csv.Commit();
+  }
+  struct Group { int n = 0, stable = 0, saturated = 0; double worst_peak = 0, worst_recovery = 0, worst_rms = 0, max_moment = 0; };
+  std::vector<std::pair<std::string, Group>> groups;
+  for (const auto& d : result) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == d.group; });
+    if (it == groups.end()) { groups.push_back({d.group, {}}); it = groups.end() - 1; }
+    Group& g = it->second;
+    ++g.n;
+    g.stable += d.run.stable ? 1 : 0;
+    g.saturated += d.over_rating ? 1 : 0;
+    g.worst_peak = std::max(g.worst_peak, d.run.peak_error_after_event_rad_s);
+    g.worst_recovery = std::max(g.worst_recovery, d.run.recovery_time_s);
+    g.worst_rms = std::max(g.worst_rms, d.run.rms_error_after_event_rad_s);
+    g.max_moment = std::max(g.max_moment, d.run.max_machine_moment_nm);
+  }
+  if (o.json) {
+    nlohmann::json j = {{"scenario", "param-uncertainty"}, {"controller", control::ToString(run.controller)},
+                        {"seed", run.seed}, {"draws_per_group", draws}};
+    for (const auto& [name, g] : groups) {
+      j["groups"][name] = {{"runs", g.n}, {"stable", g.stable}, {"over_rating", g.saturated},
+                           {"worst_peak_error_after_event_rad_s", g.worst_peak},
+                           {"worst_recovery_time_s", g.worst_recovery},
+                           {"worst_rms_error_after_event_rad_s", g.worst_rms},
+                           {"max_machine_moment_nm", g.max_moment}};
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("parameter uncertainty (S1 per draw), controller %s, seed %llu: factors 0.5-1.5, %d draws per group\n",
+                control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws);
+    std::printf("  %-8s %5s %7s %11s %12s %12s %13s %10s\n", "group", "runs", "stable", "over rating", "peak e rad/s",
+                "recovery s", "RMS e rad/s", "max M_M");
+    for (const auto& [name, g] : groups) {
+      std::printf("  %-8s %5d %7d %11d %12.3f %12.3f %13.4f %10.1f\n", name.c_str(), g.n, g.stable, g.saturated,
+                  g.worst_peak, g.worst_recovery, g.worst_rms, g.max_moment);
+    }
+    std::printf("  (worst case over each group's draws; no moment limits in this study, runs above the\n"
+                "   %.0f N·m machine rating are counted as over rating)\n", setup.limits.machine_moment_nm);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunScenarioCommand(const ScenarioCommandOptions& o) {
+  if (o.list) {
+    for (const auto& e : scenario::ScenarioLibrary()) std::printf("%-24s %s\n", e.name.c_str(), e.description.c_str());
+    return 0;
+  }
+  if (o.name.empty()) throw std::invalid_argument("scenario: give a scenario name (velbench scenario --list)");
+  const scenario::ScenarioEntry* entry = scenario::FindScenario(o.name);
+  if (entry == nullptr) throw std::invalid_argument("unknown scenario '" + o.name + "' (velbench scenario --list)");
+  const io::BenchConfig cfg = io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config);
+  scenario::BenchSetup setup = scenario::BenchSetup::FromConfig(cfg);
+  if (entry->adjust) entry->adjust(setup);
+  const scenario::ScenarioSpec spec = entry->make();
+  scenario::RunOptions run;
+  run.controller = control::ParseAxleControllerKind(o.controller);
+  run.seed = o.seed;
+  if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
+  run.record_every = std::max(1, static_cast<int>(std::llround(1.0 / (o.rate_hz * setup.step_s))));
+  switch (entry->kind) {
+    case scenario::ScenarioKind::kSingleRun: return RunSingle(setup, spec, o, run);
+    case scenario::ScenarioKind::kDelaySweep: return RunDelaySweep(setup, spec, o, run);
+    case scenario::ScenarioKind::kParameterUncertainty: return RunUncertainty(setup, spec, o, run);
+  }
+  return 0;
+}
+
+CLI::App* AddScenarioCommand(CLI::App& app, ScenarioCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("scenario", "Run a scenario of ch. 4.3.4-4.3.7 on the simulated two-wheel bench");
+  cmd->add_option("name", o.name, "scenario name (see --list)");
+  cmd->add_flag("--list", o.list, "list the scenarios");
+  cmd->add_option("--controller", o.controller, "PI, LQ, LQI or LQI* (default LQI*)");
+  cmd->add_option("--seed", o.seed, "random seed (noise, Monte Carlo draws)");
+  cmd->add_option("--csv", o.csv, "write the time series (Monte Carlo: one row per draw)");
+  cmd->add_option("--rate", o.rate_hz, "CSV sample rate in Hz (default 1000)");
+  cmd->add_option("--draws", o.draws, "Monte Carlo draws (delay-sweep 200, param-uncertainty 50 per group)");
+  cmd->add_option("--config", o.config, "bench configuration (default: config/bench/default.yaml)")->check(CLI::ExistingFile);
+  cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/scenarios.md)");
+  return cmd;
+}
+
+}  // namespace velbench::app

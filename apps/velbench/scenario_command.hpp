@@ -1,0 +1,25 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace CLI { class App; }
+
+namespace velbench::app {
+
+struct ScenarioCommandOptions {
+  std::string name;
+  std::string controller = "LQI*";
+  std::uint64_t seed = 1;
+  std::string csv;
+  std::string config;
+  bool json = false;
+  bool list = false;
+  double rate_hz = 1000.0;
+  int draws = 0;  ///< Monte Carlo draws (0: the scenario's default)
+};
+
+/// `velbench scenario`: runs a named scenario of ch. 4.3.4-4.3.7 and prints its summary.
+int RunScenarioCommand(const ScenarioCommandOptions& options);
+CLI::App* AddScenarioCommand(CLI::App& app, ScenarioCommandOptions& options);
+
+}  // namespace velbench::app

@@ -1,0 +1,69 @@
+#pragma once
+// The named scenarios of ch. 4.3.4-4.3.7 (spec ch4b §5-§7). Values the dissertation does not give
+// (acceleration shape, S2 timings, left/right speeds, Monte Carlo spreads) are chosen here and
+// listed in docs/scenarios.md.
+//
+// Usage:
+//   const ScenarioEntry* e = FindScenario("torque-inversion");
+//   BenchSetup setup = ...; e->adjust(setup); ScenarioSpec spec = e->make();
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "velbench/scenario/scenario_runner.hpp"
+
+namespace velbench::scenario {
+
+enum class ScenarioKind { kSingleRun, kDelaySweep, kParameterUncertainty };
+
+struct ScenarioEntry {
+  std::string name;
+  std::string description;
+  ScenarioKind kind = ScenarioKind::kSingleRun;
+  std::function<ScenarioSpec()> make;               ///< references and events
+  std::function<void(BenchSetup&)> adjust = nullptr;  ///< changes to the bench (may be empty)
+};
+
+const std::vector<ScenarioEntry>& ScenarioLibrary();
+const ScenarioEntry* FindScenario(const std::string& name);  ///< nullptr if unknown
+
+/// S1 (4.3.4): 0 -> 104.7 rad/s between 0.5 and 0.9 s (raised-cosine acceleration), powertrain
+/// moment +500 N·m per side (M_drive = +1000 N·m), inverted to -500 N·m per side at t = 4 s.
+ScenarioSpec TorqueInversion();
+
+/// Ideal loop for comparison: no dead times, drive lag removed (G_Delta = 1).
+void MakeDelaysIdeal(BenchSetup& setup);
+
+/// Scales J_Pt2W (through J_Ax, J_D, J_E, J_g) and K_Ax of the simulated plant on both sides.
+void ScalePlant(BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale);
+
+// --- Monte Carlo -----------------------------------------------------------------------------
+
+struct DelayDraw {
+  double T_m_s = 0.0;
+  RunSummary run;
+};
+
+/// T_m uniform in [T_m_min, T_m_max] (4.3.5: 0.5-5 ms), `draws` runs of `base`; T_d unchanged.
+std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base,
+                                     const RunOptions& options, int draws,
+                                     double T_m_min_s = 0.5e-3, double T_m_max_s = 5e-3);
+
+struct UncertaintyDraw {
+  std::string group;  ///< "nominal", "J_Pt2W", "K_Ax" or "paired"
+  double J_Pt2W_scale = 1.0, K_Ax_scale = 1.0;
+  RunSummary run;
+  bool over_rating = false;  ///< |M_M| exceeded the machine rating (limits.machine_moment_nm)
+};
+
+/// The nominal run, then `draws_per_group` runs each with J_Pt2W alone, K_Ax alone and both
+/// scaled by factors uniform in [1 - spread, 1 + spread] (the controllers keep the nominal model).
+/// Like the dissertation's study, the loops run without moment limits (a saturating ramp would
+/// measure the limit, not the controller); runs that need more than the machine rating are
+/// flagged `over_rating` instead (spec ch4b §12.16).
+std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, const ScenarioSpec& base,
+                                                     const RunOptions& options, int draws_per_group,
+                                                     double spread = 0.5);
+
+}  // namespace velbench::scenario
