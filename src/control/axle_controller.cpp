@@ -1,7 +1,5 @@
 #include "velbench/control/axle_controller.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <stdexcept>
 
 namespace velbench::control {
@@ -17,13 +15,15 @@ const char* ToString(AxleControllerKind kind) {
 }
 
 AxleControllerKind ParseAxleControllerKind(const std::string& name) {
-  std::string upper = name;
-  std::transform(upper.begin(), upper.end(), upper.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
-  if (upper == "PI") return AxleControllerKind::kPi;
-  if (upper == "LQ") return AxleControllerKind::kLq;
-  if (upper == "LQI") return AxleControllerKind::kLqi;
-  if (upper == "LQI*" || upper == "LQISTAR") return AxleControllerKind::kLqiStar;
+  if (name == "LQI*" || name == "lqi*" || name == "LQISTAR" || name == "lqistar") return AxleControllerKind::kLqiStar;
+  try {
+    switch (ParseControllerKind(name)) {
+      case ControllerKind::kPi: return AxleControllerKind::kPi;
+      case ControllerKind::kLq: return AxleControllerKind::kLq;
+      case ControllerKind::kLqi: return AxleControllerKind::kLqi;
+    }
+  } catch (const std::invalid_argument&) {
+  }
   throw std::invalid_argument("unknown controller '" + name + "' (expected PI, LQ, LQI or LQI*)");
 }
 

@@ -1,30 +1,19 @@
 // `velbench analyze` as a separate process: exit codes, JSON keys, configuration errors.
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out;
-};
-
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(VELBENCH_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int raw = pipe != nullptr ? pclose(pipe) : -1;
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
+using velbench::testing::RunCli;
+using Result = velbench::testing::CliResult;
 
 std::string Source(const std::string& rel) { return std::string(VELBENCH_SOURCE_DIR) + "/" + rel; }
 
