@@ -15,8 +15,11 @@ const char* ToString(AxleControllerKind kind) {
 }
 
 AxleControllerKind ParseAxleControllerKind(const std::string& name) {
-  if (name == "LQI*" || name == "lqi*" || name == "LQISTAR" || name == "lqistar") return AxleControllerKind::kLqiStar;
   try {
+    if (name.size() > 1 && name.back() == '*' &&
+        ParseControllerKind(name.substr(0, name.size() - 1)) == ControllerKind::kLqi) {
+      return AxleControllerKind::kLqiStar;
+    }
     switch (ParseControllerKind(name)) {
       case ControllerKind::kPi: return AxleControllerKind::kPi;
       case ControllerKind::kLq: return AxleControllerKind::kLq;

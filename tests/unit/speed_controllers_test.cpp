@@ -1,4 +1,5 @@
 #include "velbench/control/speed_controllers.hpp"
+#include "velbench/control/axle_controller.hpp"
 
 #include <gtest/gtest.h>
 
@@ -39,6 +40,20 @@ TEST(LqSpeedController, ObserverTracksModelState) {
   }
   EXPECT_NEAR(lq.estimate()(0), x(0), 1e-3);
   EXPECT_NEAR(x(0), 5.0, 0.05);  // and the loop settles at the reference (unit DC gain via F)
+}
+
+}  // namespace
+}  // namespace velbench::control
+
+namespace velbench::control {
+namespace {
+
+TEST(AxleControllerKind, ParsesLqiStar) {
+  EXPECT_EQ(ParseAxleControllerKind("LQI*"), AxleControllerKind::kLqiStar);
+  EXPECT_EQ(ParseAxleControllerKind("lqi*"), AxleControllerKind::kLqiStar);
+  EXPECT_EQ(ParseAxleControllerKind("lq"), AxleControllerKind::kLq);
+  EXPECT_THROW(ParseAxleControllerKind("LQ*"), std::invalid_argument);
+  EXPECT_THROW(ParseAxleControllerKind("*"), std::invalid_argument);
 }
 
 }  // namespace
