@@ -15,6 +15,7 @@ add_library(velbench_core
   io/config_reader.cpp
   io/bench_config.cpp
   io/csv_writer.cpp
+  io/drive_cycle.cpp
   bench/simulated_wheel.cpp
   bench/safety_monitor.cpp
 )
@@ -30,3 +31,9 @@ target_link_libraries(velbench_ode PUBLIC velbench_core SUNDIALS::arkode SUNDIAL
 # Scenarios (ch. 4.3.4-4.3.7): lockstep runs of the two-wheel bench, Monte Carlo studies.
 add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp)
 target_link_libraries(velbench_scenario PUBLIC velbench_core PRIVATE velbench_warnings)
+
+# Street vehicle and energy model (ch. 2).
+add_library(velbench_vehicle
+  vehicle/battery.cpp
+)
+target_link_libraries(velbench_vehicle PUBLIC velbench_core PRIVATE velbench_warnings)
