@@ -35,5 +35,8 @@ target_link_libraries(velbench_scenario PUBLIC velbench_core PRIVATE velbench_wa
 # Street vehicle and energy model (ch. 2).
 add_library(velbench_vehicle
   vehicle/battery.cpp
+  vehicle/powertrain.cpp
+  vehicle/street_model.cpp
+  io/vehicle_config.cpp
 )
-target_link_libraries(velbench_vehicle PUBLIC velbench_core PRIVATE velbench_warnings)
+target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE velbench_warnings)

@@ -1,11 +1,13 @@
-// velbench: the command-line front end (subcommands: analyze, scenario; more follow with their issues).
+// velbench: the command-line front end (subcommands: analyze, scenario, replay; more follow with their issues).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
 #include "velbench/analyze_command.hpp"
+#include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/io/config_reader.hpp"
+#include "velbench/io/drive_cycle.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"velbench: VEL test-bench controller and simulator"};
@@ -15,6 +17,8 @@ int main(int argc, char** argv) {
   velbench::app::AddAnalyzeCommand(app, analyze);
   velbench::app::ScenarioCommandOptions scenario;
   velbench::app::AddScenarioCommand(app, scenario);
+  velbench::app::ReplayOptions replay;
+  velbench::app::AddReplayCommand(app, replay);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -23,6 +27,10 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("analyze")) return velbench::app::RunAnalyze(analyze);
     if (app.got_subcommand("scenario")) return velbench::app::RunScenarioCommand(scenario);
+    if (app.got_subcommand("replay")) return velbench::app::RunReplay(replay);
+  } catch (const velbench::io::DriveCycleError& e) {
+    std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
+    return 2;
   } catch (const velbench::io::ConfigError& e) {
     std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());
     return 2;

@@ -66,8 +66,14 @@ void ArkodeIntegrator::Reset(double t0, const Eigen::VectorXd& x0) {
   if (x0.size() != impl_->n) throw std::invalid_argument("ArkodeIntegrator: wrong state size");
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(impl_->y), impl_->n) = x0;
   Impl& m = *impl_;
-  if (m.mem != nullptr) ARKStepFree(&m.mem);
   const bool implicit = m.options.method == ArkodeOptions::Method::kImplicit;
+  if (m.mem != nullptr) {  // cheap restart with the same options (used after state jumps)
+    m.Check(implicit ? ARKStepReInit(m.mem, nullptr, &Impl::Evaluate, t0, m.y)
+                     : ARKStepReInit(m.mem, &Impl::Evaluate, nullptr, t0, m.y),
+            "ReInit");
+    t_ = t0;
+    return;
+  }
   m.mem = implicit ? ARKStepCreate(nullptr, &Impl::Evaluate, t0, m.y, m.ctx)
                    : ARKStepCreate(&Impl::Evaluate, nullptr, t0, m.y, m.ctx);
   if (m.mem == nullptr) throw std::runtime_error("ARKODE: ARKStepCreate failed");

@@ -142,6 +142,19 @@ long long ConfigNode::IntegerOr(const std::string& key, long long fallback, long
   return Integer(key, min_value);
 }
 
+bool ConfigNode::BoolOr(const std::string& key, bool fallback) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  const YAML::Node v = Get(key);
+  bool out = false;
+  if (!v.IsScalar() || !YAML::convert<bool>::decode(v, out)) {
+    Fail(key, "expected true or false, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+  }
+  return out;
+}
+
 std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size) const {
   const YAML::Node v = Get(key);
   if (!v.IsSequence() || v.size() != size) {

@@ -1,0 +1,355 @@
+#include "velbench/io/drive_cycle.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string_view>
+
+#include "velbench/io/bench_config.hpp"
+
+namespace velbench::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The dissertation's "WLTP class 2" on the roller bench stops after the high phase: the
+// extra-high phase (1478..1800 s) exceeds what the bench was driven at.
+constexpr double kClass2ThreePhaseEnd_s = 1477.0;
+constexpr const char* kClass2ThreePhase = "wltc_class2_3phase";
+
+enum class Quantity { kTime, kSpeed, kRoad };
+enum class Road { kNone, kSlopePct, kSlopeRad, kElevation };
+
+struct ColumnKind {
+  std::string_view name;
+  Quantity quantity;
+  double to_si;  ///< factor to s or m/s (road columns convert themselves)
+  Road road;
+};
+
+// km/h and mph are exact by definition (1 mph = 1609.344 m / 3600 s).
+constexpr ColumnKind kColumns[] = {
+    {"time_s", Quantity::kTime, 1.0, Road::kNone},
+    {"time_min", Quantity::kTime, 60.0, Road::kNone},
+    {"speed_kmh", Quantity::kSpeed, 1.0 / 3.6, Road::kNone},
+    {"speed_mps", Quantity::kSpeed, 1.0, Road::kNone},
+    {"speed_mph", Quantity::kSpeed, 1609.344 / 3600.0, Road::kNone},
+    {"slope_pct", Quantity::kRoad, 1.0, Road::kSlopePct},
+    {"slope_rad", Quantity::kRoad, 1.0, Road::kSlopeRad},
+    {"elevation_m", Quantity::kRoad, 1.0, Road::kElevation},
+};
+
+std::string Accepted(Quantity q) {
+  std::string out;
+  for (const auto& c : kColumns) {
+    if (c.quantity != q) continue;
+    if (!out.empty()) out += ", ";
+    out += c.name;
+  }
+  return out;
+}
+
+std::string AllAccepted() {
+  return Accepted(Quantity::kTime) + ", " + Accepted(Quantity::kSpeed) + ", " + Accepted(Quantity::kRoad);
+}
+
+std::string_view Trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> SplitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    cells.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
+                                                                             : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+// The whole cell must be a number; from_chars also accepts "nan"/"inf", which the caller rejects
+// separately so the message can say "not finite" rather than "not a number".
+bool ParseNumber(std::string_view cell, double& out) {
+  if (cell.size() > 1 && cell.front() == '+' && cell[1] != '-' && cell[1] != '+') cell.remove_prefix(1);
+  if (cell.empty()) return false;
+  const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), out);
+  return res.ec == std::errc() && res.ptr == cell.data() + cell.size();
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return out;
+}
+
+std::string Format(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+std::string JoinQuoted(const std::vector<std::string_view>& cells) {
+  std::string out;
+  for (const auto& c : cells) {
+    if (!out.empty()) out += ", ";
+    out += "'" + std::string(c) + "'";
+  }
+  return out;
+}
+
+// Index i of the interval [t_i, t_{i+1}) holding x; the last interval also holds t_n.
+// Requires t.size() >= 2 and t_0 <= x <= t_n.
+std::size_t IntervalIndex(const std::vector<double>& t, double x) {
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t after = static_cast<std::size_t>(it - t.begin());
+  return std::min(after == 0 ? 0 : after - 1, t.size() - 2);
+}
+
+double Interpolate(const std::vector<double>& t, const std::vector<double>& y, double x) {
+  if (y.empty()) return 0.0;
+  if (y.size() == 1 || x <= t.front()) return y.front();
+  if (x >= t.back()) return y.back();
+  const std::size_t i = IntervalIndex(t, x);
+  const double w = (x - t[i]) / (t[i + 1] - t[i]);
+  return y[i] + w * (y[i + 1] - y[i]);
+}
+
+// Elevation -> slope angle per interval, over the distance travelled in it (trapezoidal, the same
+// rule as DistanceM). Where the vehicle stands (zero distance) the gradient is undefined: 0 there.
+// Each interval's slope is stored at the sample that starts it; the last sample repeats the last
+// interval's slope.
+std::vector<double> SlopeFromElevation(const std::vector<double>& t, const std::vector<double>& v,
+                                       const std::vector<double>& h) {
+  std::vector<double> slope(t.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double ds = 0.5 * (v[i] + v[i + 1]) * (t[i + 1] - t[i]);
+    slope[i] = ds > 0.0 ? std::atan((h[i + 1] - h[i]) / ds) : 0.0;
+  }
+  slope.back() = slope[slope.size() - 2];
+  return slope;
+}
+
+// "file:line: problem", or "file: problem" when the problem is not on one line. Built with append:
+// GCC 12 reports a false -Wrestrict on `":" + std::to_string(line)`.
+std::string ErrorText(const std::string& file, int line, const std::string& message) {
+  std::string out = file;
+  if (line > 0) out.append(":").append(std::to_string(line));
+  return out.append(": ").append(message);
+}
+
+}  // namespace
+
+DriveCycleError::DriveCycleError(const std::string& file, int line, const std::string& message)
+    : std::runtime_error(ErrorText(file, line, message)),
+      file_(file),
+      line_(line) {}
+
+double DriveCycle::duration_s() const {
+  return time_s.size() < 2 ? 0.0 : time_s.back() - time_s.front();
+}
+
+double DriveCycle::DistanceM() const {
+  double d = 0.0;
+  for (std::size_t i = 0; i + 1 < time_s.size(); ++i) {
+    d += 0.5 * (speed_mps[i] + speed_mps[i + 1]) * (time_s[i + 1] - time_s[i]);
+  }
+  return d;
+}
+
+double DriveCycle::SpeedAt(double t_s) const { return Interpolate(time_s, speed_mps, t_s); }
+
+double DriveCycle::AccelerationAt(double t_s) const {
+  // Outside the cycle the speed holds, so the acceleration is 0 (the NaN test keeps NaN out).
+  if (time_s.size() < 2 || !(t_s >= time_s.front() && t_s <= time_s.back())) return 0.0;
+  const std::size_t i = IntervalIndex(time_s, t_s);
+  return (speed_mps[i + 1] - speed_mps[i]) / (time_s[i + 1] - time_s[i]);
+}
+
+double DriveCycle::SlopeAt(double t_s) const { return Interpolate(time_s, slope_rad, t_s); }
+
+DriveCycle DriveCycle::Truncated(double end_s, const std::string& new_name) const {
+  const auto keep = static_cast<std::size_t>(std::upper_bound(time_s.begin(), time_s.end(), end_s) -
+                                             time_s.begin());
+  if (keep < 2) {
+    throw DriveCycleError(source, 0, "'" + name + "' truncated at " + Format(end_s) +
+                                         " s keeps fewer than two samples");
+  }
+  DriveCycle out;
+  out.name = new_name;
+  out.source = source;
+  out.time_s.assign(time_s.begin(), time_s.begin() + static_cast<std::ptrdiff_t>(keep));
+  out.speed_mps.assign(speed_mps.begin(), speed_mps.begin() + static_cast<std::ptrdiff_t>(keep));
+  if (!slope_rad.empty()) {
+    out.slope_rad.assign(slope_rad.begin(), slope_rad.begin() + static_cast<std::ptrdiff_t>(keep));
+  }
+  return out;
+}
+
+std::vector<std::string> ShippedDriveCycles() {
+  return {"wltc_class1", "wltc_class2", kClass2ThreePhase, "wltc_class3a", "wltc_class3b", "nedc"};
+}
+
+DriveCycle LoadDriveCycleCsv(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw DriveCycleError(path, 0, "no such file");
+  if (fs::is_directory(path, ec)) throw DriveCycleError(path, 0, "is a directory, not a CSV file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DriveCycleError(path, 0, "cannot open for reading");
+
+  // Everything is read into locals and only returned once the whole file has passed, so a
+  // caller never sees a half-read cycle.
+  std::vector<std::string_view> header;
+  std::string header_line;  // owns the text `header` points into
+  std::vector<const ColumnKind*> kinds;  // per header column
+  int time_col = -1, speed_col = -1, road_col = -1;
+  std::vector<double> t, v, road;
+  std::string prev_time_text;
+  int prev_line = 0;
+
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files from spreadsheets
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    const std::string_view text = Trim(line);
+    if (text.empty() || text.front() == '#') continue;
+
+    if (header.empty()) {
+      header_line = std::string(text);
+      header = SplitCells(header_line);
+      double dummy = 0.0;
+      if (ParseNumber(header.front(), dummy)) {
+        throw DriveCycleError(path, line_no, "no header row: the first line is data; expected column names, e.g. "
+                                             "time_s,speed_kmh (accepted: " + AllAccepted() + ")");
+      }
+      std::vector<std::string_view> unknown;
+      for (std::size_t i = 0; i < header.size(); ++i) {
+        const std::string name = Lower(header[i]);
+        const auto kind = std::find_if(std::begin(kColumns), std::end(kColumns),
+                                       [&](const ColumnKind& c) { return c.name == name; });
+        kinds.push_back(kind == std::end(kColumns) ? nullptr : kind);
+        if (kind == std::end(kColumns)) {
+          unknown.push_back(header[i]);
+          continue;
+        }
+        int& col = kind->quantity == Quantity::kTime    ? time_col
+                   : kind->quantity == Quantity::kSpeed ? speed_col
+                                                        : road_col;
+        if (col >= 0) {
+          throw DriveCycleError(path, line_no, "columns '" + std::string(header[static_cast<std::size_t>(col)]) +
+                                                   "' and '" + std::string(header[i]) +
+                                                   "' give the same quantity; keep one");
+        }
+        col = static_cast<int>(i);
+      }
+      // Missing time/speed first: an unknown column is most often the misspelt missing one.
+      if (time_col < 0 || speed_col < 0) {
+        const Quantity q = time_col < 0 ? Quantity::kTime : Quantity::kSpeed;
+        throw DriveCycleError(path, line_no, std::string("no ") + (q == Quantity::kTime ? "time" : "speed") +
+                                                 " column; found " + JoinQuoted(header) + "; accepted: " +
+                                                 Accepted(q));
+      }
+      // Rejected rather than ignored: a misspelt road column would silently mean a level road.
+      if (!unknown.empty()) {
+        throw DriveCycleError(path, line_no, "unknown column " + JoinQuoted(unknown) + "; accepted: " + AllAccepted());
+      }
+      continue;
+    }
+
+    const auto cells = SplitCells(text);
+    if (cells.size() != header.size()) {
+      throw DriveCycleError(path, line_no, "row has " + std::to_string(cells.size()) + " cells, the header has " +
+                                               std::to_string(header.size()));
+    }
+    double time = 0.0, speed = 0.0, road_value = 0.0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const std::string column(header[i]);
+      double x = 0.0;
+      if (!ParseNumber(cells[i], x)) {
+        throw DriveCycleError(path, line_no, column + ": '" + std::string(cells[i]) + "' is not a number");
+      }
+      if (!std::isfinite(x)) {
+        throw DriveCycleError(path, line_no, column + ": '" + std::string(cells[i]) + "' is not finite");
+      }
+      const ColumnKind& kind = *kinds[i];
+      if (static_cast<int>(i) == time_col) {
+        time = x * kind.to_si;
+      } else if (static_cast<int>(i) == speed_col) {
+        if (x < 0.0) {
+          throw DriveCycleError(path, line_no, column + ": " + std::string(cells[i]) + " is negative; speed must be >= 0");
+        }
+        speed = x * kind.to_si;
+      } else if (kind.road == Road::kSlopePct) {
+        road_value = std::atan(x / 100.0);
+      } else if (kind.road == Road::kSlopeRad) {
+        if (!(std::abs(x) < std::numbers::pi / 2)) {
+          throw DriveCycleError(path, line_no, column + ": " + std::string(cells[i]) +
+                                                   " is not an angle within (-pi/2, pi/2)");
+        }
+        road_value = x;
+      } else {
+        road_value = x;  // elevation: turned into slope once all speeds are known
+      }
+    }
+    // Compared in seconds, the unit every later division by dt uses.
+    if (!t.empty() && !(time > t.back())) {
+      throw DriveCycleError(path, line_no, "time " + std::string(cells[static_cast<std::size_t>(time_col)]) +
+                                               " is not after the previous row's " + prev_time_text +
+                                               " (line " + std::to_string(prev_line) +
+                                               "); time must increase strictly");
+    }
+    prev_time_text = std::string(cells[static_cast<std::size_t>(time_col)]);
+    prev_line = line_no;
+    t.push_back(time);
+    v.push_back(speed);
+    if (road_col >= 0) road.push_back(road_value);
+  }
+  if (in.bad()) throw DriveCycleError(path, line_no, "read error");
+  if (header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
+  if (t.size() < 2) {
+    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " + std::to_string(t.size()));
+  }
+
+  DriveCycle c;
+  c.name = fs::path(path).stem().string();
+  c.source = path;
+  if (road_col >= 0) {
+    const bool elevation = kinds[static_cast<std::size_t>(road_col)]->road == Road::kElevation;
+    c.slope_rad = elevation ? SlopeFromElevation(t, v, road) : std::move(road);
+  }
+  c.time_s = std::move(t);
+  c.speed_mps = std::move(v);
+  return c;
+}
+
+DriveCycle LoadDriveCycle(const std::string& name_or_path) {
+  const auto shipped = ShippedDriveCycles();
+  if (name_or_path == kClass2ThreePhase) {
+    // Derived, not shipped as a file: one copy of the class 2 data, no second file to drift.
+    return LoadDriveCycleCsv(ConfigPath("cycles/wltc_class2.csv")).Truncated(kClass2ThreePhaseEnd_s, kClass2ThreePhase);
+  }
+  if (std::find(shipped.begin(), shipped.end(), name_or_path) != shipped.end()) {
+    DriveCycle c = LoadDriveCycleCsv(ConfigPath("cycles/" + name_or_path + ".csv"));
+    c.name = name_or_path;
+    return c;
+  }
+  std::error_code ec;
+  if (fs::exists(name_or_path, ec)) return LoadDriveCycleCsv(name_or_path);
+  std::string names;
+  for (const auto& n : shipped) names += (names.empty() ? "" : ", ") + n;
+  throw DriveCycleError(name_or_path, 0, "neither a shipped drive cycle (" + names + ") nor an existing file");
+}
+
+}  // namespace velbench::io

@@ -30,12 +30,6 @@ const std::vector<std::string> kColumns = {
 
 }  // namespace
 
-std::size_t TimeSeries::column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return i;
-  throw std::out_of_range("time series has no column '" + name + "'");
-}
-
 BenchSetup BenchSetup::FromConfig(const io::BenchConfig& cfg) {
   BenchSetup s;
   s.bench = cfg.TwoWheel();

@@ -50,6 +50,7 @@ class ConfigNode {
   long long Integer(const std::string& key, long long min_value) const;
   long long IntegerOr(const std::string& key, long long fallback, long long min_value) const;
   std::vector<double> Numbers(const std::string& key, std::size_t size) const;
+  bool BoolOr(const std::string& key, bool fallback) const;
   std::string Text(const std::string& key, const std::vector<std::string>& allowed) const;
   std::string TextOr(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& allowed) const;

@@ -15,6 +15,7 @@
 #include "velbench/bench/safety_monitor.hpp"
 #include "velbench/bench/two_wheel_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
+#include "velbench/core/time_series.hpp"
 #include "velbench/io/bench_config.hpp"
 #include "velbench/scenario/smooth_profile.hpp"
 
@@ -53,14 +54,7 @@ struct RunOptions {
   int record_every = 10;  ///< steps between recorded rows (10: 1 kHz at 10 kHz); 0: no recording
 };
 
-/// Row-major time series with named columns (SI units, named in the columns).
-struct TimeSeries {
-  std::vector<std::string> columns;
-  std::vector<double> values;
-  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
-  double at(std::size_t row, std::size_t col) const { return values[row * columns.size() + col]; }
-  std::size_t column(const std::string& name) const;  ///< throws if absent
-};
+using core::TimeSeries;
 
 struct RunSummary {
   std::string scenario;

@@ -1,0 +1,24 @@
+#pragma once
+#include <string>
+
+namespace CLI { class App; }
+
+namespace velbench::app {
+
+struct ReplayOptions {
+  std::string model = "street";
+  std::string cycle;
+  std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml
+  std::string csv;
+  std::string mode = "backward";
+  std::string integrator = "fixed";
+  double step_s = 1e-3;
+  double rate_hz = 10.0;
+  bool json = false;
+};
+
+/// `velbench replay --model street`: a drive cycle through the street vehicle model (ch. 2).
+int RunReplay(const ReplayOptions& options);
+CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& options);
+
+}  // namespace velbench::app

@@ -1,0 +1,21 @@
+#pragma once
+// Vehicle files (config/vehicles/*.yaml), parsed and validated once; errors name file, line and
+// key (ConfigError). Sections body, driveline, powertrain and battery are required with every key;
+// rolling_resistance, tire, brake and driver are optional and default to the dissertation's test
+// vehicle (Table 2.8). Keys: docs/vehicles.md.
+//
+// Usage:
+//   vehicle::VehicleParams v = LoadVehicleConfig(ConfigPath("vehicles/a_class_research_ev.yaml"));
+
+#include <string>
+
+#include "velbench/vehicle/vehicle_params.hpp"
+
+namespace velbench::io {
+
+vehicle::VehicleParams LoadVehicleConfig(const std::string& path);
+/// A shipped vehicle by name (config/vehicles/NAME.yaml) or a path.
+vehicle::VehicleParams LoadVehicle(const std::string& name_or_path);
+std::string DefaultVehiclePath();
+
+}  // namespace velbench::io

@@ -1,0 +1,107 @@
+#pragma once
+// Parameters of the street vehicle model (dissertation ch. 2, spec ch2 §12), SI units.
+// Defaults are the dissertation's test vehicle (front-driven battery-electric Mercedes A-Class
+// research vehicle, Table 2.8); values the text lacks are marked and come from
+// config/vehicles/*.yaml, where their sources are cited.
+
+#include <string>
+
+#include "velbench/vehicle/battery.hpp"
+
+namespace velbench::vehicle {
+
+struct BodyParams {
+  double mass_kg = 1528.0;
+  double wheelbase_m = 2.59;
+  double cg_to_front_m = 1.47;   ///< S_f
+  double cg_to_rear_m = 1.11;    ///< S_r
+  double cg_height_m = 0.45;     ///< h
+  double drag_coefficient = 0.32;   ///< not in the text (config cites the source)
+  double frontal_area_m2 = 2.25;    ///< not in the text
+  double air_density_kg_m3 = 1.2;   ///< not in the text
+  double gravity_m_s2 = 9.81;
+};
+
+struct DrivelineParams {
+  double wheel_radius_m = 0.31;       ///< r_e, effective dynamic rolling radius
+  double wheel_inertia_kgm2 = 1.33;   ///< J_W per wheel (eq. 2.78)
+  double axle_inertia_front_kgm2 = 3.7e-3;  ///< J_a,f
+  double axle_inertia_rear_kgm2 = 3.7e-3;   ///< J_a,r
+  double motor_inertia_kgm2 = 0.03;   ///< J_E
+  double gear_ratio = 4.0;            ///< i_g
+  double differential_ratio = 2.5;    ///< i_D
+  bool front_wheel_drive = true;
+  /// lambda* of eq. 2.5 excludes J_W as printed (spec §15.29); true adds 4 J_W / (m r_e^2).
+  bool wheel_inertia_in_lambda = false;
+  double total_ratio() const { return gear_ratio * differential_ratio; }
+};
+
+/// Ficht & Lienkamp rolling resistance with tire temperature (eq. 2.7-2.10).
+struct RollingResistanceParams {
+  double f_RR = 0.015;
+  double v_w0_m_s = 22.2;
+  double k = 0.5;
+  double h0_w_per_m2k = 55.0;
+  double tire_area_m2 = 0.6;
+  double epsilon_per_K = 0.014;
+  double tire_cp_j_per_kgk = 1670.0;
+  double tire_mass_kg = 12.0;
+};
+
+/// Longitudinal Magic Formula with relaxation length (eq. 2.11-2.29).
+struct TireParams {
+  double B_x = 23.64, C_x = 1.35, D_x_n = 6300.0, E_x = 1.37;
+  double carcass_stiffness_n_per_m = 134e3;  ///< C_Fx
+  double sigma_kappa0_m = 1.5;
+  double sigma_min_m = 0.05;
+  double v_low_m_s = 2.5;
+  double k_v_low0_ns_per_m = 770.0;
+  double peak_slip_scale = 1.0;   ///< A of eq. 2.25
+  double slip_stiffness() const { return B_x * C_x * D_x_n; }  ///< C_Fkappa (eq. 2.16)
+};
+
+enum class MotorType { kInduction, kSynchronous };
+
+struct PowertrainParams {
+  MotorType motor_type = MotorType::kInduction;
+  double rated_power_w = 45e3;     ///< P_mr
+  double peak_power_w = 68e3;
+  double peak_torque_nm = 210.0;
+  double max_speed_rpm = 13000.0;
+  double size_factor = 0.978;      ///< f_norm (Fig. 2.16)
+  double gear_efficiency = 0.97;   ///< eta_g
+  double inverter_efficiency = 0.95;  ///< eta_pe: the map of Fig. 2.17 is not numeric (spec §10.2)
+  double aux_power_w = 300.0;
+  double regen_speed_low_m_s = 1.39;   ///< f_regen = 0 below (5 km/h)
+  double regen_speed_high_m_s = 4.72;  ///< f_regen = 1 above (17 km/h)
+};
+
+/// Hydraulic friction brakes (ch. 2.1.5 gives no parameters: generic disc-brake law).
+struct BrakeParams {
+  double max_pressure_pa = 100e5;           ///< at full brake pedal
+  double front_torque_per_pa_nm = 1.2e-4;   ///< per wheel: mu A_piston R_m N_pads
+  double rear_torque_per_pa_nm = 0.5e-4;
+  double pressure_time_constant_s = 0.08;   ///< booster + lines
+};
+
+/// Driver model of the forward mode: PI speed follower with feed-forward.
+struct DriverParams {
+  double kp_per_s = 2.0;        ///< acceleration per speed error
+  double ki_per_s2 = 0.5;
+};
+
+struct VehicleParams {
+  std::string name = "dissertation test vehicle";
+  BodyParams body;
+  DrivelineParams driveline;
+  RollingResistanceParams rolling;
+  TireParams tire;
+  PowertrainParams powertrain;
+  BrakeParams brake;
+  DriverParams driver;
+  BatteryParams battery;
+  double initial_soc = 0.9;
+  double ambient_K = 298.15;
+};
+
+}  // namespace velbench::vehicle

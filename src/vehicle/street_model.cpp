@@ -1,0 +1,384 @@
+#include "velbench/vehicle/street_model.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+#include "velbench/core/arkode_integrator.hpp"
+#include "velbench/vehicle/battery.hpp"
+#include "velbench/vehicle/powertrain.hpp"
+#include "velbench/vehicle/road_load.hpp"
+#include "velbench/vehicle/tire.hpp"
+
+namespace velbench::vehicle {
+namespace {
+
+using State = Eigen::Matrix<double, 5, 1>;  // [V, w_front, u_front, w_rear, u_rear]
+enum { kV = 0, kWf = 1, kUf = 2, kWr = 3, kUr = 4 };
+
+// Held inputs of one step.
+struct StepInputs {
+  double moment_front_nm = 0.0;  // per front wheel (drive - brake)
+  double moment_rear_nm = 0.0;
+  double accel_m_s2 = 0.0;       // backward: prescribed dV/dt
+  double resist_n = 0.0;         // forward: F_R + F_C (held); F_A follows V
+  bool forward = false;
+};
+
+// The wheel/tire (+ vehicle speed) subsystem: right-hand side and analytic Jacobian.
+class WheelTireSystem {
+ public:
+  WheelTireSystem(const VehicleParams& v, bool forward)
+      : v_(v), r_(v.driveline.wheel_radius_m), front_(v.tire, r_), rear_(v.tire, r_) {
+    const auto& d = v.driveline;
+    const double i = d.total_ratio();
+    // Forward mode: the powertrain's inertia sits on the driven wheels (the physical counterpart
+    // of lambda*); backward mode keeps eq. 2.78 as printed (J_W only).
+    const double pt = forward ? (d.axle_inertia_front_kgm2 + i * i * d.motor_inertia_kgm2) / 2.0 : 0.0;
+    const double rear_axle = forward ? d.axle_inertia_rear_kgm2 / 2.0 : 0.0;
+    j_front_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? pt : rear_axle);
+    j_rear_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? rear_axle : pt);
+  }
+
+  State Rhs(const State& x, const StepInputs& in) const {
+    const double V = x[kV];
+    const double ff = front_.Force(x[kUf], V, x[kWf]);
+    const double fr = rear_.Force(x[kUr], V, x[kWr]);
+    State dx;
+    dx[kWf] = (in.moment_front_nm - ff * r_) / j_front_;
+    dx[kUf] = front_.DeflectionRate(x[kUf], V, x[kWf]);
+    dx[kWr] = (in.moment_rear_nm - fr * r_) / j_rear_;
+    dx[kUr] = rear_.DeflectionRate(x[kUr], V, x[kWr]);
+    dx[kV] = in.forward ? (2.0 * ff + 2.0 * fr - AeroDrag(v_.body, V) - in.resist_n) / v_.body.mass_kg : in.accel_m_s2;
+    return dx;
+  }
+
+  // One linearly implicit Euler step, (I - h J) dx = h f, solved by blocks: each wheel's
+  // (w, u) pair is a 2x2 block, coupled to the others only through V (forward mode; in backward
+  // mode V is prescribed and the blocks are independent). Same result as a dense 5x5 solve.
+  void StepFixed(State& x, const StepInputs& in, double h) const {
+    const double V = x[kV];
+    const double c = v_.tire.slip_stiffness();
+    const double m = v_.body.mass_kg;
+    double f_v = in.forward ? -(AeroDrag(v_.body, V) + in.resist_n) / m : in.accel_m_s2;
+    double j_vv = in.forward ? -v_.body.air_density_kg_m3 * v_.body.frontal_area_m2 * v_.body.drag_coefficient * std::abs(V) / m : 0.0;
+    struct Block { double y0, y1, z0, z1, d0, d1; int w, u; };
+    Block blocks[2];
+    const TransientTire* tires[2] = {&front_, &rear_};
+    const double moments[2] = {in.moment_front_nm, in.moment_rear_nm};
+    const double inertia[2] = {j_front_, j_rear_};
+    const int idx[2][2] = {{kWf, kUf}, {kWr, kUr}};
+    for (int i = 0; i < 2; ++i) {
+      const TransientTire& t = *tires[i];
+      const int w = idx[i][0], u = idx[i][1];
+      const double kv = t.LowSpeedDamping(V) / c, inv_sigma = 1.0 / t.sigma_m();
+      double force = 0.0, slope = 0.0;
+      t.ForceAndSlope(x[u], V, x[w], &force, &slope);
+      const double f_w = (moments[i] - force * r_) / inertia[i];
+      const double f_u = -(V - r_ * x[w]) - std::abs(V) * x[u] * inv_sigma;
+      const double j_ww = -r_ * slope * kv * r_ / inertia[i], j_wu = -r_ * slope * inv_sigma / inertia[i];
+      const double j_wv = r_ * slope * kv / inertia[i];
+      const double j_uw = r_, j_uu = -std::abs(V) * inv_sigma, j_uv = -1.0 - (V >= 0.0 ? 1.0 : -1.0) * x[u] * inv_sigma;
+      // A = I - h J_block, b = h f, cvec = -h dJ/dV; y = A^-1 b, z = A^-1 cvec.
+      const double a00 = 1.0 - h * j_ww, a01 = -h * j_wu, a10 = -h * j_uw, a11 = 1.0 - h * j_uu;
+      const double det = a00 * a11 - a01 * a10;
+      const double b0 = h * f_w, b1 = h * f_u, c0 = -h * j_wv, c1 = -h * j_uv;
+      Block& bl = blocks[i];
+      bl.w = w;
+      bl.u = u;
+      bl.y0 = (a11 * b0 - a01 * b1) / det;
+      bl.y1 = (a00 * b1 - a10 * b0) / det;
+      bl.z0 = (a11 * c0 - a01 * c1) / det;
+      bl.z1 = (a00 * c1 - a10 * c0) / det;
+      bl.d0 = bl.d1 = 0.0;
+      if (in.forward) {
+        f_v += 2.0 * force / m;
+        j_vv += -2.0 * slope * kv / m;
+        bl.d0 = -h * 2.0 * slope * kv * r_ / m;  // -h dV'/dw
+        bl.d1 = -h * 2.0 * slope * inv_sigma / m;
+      }
+    }
+    double num = h * f_v, den = 1.0 - h * j_vv;
+    for (const Block& bl : blocks) {
+      num -= bl.d0 * bl.y0 + bl.d1 * bl.y1;
+      den -= bl.d0 * bl.z0 + bl.d1 * bl.z1;
+    }
+    const double dv = num / den;
+    x[kV] += dv;
+    for (const Block& bl : blocks) {
+      x[bl.w] += bl.y0 - bl.z0 * dv;
+      x[bl.u] += bl.y1 - bl.z1 * dv;
+    }
+  }
+
+  void EndOfStep(State& x) {
+    x[kUf] = front_.EndOfStep(x[kUf], x[kV], x[kWf]);
+    x[kUr] = rear_.EndOfStep(x[kUr], x[kV], x[kWr]);
+  }
+
+  double front_force(const State& x) const { return front_.Force(x[kUf], x[kV], x[kWf]); }
+  double front_slip() const { return front_.slip(); }
+  double j_front() const { return j_front_; }
+  double j_rear() const { return j_rear_; }
+
+ private:
+  const VehicleParams& v_;
+  double r_;
+  TransientTire front_, rear_;
+  double j_front_ = 0.0, j_rear_ = 0.0;
+};
+
+// Walks the cycle's samples forward with the model time (the run never goes back), so each
+// step costs O(1) instead of a binary search; the same linear interpolation as DriveCycle.
+class CycleCursor {
+ public:
+  explicit CycleCursor(const io::DriveCycle& c) : c_(c) {}
+  void Seek(double t) {
+    while (i_ + 2 < c_.time_s.size() && t >= c_.time_s[i_ + 1]) ++i_;
+  }
+  double Speed(double t) {
+    Seek(t);
+    if (t <= c_.time_s.front()) return c_.speed_mps.front();
+    if (t >= c_.time_s.back()) return c_.speed_mps.back();
+    const double f = (t - c_.time_s[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
+    return c_.speed_mps[i_] + f * (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]);
+  }
+  double Acceleration(double t) {
+    Seek(t);
+    if (t < c_.time_s.front() || t > c_.time_s.back()) return 0.0;
+    return (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
+  }
+  double Slope(double t) { return c_.slope_rad.empty() ? 0.0 : c_.SlopeAt(t); }
+
+ private:
+  const io::DriveCycle& c_;
+  std::size_t i_ = 0;
+};
+
+const std::vector<std::string> kColumns = {
+    "t_s", "v_ref_m_s", "v_m_s", "a_m_s2", "F_drive_n", "F_aero_n", "F_roll_n", "F_grade_n",
+    "M_wheels_nm", "omega_front_rad_s", "omega_rear_rad_s", "slip_front", "P_wheel_w", "P_battery_w",
+    "motor_speed_rpm", "motor_torque_nm", "battery_voltage_v", "battery_current_a", "soc",
+    "battery_temperature_K", "tire_temperature_front_K", "pedal", "brake", "brake_pressure_pa"};
+
+}  // namespace
+
+double StreetSummary::BalanceResidual() const {
+  const StreetEnergy& e = energy;
+  const double rhs = e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j +
+                     e.loss_battery_j + e.aux_j;
+  return std::abs(e.battery_j - rhs) / std::max(std::abs(e.battery_j), 1e-300);
+}
+
+StreetModel::StreetModel(const VehicleParams& vehicle, const StreetOptions& options) : v_(vehicle), o_(options) {
+  if (!(o_.step_s > 0.0) || o_.step_s > 1.0) throw std::invalid_argument("street model step must be in (0, 1] s");
+  if (o_.record_interval_s < 0.0) throw std::invalid_argument("record interval must be >= 0");
+}
+
+StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* series) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const bool forward = o_.mode == StreetOptions::Mode::kForward;
+  const double h = o_.step_s;
+  const auto& body = v_.body;
+  const auto& dl = v_.driveline;
+  const auto& pt = v_.powertrain;
+  const double r = dl.wheel_radius_m;
+  const double ratio = dl.total_ratio();
+  const double lambda = RotationalMassFactor(body, dl);
+
+  WheelTireSystem wheels(v_, forward);
+  RollingResistance rolling(v_.rolling, v_.ambient_K);
+  Battery battery(v_.battery, v_.initial_soc, v_.ambient_K);
+  std::unique_ptr<core::ArkodeIntegrator> ode;
+  StepInputs in;
+  if (o_.wheel_integrator == StreetOptions::WheelIntegrator::kArkode) {
+    core::ArkodeOptions opt;
+    opt.method = core::ArkodeOptions::Method::kImplicit;
+    opt.relative_tolerance = 1e-8;
+    opt.absolute_tolerance = 1e-9;
+    ode = std::make_unique<core::ArkodeIntegrator>(5, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+      dx = wheels.Rhs(State(x), in);
+    }, opt);
+  }
+
+  StreetSummary s;
+  s.vehicle = v_.name;
+  s.cycle = cycle.name;
+  s.mode = forward ? "forward" : "backward";
+  s.step_s = h;
+  s.initial_soc = v_.initial_soc;
+  s.cycle_distance_m = cycle.DistanceM();
+  s.min_voltage_v = 1e300;
+  s.max_voltage_v = -1e300;
+  const auto steps = static_cast<long long>(std::floor(cycle.duration_s() / h + 1e-9));
+  s.steps = steps;
+  s.duration_s = static_cast<double>(steps) * h;
+
+  CycleCursor cursor(cycle);
+  State x = State::Zero();
+  x[kV] = cycle.SpeedAt(0.0);
+  x[kWf] = x[kWr] = x[kV] / r;
+  const double fric_total_per_pa = 2.0 * (v_.brake.front_torque_per_pa_nm + v_.brake.rear_torque_per_pa_nm);
+  const double brake_alpha = 1.0 - std::exp(-h / v_.brake.pressure_time_constant_s);
+  double brake_pressure = 0.0, driver_integral = 0.0;
+  const double lambda_fwd = 1.0 + 2.0 * (wheels.j_front() + wheels.j_rear()) / (body.mass_kg * r * r);
+  const long long check_every = std::max(1LL, std::llround(0.1 / h));  // tolerance check at 10 Hz
+  const long long record_every = o_.record_interval_s > 0.0 ? std::max(1LL, std::llround(o_.record_interval_s / h)) : 0;
+  if (series != nullptr) {
+    series->columns = kColumns;
+    series->values.clear();
+    if (record_every > 0) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / record_every + 2));
+  }
+  StreetEnergy& e = s.energy;
+  const long long battery_every = std::max(1LL, std::llround(std::max(o_.battery_step_s, h) / h));
+  long long battery_count = 0;
+  double battery_power_sum = 0.0, battery_time = 0.0;
+  BatteryStep b = battery.StepPower(0.0, 0.0);  // the state at t = 0, for the first records
+
+  for (long long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * h;
+    const double v_ref = cursor.Speed(t);
+    const double a_ref = cursor.Acceleration(t + 0.5 * h);  // the interval this step lies in
+    const double slope = cursor.Slope(t);
+    const double V = x[kV];
+    const double a_body = forward ? 0.0 : a_ref;
+    const AxleLoads loads = StraightAxleLoads(body, a_body, slope);
+    const double f_roll = rolling.Step(loads, V, h);
+    const double f_aero = AeroDrag(body, V);
+    const double f_grade = GradeResistance(body, slope);
+    double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0;
+    double brake_front = 0.0, brake_rear = 0.0;
+    const double motor_w = ratio * (dl.front_wheel_drive ? x[kWf] : x[kWr]);
+    const double t_max = MaxMotorTorque(pt, motor_w);
+
+    if (!forward) {
+      f_drive = f_aero + f_roll + f_grade + body.mass_kg * lambda * a_ref;  // eq. 2.2
+      m_powertrain = f_drive * r;
+      in.accel_m_s2 = a_ref;
+      const double limit = t_max * ratio * (m_powertrain >= 0.0 ? pt.gear_efficiency : 1.0 / pt.gear_efficiency);
+      if (std::abs(m_powertrain) > limit) ++s.motor_limited_steps;
+    } else {
+      // Driver: PI on the speed error with feed-forward of the reference acceleration and the
+      // resistances; integral frozen while a pedal is saturated.
+      const double err = v_ref - V;
+      const double a_cmd = a_ref + v_.driver.kp_per_s * err + v_.driver.ki_per_s2 * driver_integral;
+      f_drive = body.mass_kg * lambda_fwd * a_cmd + f_aero + f_roll + f_grade;
+      const double m_req = f_drive * r;
+      bool saturated = false;
+      if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
+        brake = 0.3;  // standstill: hold the car on the brake
+      } else if (m_req >= 0.0) {
+        const double motor_t = m_req / (ratio * pt.gear_efficiency);
+        pedal = t_max > 0.0 ? std::min(1.0, motor_t / t_max) : 0.0;
+        saturated = motor_t >= t_max;
+        m_powertrain = pedal * t_max * ratio * pt.gear_efficiency;
+      } else {
+        const double demand = -m_req;
+        const double regen_cap = t_max * ratio / pt.gear_efficiency;
+        const double regen = std::min(demand * RegenFactor(pt, V), regen_cap);
+        m_powertrain = -regen;
+        const double friction = demand - regen;
+        brake = std::min(1.0, friction / (fric_total_per_pa * v_.brake.max_pressure_pa));
+        saturated = brake >= 1.0;
+      }
+      if (!saturated) driver_integral += h * err;
+      if (pedal >= 1.0) ++s.motor_limited_steps;
+      brake_pressure += (brake * v_.brake.max_pressure_pa - brake_pressure) * brake_alpha;
+      brake_front = brake_pressure * v_.brake.front_torque_per_pa_nm;
+      brake_rear = brake_pressure * v_.brake.rear_torque_per_pa_nm;
+      // Rolling resistance only opposes motion: at standstill it is a reaction, not a force that
+      // would push the car backwards (smoothed over 0.05 m/s).
+      in.resist_n = f_roll * std::tanh(V / 0.05) + f_grade;
+    }
+    // Brake moments oppose rotation (smoothed through zero speed).
+    const auto oppose = [](double w) { return std::tanh(w / 0.2); };
+    const double m_drive_front = dl.front_wheel_drive ? m_powertrain / 2.0 : 0.0;
+    const double m_drive_rear = dl.front_wheel_drive ? 0.0 : m_powertrain / 2.0;
+    in.moment_front_nm = m_drive_front - brake_front * oppose(x[kWf]);
+    in.moment_rear_nm = m_drive_rear - brake_rear * oppose(x[kWr]);
+    in.forward = forward;
+
+    // Power at the wheels (eq. 2.80) and the loss chain at the start of the step.
+    const double p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
+    const PowerFlow flow = ComputePowerFlow(pt, p_wheel, V, motor_w, !forward);
+    if (flow.regen_limited) ++s.motor_limited_steps;
+    // The battery runs on the mean terminal power of its (longer) interval.
+    battery_power_sum += flow.battery_w * h;
+    battery_time += h;
+    if (++battery_count == battery_every || k + 1 == steps) {
+      const double p_mean = battery_power_sum / battery_time;
+      b = battery.StepPower(p_mean, battery_time);
+      if (b.voltage_limited) {
+        ++s.voltage_limited_steps;
+        e.unserved_j += (p_mean - b.power_w) * battery_time;
+      }
+      e.terminal_j += b.power_w * battery_time;
+      e.loss_battery_j += b.loss_w * battery_time;
+      e.battery_j += (b.power_w + b.loss_w) * battery_time;
+      s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
+      s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
+      s.max_current_a = std::max(s.max_current_a, b.current_a);
+      s.min_current_a = std::min(s.min_current_a, b.current_a);
+      battery_power_sum = battery_time = 0.0;
+      battery_count = 0;
+    }
+
+    if (series != nullptr && record_every > 0 && k % record_every == 0) {
+      const double row[] = {t, v_ref, V, forward ? 0.0 : a_ref, f_drive, f_aero, f_roll, f_grade, m_powertrain,
+                            x[kWf], x[kWr], wheels.front_slip(), p_wheel, b.power_w, motor_w * 60.0 / (2.0 * std::numbers::pi),
+                            m_powertrain / ratio, b.voltage_v, b.current_a, b.soc, b.temperature_K,
+                            rolling.temperature_K(0), pedal, brake, brake_pressure};
+      series->values.insert(series->values.end(), std::begin(row), std::end(row));
+    }
+    if (forward && k % check_every == 0) {
+      // Regulation tolerance: within 2 km/h of the reference anywhere in +-1 s.
+      double lo = 1e300, hi = -1e300;
+      for (int j = -10; j <= 10; ++j) {
+        const double vr = cycle.SpeedAt(t + 0.1 * j);
+        lo = std::min(lo, vr);
+        hi = std::max(hi, vr);
+      }
+      const double tol = 2.0 / 3.6;
+      if (V < lo - tol || V > hi + tol) ++s.tolerance_violations;
+      s.max_speed_error_kmh = std::max(s.max_speed_error_kmh, std::abs(V - v_ref) * 3.6);
+    }
+
+    // Energy bookkeeping (left rectangle over the step, the same values the blocks used).
+    e.wheel_j += p_wheel * h;
+    (p_wheel >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += p_wheel * h;
+    e.loss_gear_j += flow.loss_gear_w * h;
+    e.loss_motor_j += flow.loss_motor_w * h;
+    e.loss_inverter_j += flow.loss_inverter_w * h;
+    e.loss_brake_j += flow.loss_brake_w * h;
+    e.aux_j += flow.aux_w * h;
+    e.regen_j += std::max(0.0, -flow.dc_w) * h;
+    e.friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
+    s.distance_m += V * h;  // left rectangle; V is piecewise linear in backward mode
+
+    // Wheel/tire (+ vehicle) states over the step.
+    if (ode) {
+      ode->Reset(t, x);
+      x = ode->AdvanceTo(t + h);
+    } else {
+      wheels.StepFixed(x, in, h);
+    }
+    if (!forward) x[kV] = cursor.Speed(t + h);  // exact: V is linear within the step
+    if (forward && x[kV] < 0.0) x[kV] = 0.0;     // no reversing on a drive cycle
+    if (forward) {
+      x[kWf] = std::max(0.0, x[kWf]);
+      x[kWr] = std::max(0.0, x[kWr]);
+    }
+    wheels.EndOfStep(x);
+  }
+  s.final_soc = battery.soc();
+  s.consumption_wh_per_km = s.distance_m > 0.0 ? e.battery_j / 3600.0 / (s.distance_m / 1000.0) : 0.0;
+  s.regen_share = e.wheel_braking_j < 0.0 ? e.regen_j / -e.wheel_braking_j : 0.0;
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return s;
+}
+
+}  // namespace velbench::vehicle

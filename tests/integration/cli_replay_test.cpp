@@ -1,0 +1,59 @@
+// `velbench replay --model street` as a separate process: summary, JSON keys, bad input.
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using velbench::testing::RunCli;
+
+std::string Temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("velbench_replay_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+TEST(CliReplay, StreetJsonHasDocumentedKeys) {
+  const auto r = RunCli("replay --model street --cycle nedc --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"distance_m", "battery_energy_j", "consumption_wh_per_km", "regen_energy_j", "final_soc",
+                          "wheel_energy_j", "energy_balance_residual"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"motor", "inverter", "gear", "battery", "brake", "aux"}) EXPECT_TRUE(j["losses_j"].contains(key)) << key;
+  EXPECT_NEAR(j["distance_m"].get<double>(), 11013.2, 1.0);
+}
+
+TEST(CliReplay, TextSummaryAndCsv) {
+  const std::string csv = Temp("ok.csv");
+  const auto r = RunCli("replay --cycle wltc_class1 --vehicle nissan_leaf_40kwh --csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* text : {"consumption", "battery energy", "regenerated", "losses", "SOC"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text;
+  }
+  EXPECT_TRUE(std::filesystem::exists(csv));
+  std::filesystem::remove(csv);
+}
+
+// Bad input: a clear error with file and line, and nothing written.
+TEST(CliReplay, BadCycleFileFailsWithLineAndWritesNothing) {
+  const std::string bad = Temp("bad.csv"), out = Temp("out.csv");
+  std::ofstream(bad) << "time_s,speed_kmh\n0,0\n1,5\n2,-3\n";
+  const auto r = RunCli("replay --cycle " + bad + " --csv " + out);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(bad + ":4"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  std::filesystem::remove(bad);
+}
+
+TEST(CliReplay, UnknownCycleAndVehicleFail) {
+  EXPECT_NE(RunCli("replay --cycle no_such_cycle").status, 0);
+  EXPECT_NE(RunCli("replay --cycle nedc --vehicle no_such_vehicle").status, 0);
+  EXPECT_NE(RunCli("replay --cycle nedc --mode sideways").status, 0);
+}
+
+}  // namespace
