@@ -5,3 +5,7 @@ set_target_properties(velbench_core_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(velbench_two_wheel_bench two_wheel_bench.cpp)
 target_link_libraries(velbench_two_wheel_bench PRIVATE velbench_scenario benchmark::benchmark velbench_warnings)
 set_target_properties(velbench_two_wheel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+add_executable(velbench_street_bench street_model_bench.cpp)
+target_link_libraries(velbench_street_bench PRIVATE velbench_vehicle benchmark::benchmark velbench_warnings)
+set_target_properties(velbench_street_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -219,6 +219,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
 
   std::string line;
   int line_no = 0;
+  auto error = [&](const std::string& problem) { return DriveCycleError(path, line_no, problem); };
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files from spreadsheets
@@ -231,8 +232,8 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       header = SplitCells(header_line);
       double dummy = 0.0;
       if (ParseNumber(header.front(), dummy)) {
-        throw DriveCycleError(path, line_no, "no header row: the first line is data; expected column names, e.g. "
-                                             "time_s,speed_kmh (accepted: " + AllAccepted() + ")");
+        throw error("no header row: the first line is data; expected column names, e.g. time_s,speed_kmh "
+                    "(accepted: " + AllAccepted() + ")");
       }
       std::vector<std::string_view> unknown;
       for (std::size_t i = 0; i < header.size(); ++i) {
@@ -248,55 +249,52 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
                    : kind->quantity == Quantity::kSpeed ? speed_col
                                                         : road_col;
         if (col >= 0) {
-          throw DriveCycleError(path, line_no, "columns '" + std::string(header[static_cast<std::size_t>(col)]) +
-                                                   "' and '" + std::string(header[i]) +
-                                                   "' give the same quantity; keep one");
+          throw error("columns '" + std::string(header[static_cast<std::size_t>(col)]) + "' and '" +
+                      std::string(header[i]) + "' give the same quantity; keep one");
         }
         col = static_cast<int>(i);
       }
       // Missing time/speed first: an unknown column is most often the misspelt missing one.
       if (time_col < 0 || speed_col < 0) {
         const Quantity q = time_col < 0 ? Quantity::kTime : Quantity::kSpeed;
-        throw DriveCycleError(path, line_no, std::string("no ") + (q == Quantity::kTime ? "time" : "speed") +
-                                                 " column; found " + JoinQuoted(header) + "; accepted: " +
-                                                 Accepted(q));
+        throw error(std::string("no ") + (q == Quantity::kTime ? "time" : "speed") + " column; found " +
+                    JoinQuoted(header) + "; accepted: " + Accepted(q));
       }
       // Rejected rather than ignored: a misspelt road column would silently mean a level road.
       if (!unknown.empty()) {
-        throw DriveCycleError(path, line_no, "unknown column " + JoinQuoted(unknown) + "; accepted: " + AllAccepted());
+        throw error("unknown column " + JoinQuoted(unknown) + "; accepted: " + AllAccepted());
       }
       continue;
     }
 
     const auto cells = SplitCells(text);
     if (cells.size() != header.size()) {
-      throw DriveCycleError(path, line_no, "row has " + std::to_string(cells.size()) + " cells, the header has " +
-                                               std::to_string(header.size()));
+      throw error("row has " + std::to_string(cells.size()) + " cells, the header has " +
+                  std::to_string(header.size()));
     }
     double time = 0.0, speed = 0.0, road_value = 0.0;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::string column(header[i]);
       double x = 0.0;
       if (!ParseNumber(cells[i], x)) {
-        throw DriveCycleError(path, line_no, column + ": '" + std::string(cells[i]) + "' is not a number");
+        throw error(column + ": '" + std::string(cells[i]) + "' is not a number");
       }
       if (!std::isfinite(x)) {
-        throw DriveCycleError(path, line_no, column + ": '" + std::string(cells[i]) + "' is not finite");
+        throw error(column + ": '" + std::string(cells[i]) + "' is not finite");
       }
       const ColumnKind& kind = *kinds[i];
       if (static_cast<int>(i) == time_col) {
         time = x * kind.to_si;
       } else if (static_cast<int>(i) == speed_col) {
         if (x < 0.0) {
-          throw DriveCycleError(path, line_no, column + ": " + std::string(cells[i]) + " is negative; speed must be >= 0");
+          throw error(column + ": " + std::string(cells[i]) + " is negative; speed must be >= 0");
         }
         speed = x * kind.to_si;
       } else if (kind.road == Road::kSlopePct) {
         road_value = std::atan(x / 100.0);
       } else if (kind.road == Road::kSlopeRad) {
         if (!(std::abs(x) < std::numbers::pi / 2)) {
-          throw DriveCycleError(path, line_no, column + ": " + std::string(cells[i]) +
-                                                   " is not an angle within (-pi/2, pi/2)");
+          throw error(column + ": " + std::string(cells[i]) + " is not an angle within (-pi/2, pi/2)");
         }
         road_value = x;
       } else {
@@ -304,22 +302,22 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       }
     }
     // Compared in seconds, the unit every later division by dt uses.
+    const std::string time_text(cells[static_cast<std::size_t>(time_col)]);
     if (!t.empty() && !(time > t.back())) {
-      throw DriveCycleError(path, line_no, "time " + std::string(cells[static_cast<std::size_t>(time_col)]) +
-                                               " is not after the previous row's " + prev_time_text +
-                                               " (line " + std::to_string(prev_line) +
-                                               "); time must increase strictly");
+      throw error("time " + time_text + " is not after the previous row's " + prev_time_text + " (line " +
+                  std::to_string(prev_line) + "); time must increase strictly");
     }
-    prev_time_text = std::string(cells[static_cast<std::size_t>(time_col)]);
+    prev_time_text = time_text;
     prev_line = line_no;
     t.push_back(time);
     v.push_back(speed);
     if (road_col >= 0) road.push_back(road_value);
   }
-  if (in.bad()) throw DriveCycleError(path, line_no, "read error");
+  if (in.bad()) throw error("read error");
   if (header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
   if (t.size() < 2) {
-    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " + std::to_string(t.size()));
+    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " +
+                                       std::to_string(t.size()));
   }
 
   DriveCycle c;
@@ -338,7 +336,8 @@ DriveCycle LoadDriveCycle(const std::string& name_or_path) {
   const auto shipped = ShippedDriveCycles();
   if (name_or_path == kClass2ThreePhase) {
     // Derived, not shipped as a file: one copy of the class 2 data, no second file to drift.
-    return LoadDriveCycleCsv(ConfigPath("cycles/wltc_class2.csv")).Truncated(kClass2ThreePhaseEnd_s, kClass2ThreePhase);
+    return LoadDriveCycleCsv(ConfigPath("cycles/wltc_class2.csv"))
+        .Truncated(kClass2ThreePhaseEnd_s, kClass2ThreePhase);
   }
   if (std::find(shipped.begin(), shipped.end(), name_or_path) != shipped.end()) {
     DriveCycle c = LoadDriveCycleCsv(ConfigPath("cycles/" + name_or_path + ".csv"));
@@ -349,7 +348,8 @@ DriveCycle LoadDriveCycle(const std::string& name_or_path) {
   if (fs::exists(name_or_path, ec)) return LoadDriveCycleCsv(name_or_path);
   std::string names;
   for (const auto& n : shipped) names += (names.empty() ? "" : ", ") + n;
-  throw DriveCycleError(name_or_path, 0, "neither a shipped drive cycle (" + names + ") nor an existing file");
+  throw DriveCycleError(name_or_path, 0,
+                        "neither a shipped drive cycle (" + names + ") nor an existing file");
 }
 
 }  // namespace velbench::io

@@ -60,7 +60,9 @@ class DriveCycleTest : public ::testing::Test {
       EXPECT_EQ(e.line(), line) << e.what();
       const std::string prefix = line > 0 ? path + ":" + std::to_string(line) + ": " : path + ": ";
       EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
-      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << p << " in " << e.what();
+      for (const auto& p : parts) {
+        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << p << " in " << e.what();
+      }
     }
   }
 
@@ -160,7 +162,9 @@ TEST_F(DriveCycleTest, UnknownNameListsTheShippedOnes) {
   } catch (const DriveCycleError& e) {
     EXPECT_EQ(e.file(), "wltc_class4");
     EXPECT_EQ(e.line(), 0);
-    for (const auto& n : ShippedDriveCycles()) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << n;
+    for (const auto& n : ShippedDriveCycles()) {
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << n;
+    }
   }
 }
 
@@ -278,20 +282,24 @@ TEST_F(DriveCycleTest, EmptyFiles) {
   ExpectError("# only a comment\n\n   \n", 0, {"empty file"});
 }
 
-TEST_F(DriveCycleTest, NoHeader) { ExpectError("# data only\n0,0\n1,10\n", 2, {"no header", "time_s,speed_kmh"}); }
+TEST_F(DriveCycleTest, NoHeader) {
+  ExpectError("# data only\n0,0\n1,10\n", 2, {"no header", "time_s,speed_kmh"});
+}
 
 TEST_F(DriveCycleTest, MissingTimeColumnSaysWhatWasFoundAndWhatIsAccepted) {
   ExpectError("t,speed_kmh\n0,0\n1,1\n", 1, {"no time column", "'t', 'speed_kmh'", "time_s, time_min"});
 }
 
 TEST_F(DriveCycleTest, MissingSpeedColumnSaysWhatWasFoundAndWhatIsAccepted) {
-  ExpectError("\ntime_s,v_kmh\n0,0\n1,1\n", 2, {"no speed column", "'time_s', 'v_kmh'", "speed_kmh, speed_mps, speed_mph"});
+  ExpectError("\ntime_s,v_kmh\n0,0\n1,1\n", 2,
+              {"no speed column", "'time_s', 'v_kmh'", "speed_kmh, speed_mps, speed_mph"});
 }
 
 TEST_F(DriveCycleTest, UnknownAndDuplicateColumns) {
   ExpectError("time_s,speed_kmh,slope_deg\n0,0,1\n1,1,1\n", 1, {"unknown column 'slope_deg'", "slope_pct"});
   ExpectError("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n", 1, {"'speed_kmh' and 'speed_mps'"});
-  ExpectError("time_s,speed_kmh,slope_pct,elevation_m\n0,0,0,0\n1,1,1,1\n", 1, {"'slope_pct' and 'elevation_m'"});
+  ExpectError("time_s,speed_kmh,slope_pct,elevation_m\n0,0,0,0\n1,1,1,1\n", 1,
+              {"'slope_pct' and 'elevation_m'"});
 }
 
 TEST_F(DriveCycleTest, RowWithTheWrongNumberOfCells) {
@@ -311,7 +319,9 @@ TEST_F(DriveCycleTest, NotFinite) {
   ExpectError("time_s,speed_kmh,slope_pct\n0,0,0\n1,1,-inf\n", 3, {"slope_pct: '-inf' is not finite"});
 }
 
-TEST_F(DriveCycleTest, NegativeSpeed) { ExpectError("time_s,speed_kmh\n0,0\n1,-0.5\n", 3, {"-0.5 is negative"}); }
+TEST_F(DriveCycleTest, NegativeSpeed) {
+  ExpectError("time_s,speed_kmh\n0,0\n1,-0.5\n", 3, {"speed_kmh: -0.5 is negative"});
+}
 
 TEST_F(DriveCycleTest, NonIncreasingTimeNamesBothTimes) {
   ExpectError("time_s,speed_kmh\n0,0\n2,1\n1.5,1\n", 4, {"time 1.5", "previous row's 2 (line 3)"});
