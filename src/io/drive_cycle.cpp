@@ -16,8 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The dissertation's "WLTP class 2" on the roller bench stops after the high phase: the
-// extra-high phase (1478..1800 s) exceeds what the bench was driven at.
+// The dissertation's "WLTP class 2" on the roller bench is the 3-phase version (low, medium,
+// high): class 2 up to the standstill at 1477 s, without the extra-high phase.
 constexpr double kClass2ThreePhaseEnd_s = 1477.0;
 constexpr const char* kClass2ThreePhase = "wltc_class2_3phase";
 
