@@ -10,6 +10,7 @@
 
 #include "velbench/core/arkode_integrator.hpp"
 #include "velbench/vehicle/battery.hpp"
+#include "velbench/vehicle/magic_formula_table.hpp"
 #include "velbench/vehicle/powertrain.hpp"
 #include "velbench/vehicle/road_load.hpp"
 #include "velbench/vehicle/tire.hpp"
@@ -33,7 +34,7 @@ struct StepInputs {
 class WheelTireSystem {
  public:
   WheelTireSystem(const VehicleParams& v, bool forward)
-      : v_(v), r_(v.driveline.wheel_radius_m), front_(v.tire, r_), rear_(v.tire, r_) {
+      : v_(v), r_(v.driveline.wheel_radius_m), front_(v.tire, r_), rear_(v.tire, r_), mf_(v.tire) {
     const auto& d = v.driveline;
     const double i = d.total_ratio();
     // Forward mode: the powertrain's inertia sits on the driven wheels (the physical counterpart
@@ -77,7 +78,7 @@ class WheelTireSystem {
       const int w = idx[i][0], u = idx[i][1];
       const double kv = t.LowSpeedDamping(V) / c, inv_sigma = 1.0 / t.sigma_m();
       double force = 0.0, slope = 0.0;
-      t.ForceAndSlope(x[u], V, x[w], &force, &slope);
+      mf_.Evaluate(t.TransientSlip(x[u], V, x[w]), &force, &slope);
       const double f_w = (moments[i] - force * r_) / inertia[i];
       const double f_u = -(V - r_ * x[w]) - std::abs(V) * x[u] * inv_sigma;
       const double j_ww = -r_ * slope * kv * r_ / inertia[i], j_wu = -r_ * slope * inv_sigma / inertia[i];
@@ -129,6 +130,7 @@ class WheelTireSystem {
   const VehicleParams& v_;
   double r_;
   TransientTire front_, rear_;
+  MagicFormulaTable mf_;
   double j_front_ = 0.0, j_rear_ = 0.0;
 };
 
@@ -298,8 +300,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     const auto oppose = [](double w) { return std::tanh(w / 0.2); };
     const double m_drive_front = dl.front_wheel_drive ? m_powertrain / 2.0 : 0.0;
     const double m_drive_rear = dl.front_wheel_drive ? 0.0 : m_powertrain / 2.0;
-    in.moment_front_nm = m_drive_front - brake_front * oppose(x[kWf]);
-    in.moment_rear_nm = m_drive_rear - brake_rear * oppose(x[kWr]);
+    in.moment_front_nm = brake_front > 0.0 ? m_drive_front - brake_front * oppose(x[kWf]) : m_drive_front;
+    in.moment_rear_nm = brake_rear > 0.0 ? m_drive_rear - brake_rear * oppose(x[kWr]) : m_drive_rear;
     in.forward = forward;
 
     // Power at the wheels (eq. 2.80) and the loss chain at the start of the step.

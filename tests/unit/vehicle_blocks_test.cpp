@@ -109,3 +109,27 @@ TEST(Powertrain, PowerFlowBalancesInBothDirections) {
 
 }  // namespace
 }  // namespace velbench::vehicle
+
+#include "velbench/vehicle/magic_formula_table.hpp"
+
+namespace velbench::vehicle {
+namespace {
+
+TEST(MagicFormulaTable, MatchesTheFormulaAndItsSlope) {
+  const TireParams p;
+  const MagicFormulaTable table(p);
+  double worst_y = 0.0, worst_dy = 0.0;
+  for (int i = -20000; i <= 20000; ++i) {
+    const double x = 1.1 * i / 20000.0;  // also outside the table (exact fallback)
+    double y = 0.0, dy = 0.0, ye = 0.0, dye = 0.0;
+    table.Evaluate(x, &y, &dy);
+    MagicFormulaWithSlope(p.B_x, p.C_x, p.D_x_n, p.E_x, x, &ye, &dye);
+    worst_y = std::max(worst_y, std::abs(y - ye));
+    worst_dy = std::max(worst_dy, std::abs(dy - dye));
+  }
+  EXPECT_LT(worst_y, 1e-9 * p.D_x_n);
+  EXPECT_LT(worst_dy, 1e-5 * p.slip_stiffness());
+}
+
+}  // namespace
+}  // namespace velbench::vehicle

@@ -76,12 +76,15 @@ class RollingResistance {
     const double to_temperature = v_pow / (p_.tire_area_m2 * p_.h0_w_per_m2k);
     const double heat_capacity = p_.tire_mass_kg * p_.tire_cp_j_per_kgk;
     double sum = 0.0;
-    for (int w = 0; w < 4; ++w) {
+    // Straight driving: both wheels of an axle carry the same load and share one temperature
+    // history, so each axle is evaluated once (wheels 0/1 front, 2/3 rear).
+    for (int w = 0; w < 4; w += 2) {
       const double f_star = SteadyForce(wheel[w]);
       const double t_star = f_star * to_temperature + ambient_K_;
       const double f = f_star * (1.0 + p_.epsilon_per_K * (t_star - temperature_K_[w]));
-      sum += f;
+      sum += 2.0 * f;
       temperature_K_[w] += dt_s * (av * f - conv * (temperature_K_[w] - ambient_K_)) / heat_capacity;
+      temperature_K_[w + 1] = temperature_K_[w];
     }
     return v >= 0.0 ? sum : -sum;
   }

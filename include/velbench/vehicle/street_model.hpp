@@ -20,8 +20,8 @@
 // `wheel_integrator = kArkode`, adaptively by SUNDIALS ARKODE (DIRK, dense Newton) within each
 // step, the reference the fixed-step result is checked against. Battery, tire temperatures and
 // the driver run at the step (explicit, their time constants are seconds to minutes); the
-// battery at `battery_step_s` (10 ms) on the mean power of that interval, which keeps the energy
-// exact and costs a tenth.
+// battery at `battery_step_s` (100 ms) on the mean power of that interval, which keeps the energy
+// exact and costs a hundredth.
 //
 // Usage:
 //   StreetModel model(vehicle, {.mode = StreetOptions::Mode::kBackward, .step_s = 1e-3});
@@ -44,7 +44,7 @@ struct StreetOptions {
   double record_interval_s = 0.1;  ///< time-series rows (0: none)
   /// The battery equivalent circuit (time constants >= 13 s) runs at this interval on the mean
   /// terminal power of the interval (or at the model step if that is longer).
-  double battery_step_s = 0.01;
+  double battery_step_s = 0.1;
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.
