@@ -93,11 +93,7 @@ int RunReplay(const ReplayOptions& o) {
   const vehicle::StreetModel model(vehicle, opt);
   core::TimeSeries series;
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);
-  if (!o.csv.empty()) {
-    io::CsvWriter csv(o.csv, series.columns);
-    for (std::size_t i = 0; i < series.rows(); ++i) csv.Row(&series.values[i * series.columns.size()], series.columns.size());
-    csv.Commit();
-  }
+  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   if (o.json) {
     nlohmann::json j = StreetJson(s);
     if (!o.csv.empty()) j["csv"] = o.csv;

@@ -70,11 +70,7 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
               const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
   scenario::TimeSeries series;
   const RunSummary r = scenario::RunScenario(setup, spec, run, o.csv.empty() ? nullptr : &series);
-  if (!o.csv.empty()) {
-    io::CsvWriter csv(o.csv, series.columns);
-    for (std::size_t i = 0; i < series.rows(); ++i) csv.Row(&series.values[i * series.columns.size()], series.columns.size());
-    csv.Commit();
-  }
+  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   if (o.json) {
     nlohmann::json j = SummaryJson(r);
     if (!o.csv.empty()) j["csv"] = o.csv;

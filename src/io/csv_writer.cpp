@@ -71,4 +71,11 @@ void CsvWriter::Commit() {
   }
 }
 
+void WriteTimeSeriesCsv(const std::string& path, const core::TimeSeries& series) {
+  CsvWriter csv(path, series.columns);
+  const std::size_t n = series.columns.size();
+  for (std::size_t i = 0; i < series.rows(); ++i) csv.Row(&series.values[i * n], n);
+  csv.Commit();
+}
+
 }  // namespace velbench::io

@@ -79,22 +79,23 @@ class WheelTireSystem {
       const double kv = t.LowSpeedDamping(V) / c, inv_sigma = 1.0 / t.sigma_m();
       double force = 0.0, slope = 0.0;
       mf_.Evaluate(t.TransientSlip(x[u], V, x[w]), &force, &slope);
-      const double f_w = (moments[i] - force * r_) / inertia[i];
+      const double inv_j = 1.0 / inertia[i];
+      const double f_w = (moments[i] - force * r_) * inv_j;
       const double f_u = -(V - r_ * x[w]) - std::abs(V) * x[u] * inv_sigma;
-      const double j_ww = -r_ * slope * kv * r_ / inertia[i], j_wu = -r_ * slope * inv_sigma / inertia[i];
-      const double j_wv = r_ * slope * kv / inertia[i];
+      const double j_ww = -r_ * slope * kv * r_ * inv_j, j_wu = -r_ * slope * inv_sigma * inv_j;
+      const double j_wv = r_ * slope * kv * inv_j;
       const double j_uw = r_, j_uu = -std::abs(V) * inv_sigma, j_uv = -1.0 - (V >= 0.0 ? 1.0 : -1.0) * x[u] * inv_sigma;
       // A = I - h J_block, b = h f, cvec = -h dJ/dV; y = A^-1 b, z = A^-1 cvec.
       const double a00 = 1.0 - h * j_ww, a01 = -h * j_wu, a10 = -h * j_uw, a11 = 1.0 - h * j_uu;
-      const double det = a00 * a11 - a01 * a10;
+      const double inv_det = 1.0 / (a00 * a11 - a01 * a10);
       const double b0 = h * f_w, b1 = h * f_u, c0 = -h * j_wv, c1 = -h * j_uv;
       Block& bl = blocks[i];
       bl.w = w;
       bl.u = u;
-      bl.y0 = (a11 * b0 - a01 * b1) / det;
-      bl.y1 = (a00 * b1 - a10 * b0) / det;
-      bl.z0 = (a11 * c0 - a01 * c1) / det;
-      bl.z1 = (a00 * c1 - a10 * c0) / det;
+      bl.y0 = (a11 * b0 - a01 * b1) * inv_det;
+      bl.y1 = (a00 * b1 - a10 * b0) * inv_det;
+      bl.z0 = (a11 * c0 - a01 * c1) * inv_det;
+      bl.z1 = (a00 * c1 - a10 * c0) * inv_det;
       bl.d0 = bl.d1 = 0.0;
       if (in.forward) {
         f_v += 2.0 * force / m;
@@ -225,7 +226,6 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   x[kV] = cycle.SpeedAt(0.0);
   x[kWf] = x[kWr] = x[kV] / r;
   const double fric_total_per_pa = 2.0 * (v_.brake.front_torque_per_pa_nm + v_.brake.rear_torque_per_pa_nm);
-  const double brake_alpha = 1.0 - std::exp(-h / v_.brake.pressure_time_constant_s);
   double brake_pressure = 0.0, driver_integral = 0.0;
   const double lambda_fwd = 1.0 + 2.0 * (wheels.j_front() + wheels.j_rear()) / (body.mass_kg * r * r);
   const long long check_every = std::max(1LL, std::llround(0.1 / h));  // tolerance check at 10 Hz
@@ -241,102 +241,142 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   double battery_power_sum = 0.0, battery_time = 0.0;
   BatteryStep b = battery.StepPower(0.0, 0.0);  // the state at t = 0, for the first records
 
+  // Multi-rate: the wheel/tire states every step; the resistances, the driver and the loss
+  // chain every `load_every` steps on held values (they change on the time scale of the cycle's
+  // 1 s samples), booked with the mean wheel power of the interval so the energy stays exact.
+  const long long load_every = std::max(1LL, std::llround(std::max(o_.load_step_s, h) / h));
+  const double load_dt = static_cast<double>(load_every) * h;
+  const double brake_alpha_load = 1.0 - std::exp(-load_dt / v_.brake.pressure_time_constant_s);
+  double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
+  double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;
+  double motor_w = 0.0, m_drive_front = 0.0, m_drive_rear = 0.0, p_wheel = 0.0;
+  double block_energy = 0.0, block_time = 0.0, block_motor_w = 0.0, block_v = 0.0;
+  const auto oppose = [](double w) { return std::tanh(w / 0.2); };  // brakes oppose rotation
+
+  // Countdowns instead of k % n: a 64-bit division per check costs more than the tire step.
+  long long load_phase = 0, record_phase = 0, check_phase = 0;
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * h;
-    const double v_ref = cursor.Speed(t);
-    const double a_ref = cursor.Acceleration(t + 0.5 * h);  // the interval this step lies in
-    const double slope = cursor.Slope(t);
     const double V = x[kV];
-    const double a_body = forward ? 0.0 : a_ref;
-    const AxleLoads loads = StraightAxleLoads(body, a_body, slope);
-    const double f_roll = rolling.Step(loads, V, h);
-    const double f_aero = AeroDrag(body, V);
-    const double f_grade = GradeResistance(body, slope);
-    double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0;
-    double brake_front = 0.0, brake_rear = 0.0;
-    const double motor_w = ratio * (dl.front_wheel_drive ? x[kWf] : x[kWr]);
-    const double t_max = MaxMotorTorque(pt, motor_w);
-
-    if (!forward) {
-      f_drive = f_aero + f_roll + f_grade + body.mass_kg * lambda * a_ref;  // eq. 2.2
-      m_powertrain = f_drive * r;
-      in.accel_m_s2 = a_ref;
-      const double limit = t_max * ratio * (m_powertrain >= 0.0 ? pt.gear_efficiency : 1.0 / pt.gear_efficiency);
-      if (std::abs(m_powertrain) > limit) ++s.motor_limited_steps;
-    } else {
-      // Driver: PI on the speed error with feed-forward of the reference acceleration and the
-      // resistances; integral frozen while a pedal is saturated.
-      const double err = v_ref - V;
-      const double a_cmd = a_ref + v_.driver.kp_per_s * err + v_.driver.ki_per_s2 * driver_integral;
-      f_drive = body.mass_kg * lambda_fwd * a_cmd + f_aero + f_roll + f_grade;
-      const double m_req = f_drive * r;
-      bool saturated = false;
-      if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
-        brake = 0.3;  // standstill: hold the car on the brake
-      } else if (m_req >= 0.0) {
-        const double motor_t = m_req / (ratio * pt.gear_efficiency);
-        pedal = t_max > 0.0 ? std::min(1.0, motor_t / t_max) : 0.0;
-        saturated = motor_t >= t_max;
-        m_powertrain = pedal * t_max * ratio * pt.gear_efficiency;
+    if (load_phase == 0) {
+      v_ref = cursor.Speed(t);
+      a_ref = cursor.Acceleration(t + 0.5 * load_dt);  // the cycle interval this block lies in
+      const double slope = cursor.Slope(t);
+      const AxleLoads loads = StraightAxleLoads(body, forward ? 0.0 : a_ref, slope);
+      f_roll = rolling.Step(loads, V, load_dt);
+      f_aero = AeroDrag(body, V);
+      f_grade = GradeResistance(body, slope);
+      pedal = brake = 0.0;
+      brake_front = brake_rear = 0.0;
+      motor_w = ratio * (dl.front_wheel_drive ? x[kWf] : x[kWr]);
+      const double t_max = MaxMotorTorque(pt, motor_w);
+      if (!forward) {
+        f_drive = f_aero + f_roll + f_grade + body.mass_kg * lambda * a_ref;  // eq. 2.2
+        m_powertrain = f_drive * r;
+        const double limit = t_max * ratio * (m_powertrain >= 0.0 ? pt.gear_efficiency : 1.0 / pt.gear_efficiency);
+        if (std::abs(m_powertrain) > limit) s.motor_limited_steps += load_every;
       } else {
-        const double demand = -m_req;
-        const double regen_cap = t_max * ratio / pt.gear_efficiency;
-        const double regen = std::min(demand * RegenFactor(pt, V), regen_cap);
-        m_powertrain = -regen;
-        const double friction = demand - regen;
-        brake = std::min(1.0, friction / (fric_total_per_pa * v_.brake.max_pressure_pa));
-        saturated = brake >= 1.0;
+        // Driver: PI on the speed error with feed-forward of the reference acceleration and the
+        // resistances; integral frozen while a pedal is saturated.
+        const double err = v_ref - V;
+        const double a_cmd = a_ref + v_.driver.kp_per_s * err + v_.driver.ki_per_s2 * driver_integral;
+        f_drive = body.mass_kg * lambda_fwd * a_cmd + f_aero + f_roll + f_grade;
+        const double m_req = f_drive * r;
+        bool saturated = false;
+        m_powertrain = 0.0;
+        if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
+          brake = 0.3;  // standstill: hold the car on the brake
+        } else if (m_req >= 0.0) {
+          const double motor_t = m_req / (ratio * pt.gear_efficiency);
+          pedal = t_max > 0.0 ? std::min(1.0, motor_t / t_max) : 0.0;
+          saturated = motor_t >= t_max;
+          m_powertrain = pedal * t_max * ratio * pt.gear_efficiency;
+        } else {
+          const double demand = -m_req;
+          const double regen_cap = t_max * ratio / pt.gear_efficiency;
+          const double regen = std::min(demand * RegenFactor(pt, V), regen_cap);
+          m_powertrain = -regen;
+          brake = std::min(1.0, (demand - regen) / (fric_total_per_pa * v_.brake.max_pressure_pa));
+          saturated = brake >= 1.0;
+        }
+        if (!saturated) driver_integral += load_dt * err;
+        if (pedal >= 1.0) s.motor_limited_steps += load_every;
+        brake_pressure += (brake * v_.brake.max_pressure_pa - brake_pressure) * brake_alpha_load;
+        brake_front = brake_pressure * v_.brake.front_torque_per_pa_nm;
+        brake_rear = brake_pressure * v_.brake.rear_torque_per_pa_nm;
+        // Rolling resistance only opposes motion: at standstill it is a reaction, not a force
+        // that would push the car backwards (smoothed over 0.05 m/s).
+        in.resist_n = f_roll * std::tanh(V / 0.05) + f_grade;
       }
-      if (!saturated) driver_integral += h * err;
-      if (pedal >= 1.0) ++s.motor_limited_steps;
-      brake_pressure += (brake * v_.brake.max_pressure_pa - brake_pressure) * brake_alpha;
-      brake_front = brake_pressure * v_.brake.front_torque_per_pa_nm;
-      brake_rear = brake_pressure * v_.brake.rear_torque_per_pa_nm;
-      // Rolling resistance only opposes motion: at standstill it is a reaction, not a force that
-      // would push the car backwards (smoothed over 0.05 m/s).
-      in.resist_n = f_roll * std::tanh(V / 0.05) + f_grade;
+      m_drive_front = dl.front_wheel_drive ? m_powertrain / 2.0 : 0.0;
+      m_drive_rear = dl.front_wheel_drive ? 0.0 : m_powertrain / 2.0;
+      in.accel_m_s2 = a_ref;
+      in.forward = forward;
     }
-    // Brake moments oppose rotation (smoothed through zero speed).
-    const auto oppose = [](double w) { return std::tanh(w / 0.2); };
-    const double m_drive_front = dl.front_wheel_drive ? m_powertrain / 2.0 : 0.0;
-    const double m_drive_rear = dl.front_wheel_drive ? 0.0 : m_powertrain / 2.0;
     in.moment_front_nm = brake_front > 0.0 ? m_drive_front - brake_front * oppose(x[kWf]) : m_drive_front;
     in.moment_rear_nm = brake_rear > 0.0 ? m_drive_rear - brake_rear * oppose(x[kWr]) : m_drive_rear;
-    in.forward = forward;
 
-    // Power at the wheels (eq. 2.80) and the loss chain at the start of the step.
-    const double p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
-    const PowerFlow flow = ComputePowerFlow(pt, p_wheel, V, motor_w, !forward);
-    if (flow.regen_limited) ++s.motor_limited_steps;
-    // The battery runs on the mean terminal power of its (longer) interval.
-    battery_power_sum += flow.battery_w * h;
-    battery_time += h;
-    if (++battery_count == battery_every || k + 1 == steps) {
-      const double p_mean = battery_power_sum / battery_time;
-      b = battery.StepPower(p_mean, battery_time);
-      if (b.voltage_limited) {
-        ++s.voltage_limited_steps;
-        e.unserved_j += (p_mean - b.power_w) * battery_time;
+    // Power at the wheels (eq. 2.80), accumulated over the load interval.
+    p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
+    block_energy += p_wheel * h;
+    block_time += h;
+    block_motor_w += motor_w * h;
+    block_v += V * h;
+    e.wheel_j += p_wheel * h;
+    (p_wheel >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += p_wheel * h;
+    if (brake_front > 0.0 || brake_rear > 0.0) {
+      e.friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
+    }
+    s.distance_m += V * h;  // left rectangle; V is piecewise linear in backward mode
+
+    if (++load_phase == load_every || k + 1 == steps) {
+      load_phase = 0;
+      // The loss chain on the interval's mean wheel power (eq. 2.83).
+      const PowerFlow flow = ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
+                                              block_motor_w / block_time, !forward);
+      if (flow.regen_limited) s.motor_limited_steps += load_every;
+      e.loss_gear_j += flow.loss_gear_w * block_time;
+      e.loss_motor_j += flow.loss_motor_w * block_time;
+      e.loss_inverter_j += flow.loss_inverter_w * block_time;
+      e.loss_brake_j += flow.loss_brake_w * block_time;
+      e.aux_j += flow.aux_w * block_time;
+      e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
+      // The battery runs on the mean terminal power of its (longer) interval.
+      battery_power_sum += flow.battery_w * block_time;
+      battery_time += block_time;
+      battery_count += load_every;
+      block_energy = block_time = block_motor_w = block_v = 0.0;
+      if (battery_count >= battery_every || k + 1 == steps) {
+        const double p_mean = battery_power_sum / battery_time;
+        b = battery.StepPower(p_mean, battery_time);
+        if (b.voltage_limited) {
+          ++s.voltage_limited_steps;
+          e.unserved_j += (p_mean - b.power_w) * battery_time;
+        }
+        e.terminal_j += b.power_w * battery_time;
+        e.loss_battery_j += b.loss_w * battery_time;
+        e.battery_j += (b.power_w + b.loss_w) * battery_time;
+        s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
+        s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
+        s.max_current_a = std::max(s.max_current_a, b.current_a);
+        s.min_current_a = std::min(s.min_current_a, b.current_a);
+        battery_power_sum = battery_time = 0.0;
+        battery_count = 0;
       }
-      e.terminal_j += b.power_w * battery_time;
-      e.loss_battery_j += b.loss_w * battery_time;
-      e.battery_j += (b.power_w + b.loss_w) * battery_time;
-      s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
-      s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
-      s.max_current_a = std::max(s.max_current_a, b.current_a);
-      s.min_current_a = std::min(s.min_current_a, b.current_a);
-      battery_power_sum = battery_time = 0.0;
-      battery_count = 0;
     }
 
-    if (series != nullptr && record_every > 0 && k % record_every == 0) {
+    const bool record_now = record_every > 0 && record_phase == 0;
+    if (record_every > 0 && ++record_phase == record_every) record_phase = 0;
+    if (series != nullptr && record_now) {
       const double row[] = {t, v_ref, V, forward ? 0.0 : a_ref, f_drive, f_aero, f_roll, f_grade, m_powertrain,
                             x[kWf], x[kWr], wheels.front_slip(), p_wheel, b.power_w, motor_w * 60.0 / (2.0 * std::numbers::pi),
                             m_powertrain / ratio, b.voltage_v, b.current_a, b.soc, b.temperature_K,
                             rolling.temperature_K(0), pedal, brake, brake_pressure};
       series->values.insert(series->values.end(), std::begin(row), std::end(row));
     }
-    if (forward && k % check_every == 0) {
+    const bool check_now = check_phase == 0;
+    if (++check_phase == check_every) check_phase = 0;
+    if (forward && check_now) {
       // Regulation tolerance: within 2 km/h of the reference anywhere in +-1 s.
       double lo = 1e300, hi = -1e300;
       for (int j = -10; j <= 10; ++j) {
@@ -346,20 +386,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       }
       const double tol = 2.0 / 3.6;
       if (V < lo - tol || V > hi + tol) ++s.tolerance_violations;
-      s.max_speed_error_kmh = std::max(s.max_speed_error_kmh, std::abs(V - v_ref) * 3.6);
+      s.max_speed_error_kmh = std::max(s.max_speed_error_kmh, std::abs(V - cursor.Speed(t)) * 3.6);
     }
-
-    // Energy bookkeeping (left rectangle over the step, the same values the blocks used).
-    e.wheel_j += p_wheel * h;
-    (p_wheel >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += p_wheel * h;
-    e.loss_gear_j += flow.loss_gear_w * h;
-    e.loss_motor_j += flow.loss_motor_w * h;
-    e.loss_inverter_j += flow.loss_inverter_w * h;
-    e.loss_brake_j += flow.loss_brake_w * h;
-    e.aux_j += flow.aux_w * h;
-    e.regen_j += std::max(0.0, -flow.dc_w) * h;
-    e.friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
-    s.distance_m += V * h;  // left rectangle; V is piecewise linear in backward mode
 
     // Wheel/tire (+ vehicle) states over the step.
     if (ode) {

@@ -10,6 +10,8 @@
 //   csv.Commit();
 
 #include <cstdio>
+
+#include "velbench/core/time_series.hpp"
 #include <string>
 #include <vector>
 
@@ -39,5 +41,8 @@ class CsvWriter {
   std::FILE* file_ = nullptr;
   std::string buffer_;
 };
+
+/// Writes a whole time series (header + rows) and commits it.
+void WriteTimeSeriesCsv(const std::string& path, const core::TimeSeries& series);
 
 }  // namespace velbench::io

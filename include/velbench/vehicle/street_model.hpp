@@ -18,10 +18,10 @@
 // the linearly implicit (Rosenbrock) Euler method, stable at any step where the tire relaxation
 // is stiff (|V|/sigma up to 600 1/s, wheel mode up to 540 rad/s) — the default — or, with
 // `wheel_integrator = kArkode`, adaptively by SUNDIALS ARKODE (DIRK, dense Newton) within each
-// step, the reference the fixed-step result is checked against. Battery, tire temperatures and
-// the driver run at the step (explicit, their time constants are seconds to minutes); the
-// battery at `battery_step_s` (100 ms) on the mean power of that interval, which keeps the energy
-// exact and costs a hundredth.
+// step, the reference the fixed-step result is checked against. Multi-rate: the resistances,
+// tire temperatures, driver, brakes and loss chain run every `load_step_s` (10 ms) on held values,
+// the battery every `battery_step_s` (100 ms), each on the mean power of its interval, which keeps
+// the energy exact (their time constants are 80 ms to minutes; the cycle's samples are 1 s apart).
 //
 // Usage:
 //   StreetModel model(vehicle, {.mode = StreetOptions::Mode::kBackward, .step_s = 1e-3});
@@ -45,6 +45,9 @@ struct StreetOptions {
   /// The battery equivalent circuit (time constants >= 13 s) runs at this interval on the mean
   /// terminal power of the interval (or at the model step if that is longer).
   double battery_step_s = 0.1;
+  /// Driving resistances, driver, brakes and the loss chain run at this interval (held in
+  /// between; the wheel/tire states run at every step). 0: every step.
+  double load_step_s = 0.01;
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.
