@@ -1,5 +1,6 @@
 // velbench: the command-line front end (subcommands: analyze, scenario, replay; more follow with their issues).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -9,15 +10,34 @@
 #include "velbench/io/config_reader.hpp"
 #include "velbench/io/drive_cycle.hpp"
 
+namespace {
+
+// SIGINT/SIGTERM ask the running command to stop; it then writes its output and summary.
+velbench::core::StopFlag g_stop;
+extern "C" void RequestStop(int) { g_stop.Request(); }
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = RequestStop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  InstallStopHandlers();
   CLI::App app{"velbench: VEL test-bench controller and simulator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "velbench 0.1.0");
   velbench::app::AnalyzeOptions analyze;
   velbench::app::AddAnalyzeCommand(app, analyze);
   velbench::app::ScenarioCommandOptions scenario;
+  scenario.stop = &g_stop;
   velbench::app::AddScenarioCommand(app, scenario);
   velbench::app::ReplayOptions replay;
+  replay.stop = &g_stop;
   velbench::app::AddReplayCommand(app, replay);
   try {
     app.parse(argc, argv);

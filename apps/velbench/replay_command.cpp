@@ -1,5 +1,7 @@
 #include "velbench/replay_command.hpp"
 
+#include "velbench/scenario_command.hpp"
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -45,6 +47,7 @@ nlohmann::json StreetJson(const vehicle::StreetSummary& s) {
           {"battery_current_a", {{"min", s.min_current_a}, {"max", s.max_current_a}}},
           {"voltage_limited_steps", s.voltage_limited_steps},
           {"motor_limited_steps", s.motor_limited_steps},
+          {"interrupted", s.interrupted},
           {"max_speed_error_kmh", s.max_speed_error_kmh},
           {"tolerance_violations", s.tolerance_violations}};
 }
@@ -72,6 +75,7 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   }
   if (s.motor_limited_steps) std::printf("  motor at its limit      %lld steps\n", s.motor_limited_steps);
   std::printf("  energy balance          closes to %.1e (battery = wheel + losses + aux)\n", s.BalanceResidual());
+  if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
 }
 
 }  // namespace
@@ -88,6 +92,7 @@ int RunReplay(const ReplayOptions& o) {
   opt.wheel_integrator = o.integrator == "arkode" ? vehicle::StreetOptions::WheelIntegrator::kArkode
                                                   : vehicle::StreetOptions::WheelIntegrator::kFixed;
   opt.step_s = o.step_s;
+  opt.stop = o.stop;
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / o.rate_hz);
   const vehicle::StreetModel model(vehicle, opt);
@@ -102,7 +107,7 @@ int RunReplay(const ReplayOptions& o) {
     PrintStreet(s);
     if (!o.csv.empty()) std::printf("  time series             %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
-  return 0;
+  return s.interrupted ? kExitInterrupted : 0;
 }
 
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {

@@ -1,6 +1,8 @@
 #pragma once
 #include <string>
 
+#include "velbench/core/stop_token.hpp"
+
 namespace CLI { class App; }
 
 namespace velbench::app {
@@ -15,6 +17,7 @@ struct ReplayOptions {
   double step_s = 1e-3;
   double rate_hz = 10.0;
   bool json = false;
+  const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
 };
 
 /// `velbench replay --model street`: a drive cycle through the street vehicle model (ch. 2).

@@ -42,6 +42,7 @@ nlohmann::json SummaryJson(const RunSummary& r) {
           {"oscillation_early_rad_s", r.oscillation_early_rad_s},
           {"oscillation_late_rad_s", r.oscillation_late_rad_s},
           {"stable", r.stable},
+          {"interrupted", r.interrupted},
           {"tripped", r.tripped},
           {"trip_reason", bench::ToString(r.trip_reason)},
           {"trip_time_s", r.tripped ? nlohmann::json(r.trip_time_s) : nlohmann::json()}};
@@ -60,6 +61,7 @@ void PrintSummary(const RunSummary& r) {
               r.max_machine_moment_nm, r.rms_machine_moment_nm, r.max_command_nm, r.saturated ? " (SATURATED)" : "");
   std::printf("  moment fluctuation at end   std(M_M) %.2f N·m; drive-moment error %.3f N·m\n",
               r.machine_moment_std_end_nm, r.drive_moment_error_end_nm);
+  if (r.interrupted) std::printf("  INTERRUPTED                 after %.3f s simulated; metrics cover that part\n", r.duration_s);
   std::printf("  result                      %s%s\n", r.stable ? "stable" : "UNSTABLE",
               r.tripped ? (std::string(", safety trip (") + bench::ToString(r.trip_reason) + ") at " +
                            std::to_string(r.trip_time_s) + " s").c_str()
@@ -79,13 +81,16 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
     PrintSummary(r);
     if (!o.csv.empty()) std::printf("  time series                 %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
-  return 0;
+  return r.interrupted ? kExitInterrupted : 0;
 }
 
 int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
                   const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
-  const int draws = o.draws > 0 ? o.draws : 200;
-  const auto result = scenario::RunDelaySweep(setup, spec, run, draws);
+  const int requested_draws = o.draws > 0 ? o.draws : 200;
+  const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
+  const bool interrupted = static_cast<int>(result.size()) < requested_draws ||
+                           (!result.empty() && result.back().run.interrupted);
+  const int draws = static_cast<int>(result.size());
   double largest_stable = 0.0, smallest_unstable = std::numeric_limits<double>::infinity();
   int stable = 0;
   double wall = 0.0;
@@ -109,7 +114,7 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
     nlohmann::json j = {{"scenario", spec.name.empty() ? "delay-sweep" : "delay-sweep"},
                         {"controller", control::ToString(run.controller)}, {"seed", run.seed},
                         {"draws", draws}, {"stable_draws", stable},
-                        {"largest_stable_Tm_s", largest_stable},
+                        {"largest_stable_Tm_s", largest_stable}, {"interrupted", interrupted},
                         {"smallest_unstable_Tm_s", std::isfinite(smallest_unstable) ? nlohmann::json(smallest_unstable) : nlohmann::json()},
                         {"wall_s", wall}};
     nlohmann::json rows = nlohmann::json::array();
@@ -124,8 +129,9 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
     std::printf("  largest stable T_m          %.3f ms\n", largest_stable * 1e3);
     if (std::isfinite(smallest_unstable)) std::printf("  smallest unstable T_m       %.3f ms\n", smallest_unstable * 1e3);
     else std::printf("  smallest unstable T_m       none (stable over the whole range)\n");
+    if (interrupted) std::printf("  INTERRUPTED                 %d of %d draws done\n", draws, requested_draws);
   }
-  return 0;
+  return interrupted ? kExitInterrupted : 0;
 }
 
 int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
@@ -187,7 +193,9 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
     std::printf("  (worst case over each group's draws; no moment limits in this study, runs above the\n"
                 "   %.0f N·m machine rating are counted as over rating)\n", setup.limits.machine_moment_nm);
   }
-  return 0;
+  const bool interrupted = static_cast<int>(result.size()) < 1 + 3 * draws || (!result.empty() && result.back().run.interrupted);
+  if (interrupted && !o.json) std::printf("  INTERRUPTED                 %zu of %d runs done\n", result.size(), 1 + 3 * draws);
+  return interrupted ? kExitInterrupted : 0;
 }
 
 }  // namespace
@@ -207,6 +215,7 @@ int RunScenarioCommand(const ScenarioCommandOptions& o) {
   scenario::RunOptions run;
   run.controller = control::ParseAxleControllerKind(o.controller);
   run.seed = o.seed;
+  run.stop = o.stop;
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   run.record_every = std::max(1, static_cast<int>(std::llround(1.0 / (o.rate_hz * setup.step_s))));
   switch (entry->kind) {

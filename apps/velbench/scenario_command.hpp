@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <string>
 
+#include "velbench/core/stop_token.hpp"
+
 namespace CLI { class App; }
 
 namespace velbench::app {
@@ -16,7 +18,11 @@ struct ScenarioCommandOptions {
   bool list = false;
   double rate_hz = 1000.0;
   int draws = 0;  ///< Monte Carlo draws (0: the scenario's default)
+  const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
 };
+
+/// Exit status of a run stopped by SIGINT/SIGTERM (its output and summary are complete).
+constexpr int kExitInterrupted = 130;
 
 /// `velbench scenario`: runs a named scenario of ch. 4.3.4-4.3.7 and prints its summary.
 int RunScenarioCommand(const ScenarioCommandOptions& options);

@@ -80,6 +80,12 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
   }
 
   for (std::int64_t k = 0; k < steps; ++k) {
+    if (options.stop != nullptr && options.stop->requested()) {
+      r.interrupted = true;
+      r.steps = k;
+      r.duration_s = static_cast<double>(k) * h;
+      break;
+    }
     const double t = static_cast<double>(k) * h;
     control::AxleReferences ref;
     ref.omega_ref_rad_s = {spec.speed_left(t), spec.speed_right(t)};

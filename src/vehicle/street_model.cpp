@@ -256,6 +256,30 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   // Countdowns instead of k % n: a 64-bit division per check costs more than the tire step.
   long long load_phase = 0, record_phase = 0, check_phase = 0;
   for (long long k = 0; k < steps; ++k) {
+    if (o_.stop != nullptr && o_.stop->requested()) {
+      s.interrupted = true;
+      s.steps = k;
+      s.duration_s = static_cast<double>(k) * h;
+      if (block_time > 0.0 || battery_time > 0.0) {
+        // Book the open intervals so that the balance still closes for the part that ran.
+        const PowerFlow flow = block_time > 0.0 ? ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
+                                                                   block_motor_w / block_time, !forward)
+                                                : PowerFlow{};
+        e.loss_gear_j += flow.loss_gear_w * block_time;
+        e.loss_motor_j += flow.loss_motor_w * block_time;
+        e.loss_inverter_j += flow.loss_inverter_w * block_time;
+        e.loss_brake_j += flow.loss_brake_w * block_time;
+        e.aux_j += flow.aux_w * block_time;
+        e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
+        battery_power_sum += flow.battery_w * block_time;
+        battery_time += block_time;
+        const BatteryStep last = battery.StepPower(battery_power_sum / battery_time, battery_time);
+        e.terminal_j += last.power_w * battery_time;
+        e.loss_battery_j += last.loss_w * battery_time;
+        e.battery_j += (last.power_w + last.loss_w) * battery_time;
+      }
+      break;
+    }
     const double t = static_cast<double>(k) * h;
     const double V = x[kV];
     if (load_phase == 0) {

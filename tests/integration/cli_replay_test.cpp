@@ -57,3 +57,49 @@ TEST(CliReplay, UnknownCycleAndVehicleFail) {
 }
 
 }  // namespace
+
+#include <csignal>
+#include <sstream>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace {
+
+// SIGINT mid-run: the CSV is complete (no torn line, committed), a partial summary is printed
+// and the exit status says the run was interrupted (130).
+TEST(CliReplay, SigintWritesCompleteCsvAndPartialSummary) {
+  const std::string csv = Temp("sigint.csv"), log = Temp("sigint.log");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execl(VELBENCH_CLI, VELBENCH_CLI, "replay", "--cycle", "wltc_class3b", "--step", "1e-4", "--csv", csv.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(400 * 1000);  // the whole run takes ~2 s at this step
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream out(log);
+  std::stringstream text;
+  text << out.rdbuf();
+  EXPECT_NE(text.str().find("INTERRUPTED"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("energy balance"), std::string::npos);
+  std::ifstream in(csv, std::ios::binary);
+  std::stringstream body;
+  body << in.rdbuf();
+  const std::string s = body.str();
+  ASSERT_GT(s.size(), 100u);
+  EXPECT_EQ(s.back(), '\n');
+  EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
+  std::filesystem::remove(csv);
+  std::filesystem::remove(log);
+}
+
+}  // namespace

@@ -15,6 +15,7 @@
 #include "velbench/bench/safety_monitor.hpp"
 #include "velbench/bench/two_wheel_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
+#include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/bench_config.hpp"
 #include "velbench/scenario/smooth_profile.hpp"
@@ -52,6 +53,7 @@ struct RunOptions {
   control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
   std::uint64_t seed = 1;
   int record_every = 10;  ///< steps between recorded rows (10: 1 kHz at 10 kHz); 0: no recording
+  const core::StopFlag* stop = nullptr;  ///< checked every step; the run ends early when set
 };
 
 using core::TimeSeries;
@@ -86,6 +88,7 @@ struct RunSummary {
   bench::TripReason trip_reason = bench::TripReason::kNone;
   double trip_time_s = -1.0;
   double wall_s = 0.0;
+  bool interrupted = false;  ///< stopped early on request: metrics cover the simulated part
 };
 
 RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,

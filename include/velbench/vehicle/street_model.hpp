@@ -29,6 +29,7 @@
 
 #include <string>
 
+#include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
@@ -48,6 +49,7 @@ struct StreetOptions {
   /// Driving resistances, driver, brakes and the loss chain run at this interval (held in
   /// between; the wheel/tire states run at every step). 0: every step.
   double load_step_s = 0.01;
+  const core::StopFlag* stop = nullptr;  ///< polled every step; the run ends early when set
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.
@@ -78,6 +80,7 @@ struct StreetSummary {
   double max_speed_error_kmh = 0.0;
   long long tolerance_violations = 0;  ///< 10 Hz samples outside the tolerance band
   double wall_s = 0.0;
+  bool interrupted = false;            ///< stopped early on request (totals cover the part run)
   double BalanceResidual() const;      ///< |battery - (wheel + losses + aux)| / battery
 };
 
