@@ -43,6 +43,9 @@ class WheelTireSystem {
     const double rear_axle = forward ? d.axle_inertia_rear_kgm2 / 2.0 : 0.0;
     j_front_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? pt : rear_axle);
     j_rear_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? rear_axle : pt);
+    inv_j_[0] = 1.0 / j_front_;
+    inv_j_[1] = 1.0 / j_rear_;
+    inv_c_ = 1.0 / v.tire.slip_stiffness();
   }
 
   State Rhs(const State& x, const StepInputs& in) const {
@@ -61,7 +64,11 @@ class WheelTireSystem {
   // One linearly implicit Euler step, (I - h J) dx = h f, solved by blocks: each wheel's
   // (w, u) pair is a 2x2 block, coupled to the others only through V (forward mode; in backward
   // mode V is prescribed and the blocks are independent). Same result as a dense 5x5 solve.
-  void StepFixed(State& x, const StepInputs& in, double h) const {
+  // In backward mode the undriven axle takes no moment and feeds nothing back (V is prescribed,
+  // P_mech has no term for it), so it is solved quasi-statically as a free-rolling wheel: the
+  // small slip that spins it up with the prescribed acceleration, F_x = -J_W a / r^2,
+  // kappa = F_x / C_Fkappa. Its transient (milliseconds) does not reach any output.
+  void StepFixed(State& x, const StepInputs& in, double h) {
     const double V = x[kV];
     const double c = v_.tire.slip_stiffness();
     const double m = v_.body.mass_kg;
@@ -72,14 +79,26 @@ class WheelTireSystem {
     const TransientTire* tires[2] = {&front_, &rear_};
     const double moments[2] = {in.moment_front_nm, in.moment_rear_nm};
     const double inertia[2] = {j_front_, j_rear_};
+    (void)c;
     const int idx[2][2] = {{kWf, kUf}, {kWr, kUr}};
+    const int undriven = v_.driveline.front_wheel_drive ? 1 : 0;
+    int n_blocks = 0;
     for (int i = 0; i < 2; ++i) {
       const TransientTire& t = *tires[i];
       const int w = idx[i][0], u = idx[i][1];
-      const double kv = t.LowSpeedDamping(V) / c, inv_sigma = 1.0 / t.sigma_m();
+      if (!in.forward && i == undriven) {
+        const double kappa = -inertia[i] * in.accel_m_s2 / (r_ * r_) * inv_c_;
+        const double v_next = V + h * in.accel_m_s2;
+        x[w] = v_next * (1.0 + kappa) / r_;
+        x[u] = kappa * t.sigma_m();
+        kappa_[i] = kappa;
+        continue;
+      }
+      const double kv = t.LowSpeedDamping(V) * inv_c_, inv_sigma = 1.0 / t.sigma_m();
       double force = 0.0, slope = 0.0;
-      mf_.Evaluate(t.TransientSlip(x[u], V, x[w]), &force, &slope);
-      const double inv_j = 1.0 / inertia[i];
+      kappa_[i] = x[u] * inv_sigma - kv * (V - r_ * x[w]);  // eq. 2.28
+      mf_.Evaluate(kappa_[i], &force, &slope);
+      const double inv_j = inv_j_[i];
       const double f_w = (moments[i] - force * r_) * inv_j;
       const double f_u = -(V - r_ * x[w]) - std::abs(V) * x[u] * inv_sigma;
       const double j_ww = -r_ * slope * kv * r_ * inv_j, j_wu = -r_ * slope * inv_sigma * inv_j;
@@ -89,7 +108,7 @@ class WheelTireSystem {
       const double a00 = 1.0 - h * j_ww, a01 = -h * j_wu, a10 = -h * j_uw, a11 = 1.0 - h * j_uu;
       const double inv_det = 1.0 / (a00 * a11 - a01 * a10);
       const double b0 = h * f_w, b1 = h * f_u, c0 = -h * j_wv, c1 = -h * j_uv;
-      Block& bl = blocks[i];
+      Block& bl = blocks[n_blocks++];
       bl.w = w;
       bl.u = u;
       bl.y0 = (a11 * b0 - a01 * b1) * inv_det;
@@ -105,19 +124,26 @@ class WheelTireSystem {
       }
     }
     double num = h * f_v, den = 1.0 - h * j_vv;
-    for (const Block& bl : blocks) {
-      num -= bl.d0 * bl.y0 + bl.d1 * bl.y1;
-      den -= bl.d0 * bl.z0 + bl.d1 * bl.z1;
+    for (int i = 0; i < n_blocks; ++i) {
+      num -= blocks[i].d0 * blocks[i].y0 + blocks[i].d1 * blocks[i].y1;
+      den -= blocks[i].d0 * blocks[i].z0 + blocks[i].d1 * blocks[i].z1;
     }
-    const double dv = num / den;
+    const double dv = in.forward ? num / den : h * in.accel_m_s2;  // backward: V is prescribed
     x[kV] += dv;
-    for (const Block& bl : blocks) {
-      x[bl.w] += bl.y0 - bl.z0 * dv;
-      x[bl.u] += bl.y1 - bl.z1 * dv;
+    for (int i = 0; i < n_blocks; ++i) {
+      x[blocks[i].w] += blocks[i].y0 - blocks[i].z0 * dv;
+      x[blocks[i].u] += blocks[i].y1 - blocks[i].z1 * dv;
     }
+    have_step_slip_ = true;
   }
 
   void EndOfStep(State& x) {
+    if (have_step_slip_) {  // the fixed-step path: reuse the slip of the step
+      x[kUf] = front_.EndOfStepWithSlip(x[kUf], x[kV], kappa_[0]);
+      x[kUr] = rear_.EndOfStepWithSlip(x[kUr], x[kV], kappa_[1]);
+      have_step_slip_ = false;
+      return;
+    }
     x[kUf] = front_.EndOfStep(x[kUf], x[kV], x[kWf]);
     x[kUr] = rear_.EndOfStep(x[kUr], x[kV], x[kWr]);
   }
@@ -133,33 +159,44 @@ class WheelTireSystem {
   TransientTire front_, rear_;
   MagicFormulaTable mf_;
   double j_front_ = 0.0, j_rear_ = 0.0;
+  double kappa_[2] = {0.0, 0.0};  // slip at the start of the current fixed step
+  double inv_j_[2] = {0.0, 0.0}, inv_c_ = 0.0;
+  bool have_step_slip_ = false;
 };
 
 // Walks the cycle's samples forward with the model time (the run never goes back), so each
 // step costs O(1) instead of a binary search; the same linear interpolation as DriveCycle.
 class CycleCursor {
  public:
-  explicit CycleCursor(const io::DriveCycle& c) : c_(c) {}
+  explicit CycleCursor(const io::DriveCycle& c) : c_(c) { Cache(); }
   void Seek(double t) {
-    while (i_ + 2 < c_.time_s.size() && t >= c_.time_s[i_ + 1]) ++i_;
+    bool moved = false;
+    while (i_ + 2 < c_.time_s.size() && t >= c_.time_s[i_ + 1]) {
+      ++i_;
+      moved = true;
+    }
+    if (moved) Cache();
   }
   double Speed(double t) {
     Seek(t);
     if (t <= c_.time_s.front()) return c_.speed_mps.front();
     if (t >= c_.time_s.back()) return c_.speed_mps.back();
-    const double f = (t - c_.time_s[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
-    return c_.speed_mps[i_] + f * (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]);
+    return c_.speed_mps[i_] + slope_ * (t - c_.time_s[i_]);
   }
   double Acceleration(double t) {
     Seek(t);
     if (t < c_.time_s.front() || t > c_.time_s.back()) return 0.0;
-    return (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
+    return slope_;
   }
   double Slope(double t) { return c_.slope_rad.empty() ? 0.0 : c_.SlopeAt(t); }
 
  private:
+  void Cache() {
+    slope_ = (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
+  }
   const io::DriveCycle& c_;
   std::size_t i_ = 0;
+  double slope_ = 0.0;  // acceleration of the current interval
 };
 
 const std::vector<std::string> kColumns = {

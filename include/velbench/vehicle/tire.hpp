@@ -74,6 +74,17 @@ class TransientTire {
     last_slip_ = kappa;
     return u;
   }
+  /// The same with the slip kappa' already known (the integrator's value at the start of the
+  /// step, which is "kappa' of the previous step" for the next one): no second evaluation.
+  double EndOfStepWithSlip(double u, double v, double kappa) {
+    if (std::abs(v) < p_.v_low_m_s) {
+      const double lim = sigma_ * kappa_max_;
+      u = std::clamp(u, -lim, lim);
+    }
+    sigma_ = std::max(p_.sigma_kappa0_m * (1.0 - c_fk_ * std::abs(kappa) / (3.0 * p_.D_x_n)), p_.sigma_min_m);
+    last_slip_ = kappa;
+    return u;
+  }
   double sigma_m() const { return sigma_; }
   double slip() const { return last_slip_; }
   double peak_slip() const { return kappa_max_; }
