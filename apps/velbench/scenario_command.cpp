@@ -141,18 +141,15 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
   if (!o.csv.empty()) {
     io::CsvWriter csv(o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s",
                               "recovery_time_s", "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
+    auto num = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      return std::string(buf);
+    };
     for (const auto& d : result) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%d", d.J_Pt2W_scale, d.K_Ax_scale,
-                    d.run.stable ? 1 : 0, d.run.peak_error_after_event_rad_s, d.run.recovery_time_s,
-                    d.run.rms_error_after_event_rad_s, d.run.max_machine_moment_nm, d.over_rating ? 1 : 0);
-      std::string rest = buf;
-      std::vector<std::string> cells = {d.group};
-      std::size_t start = 0;
-      for (std::size_t i = 0; i <= rest.size(); ++i) {
-        if (i == rest.size() || rest[i] == ',') { cells.push_back(rest.substr(start, i - start)); start = i + 1; }
-      }
-      csv.TextRow(cells);
+      csv.TextRow({d.group, num(d.J_Pt2W_scale), num(d.K_Ax_scale), d.run.stable ? "1" : "0",
+                   num(d.run.peak_error_after_event_rad_s), num(d.run.recovery_time_s),
+                   num(d.run.rms_error_after_event_rad_s), num(d.run.max_machine_moment_nm), d.over_rating ? "1" : "0"});
     }
     csv.Commit();
   }

@@ -4,9 +4,13 @@
 name: A-Class research EV (dissertation test vehicle)
 source: >
   Dissertation Tables 2.2, 2.3 and 2.8. Not in the text (marked ASSUMED): drag coefficient and
-  frontal area, from the range publicly quoted for the first-generation A-Class (c_d 0.31-0.32,
-  A_F 2.2-2.3 m², spec ch2 §15.1); air density; inverter efficiency (the map of Fig. 2.17 is not
-  numeric); brake hardware (ch. 2.1.5 gives no parameters).
+  frontal area. The text does not say which A-Class generation the research vehicle is. Public
+  figures: the 2012-2018 A-Class (W176) has c_d from 0.26 and A_F 2.20 m² (Mercedes-Benz data
+  quoted by mbpassion.de, 2018-04, and goauto.com.au, 2018-05-01, which gives 0.38 for its
+  worst-case variant); the spec quotes 0.31-0.32 and 2.2-2.3 m² for the first generation
+  (spec ch2 §15.1). We take c_d 0.31 and A_F 2.26 m² for a converted, less streamlined car.
+  Also assumed: air density, inverter efficiency (the map of Fig. 2.17 is not numeric) and the
+  brake hardware (ch. 2.1.5 gives no parameters).
 body:
   mass_kg: 1528
   wheelbase_m: 2.59
