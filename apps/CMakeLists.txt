@@ -6,7 +6,7 @@ add_executable(velbench
   velbench/replay_command.cpp
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle nlohmann_json::nlohmann_json velbench_warnings)
+target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay nlohmann_json::nlohmann_json velbench_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(velbench PRIVATE CLI11::CLI11)
 endif()

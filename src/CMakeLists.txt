@@ -40,3 +40,7 @@ add_library(velbench_vehicle
   io/vehicle_config.cpp
 )
 target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE velbench_warnings)
+
+# Replay of drive cycles on the VEL bench (model levels, ch. 5).
+add_library(velbench_replay replay/vel_replay.cpp)
+target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle PRIVATE velbench_warnings)

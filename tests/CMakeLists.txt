@@ -21,8 +21,8 @@ velbench_unit_test(vehicle_test unit/battery_test.cpp unit/vehicle_blocks_test.c
 # Integration tests: closed loops in lockstep time and the CLI as a separate process.
 add_executable(integration_test integration/single_wheel_loop_test.cpp integration/cli_analyze_test.cpp
                integration/scenarios_test.cpp integration/cli_scenario_test.cpp
-               integration/street_model_test.cpp integration/cli_replay_test.cpp)
-target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle nlohmann_json::nlohmann_json
+               integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp)
+target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay nlohmann_json::nlohmann_json
                       GTest::gtest_main velbench_warnings)
 target_compile_definitions(integration_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

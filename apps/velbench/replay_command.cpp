@@ -10,7 +10,9 @@
 
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/drive_cycle.hpp"
+#include "velbench/io/bench_config.hpp"
 #include "velbench/io/vehicle_config.hpp"
+#include "velbench/replay/vel_replay.hpp"
 #include "velbench/vehicle/street_model.hpp"
 
 namespace velbench::app {
@@ -78,11 +80,50 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
 }
 
+int RunVel(const ReplayOptions& o) {
+  if (o.level != 2) throw std::invalid_argument("replay --bench vel: only --level 2 is available so far");
+  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
+  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
+  const scenario::BenchSetup setup =
+      scenario::BenchSetup::FromConfig(io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config));
+  replay::VelReplayOptions opt;
+  opt.stop = o.stop;
+  const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, cycle, opt);
+  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, r.series);
+  auto metric = [](const replay::SignalMetrics& m) { return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}}; };
+  if (o.json) {
+    nlohmann::json j = {{"bench", "vel"}, {"level", 2}, {"cycle", r.cycle}, {"vehicle", r.vehicle}, {"steps", r.steps},
+                        {"wall_s", r.wall_s}, {"duration_s", r.duration_s}, {"interrupted", r.interrupted},
+                        {"tripped", r.tripped}, {"trip_reason", r.trip_reason},
+                        {"metrics", {{"wheel_speed_fl", metric(r.wheel_speed_fl)}, {"wheel_speed_fr", metric(r.wheel_speed_fr)},
+                                     {"drive_moment", metric(r.drive_moment)}, {"mech_power", metric(r.mech_power)}}},
+                        {"energy", {{"street_j", r.street_energy_j}, {"bench_j", r.bench_energy_j}, {"diff_pct", r.energy_diff_pct}}}};
+    if (!o.csv.empty()) j["csv"] = o.csv;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("replay %s on the VEL bench, level 2 (LQI*, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
+                r.cycle.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
+    std::printf("  %-16s %12s %14s\n", "bench vs street", "Pearson", "RMSE");
+    std::printf("  %-16s %12.7f %11.4f rad/s\n", "wheel speed FL", r.wheel_speed_fl.pearson, r.wheel_speed_fl.rmse);
+    std::printf("  %-16s %12.7f %11.4f rad/s\n", "wheel speed FR", r.wheel_speed_fr.pearson, r.wheel_speed_fr.rmse);
+    std::printf("  %-16s %12.7f %11.4f N·m (motor level)\n", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
+    std::printf("  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
+    std::printf("  energy           street %.4f kWh, bench %.4f kWh, difference %+.3f %%\n", r.street_energy_j / 3.6e6,
+                r.bench_energy_j / 3.6e6, r.energy_diff_pct);
+    if (r.tripped) std::printf("  SAFETY TRIP      %s\n", r.trip_reason.c_str());
+    if (r.interrupted) std::printf("  INTERRUPTED      after %.1f s\n", r.duration_s);
+    if (!o.csv.empty()) std::printf("  time series      %s (%zu rows)\n", o.csv.c_str(), r.series.rows());
+  }
+  return r.interrupted ? kExitInterrupted : 0;
+}
+
 }  // namespace
 
 int RunReplay(const ReplayOptions& o) {
-  if (o.model != "street") throw std::invalid_argument("replay: only --model street is available (the bench replay follows)");
   if (o.cycle.empty()) throw std::invalid_argument("replay: --cycle NAME|FILE is required");
+  if (o.bench == "vel") return RunVel(o);
+  if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel");
+  if (o.model != "street") throw std::invalid_argument("replay: --model must be street (or use --bench vel)");
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
   const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
   vehicle::StreetOptions opt;
@@ -113,6 +154,9 @@ int RunReplay(const ReplayOptions& o) {
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   CLI::App* cmd = app.add_subcommand("replay", "Replay a drive cycle through a model (street: ch. 2)");
   cmd->add_option("--model", o.model, "street (default)");
+  cmd->add_option("--bench", o.bench, "vel: replay on the simulated VEL bench (model level 2)");
+  cmd->add_option("--level", o.level, "VEL model level (2)");
+  cmd->add_option("--config", o.config, "bench configuration for --bench vel")->check(CLI::ExistingFile);
   cmd->add_option("--cycle", o.cycle, "a shipped cycle (wltc_class1|2|2_3phase|3a|3b, nedc) or a CSV file");
   cmd->add_option("--vehicle", o.vehicle, "vehicle name (config/vehicles/NAME.yaml) or file (default a_class_research_ev)");
   cmd->add_option("--mode", o.mode, "backward (speed -> moments, default) or forward (driver model)");

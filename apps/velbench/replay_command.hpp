@@ -9,6 +9,9 @@ namespace velbench::app {
 
 struct ReplayOptions {
   std::string model = "street";
+  std::string bench;        ///< "vel": replay on the VEL bench (level 2)
+  int level = 2;
+  std::string config;       ///< bench configuration (default config/bench/default.yaml)
   std::string cycle;
   std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml
   std::string csv;

@@ -26,6 +26,8 @@ driveline:
   axle_inertia_front_kgm2: 3.7e-3
   axle_inertia_rear_kgm2: 3.7e-3
   motor_inertia_kgm2: 0.03
+  gearbox_inertia_kgm2: 0.0524     # Table 4.2: not in eq. 2.5, but the bench's J_Pt2W has it
+  differential_inertia_kgm2: 0.01  # Table 4.2
   gear_ratio: 4
   differential_ratio: 2.5
   front_wheel_drive: true

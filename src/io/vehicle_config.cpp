@@ -51,6 +51,8 @@ vehicle::VehicleParams LoadVehicleConfig(const std::string& path) {
     v.driveline.axle_inertia_front_kgm2 = r.NonNeg("axle_inertia_front_kgm2", 0);
     v.driveline.axle_inertia_rear_kgm2 = r.NonNeg("axle_inertia_rear_kgm2", 0);
     v.driveline.motor_inertia_kgm2 = r.NonNeg("motor_inertia_kgm2", 0);
+    v.driveline.gearbox_inertia_kgm2 = n.NonNegativeOr("gearbox_inertia_kgm2", 0.0);
+    v.driveline.differential_inertia_kgm2 = n.NonNegativeOr("differential_inertia_kgm2", 0.0);
     v.driveline.gear_ratio = r.Pos("gear_ratio", 0);
     v.driveline.differential_ratio = r.Pos("differential_ratio", 0);
     v.driveline.front_wheel_drive = n.BoolOr("front_wheel_drive", true);

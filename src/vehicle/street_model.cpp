@@ -36,10 +36,9 @@ class WheelTireSystem {
   WheelTireSystem(const VehicleParams& v, bool forward)
       : v_(v), r_(v.driveline.wheel_radius_m), front_(v.tire, r_), rear_(v.tire, r_), mf_(v.tire) {
     const auto& d = v.driveline;
-    const double i = d.total_ratio();
     // Forward mode: the powertrain's inertia sits on the driven wheels (the physical counterpart
     // of lambda*); backward mode keeps eq. 2.78 as printed (J_W only).
-    const double pt = forward ? (d.axle_inertia_front_kgm2 + i * i * d.motor_inertia_kgm2) / 2.0 : 0.0;
+    const double pt = forward ? d.powertrain_inertia_at_wheels_kgm2() / 2.0 : 0.0;
     const double rear_axle = forward ? d.axle_inertia_rear_kgm2 / 2.0 : 0.0;
     j_front_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? pt : rear_axle);
     j_rear_ = d.wheel_inertia_kgm2 + (d.front_wheel_drive ? rear_axle : pt);
@@ -259,6 +258,14 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   s.duration_s = static_cast<double>(steps) * h;
 
   CycleCursor cursor(cycle);
+  if (o_.references != nullptr) {
+    ReferenceTrace& trace = *o_.references;
+    trace = ReferenceTrace{};
+    trace.step_s = h;
+    for (auto* v : {&trace.omega_driven_rad_s, &trace.powertrain_moment_nm, &trace.brake_moment_nm, &trace.speed_m_s, &trace.pedal}) {
+      v->reserve(static_cast<std::size_t>(steps));
+    }
+  }
   State x = State::Zero();
   x[kV] = cycle.SpeedAt(0.0);
   x[kWf] = x[kWr] = x[kV] / r;
@@ -377,6 +384,15 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     in.moment_front_nm = brake_front > 0.0 ? m_drive_front - brake_front * oppose(x[kWf]) : m_drive_front;
     in.moment_rear_nm = brake_rear > 0.0 ? m_drive_rear - brake_rear * oppose(x[kWr]) : m_drive_rear;
 
+    if (o_.references != nullptr) {
+      ReferenceTrace& trace = *o_.references;
+      const bool fwd_axle = dl.front_wheel_drive;
+      trace.omega_driven_rad_s.push_back(fwd_axle ? x[kWf] : x[kWr]);
+      trace.powertrain_moment_nm.push_back(m_powertrain);
+      trace.brake_moment_nm.push_back(2.0 * (fwd_axle ? brake_front * oppose(x[kWf]) : brake_rear * oppose(x[kWr])));
+      trace.speed_m_s.push_back(V);
+      trace.pedal.push_back(pedal);
+    }
     // Power at the wheels (eq. 2.80), accumulated over the load interval.
     p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
     block_energy += p_wheel * h;

@@ -30,11 +30,13 @@ class TwoWheelBench {
   explicit TwoWheelBench(const TwoWheelParams& params)
       : differential_(params.differential), sides_{SimulatedWheel(params.left), SimulatedWheel(params.right)} {}
 
-  void Step(const std::array<double, 2>& moment_ref_nm, double drive_moment_nm) {
+  /// `brake_moment_nm`: the car's friction brakes on the driven hubs (total, signed like the
+  /// drive moment it subtracts from); it loads the sides like a negative drive moment.
+  void Step(const std::array<double, 2>& moment_ref_nm, double drive_moment_nm, double brake_moment_nm = 0.0) {
     const double dw = sides_[kLeft].wheel().omega_side_shaft_rad_s() -
                       sides_[kRight].wheel().omega_side_shaft_rad_s();
     friction_nm_ = DifferentialFriction(differential_, dw, drive_moment_nm);
-    const double side_moment = -0.5 * drive_moment_nm;
+    const double side_moment = -0.5 * (drive_moment_nm - brake_moment_nm);
     sides_[kLeft].Step(moment_ref_nm[kLeft], side_moment, friction_nm_);
     sides_[kRight].Step(moment_ref_nm[kRight], side_moment, -friction_nm_);
   }

@@ -43,8 +43,9 @@ inline double GradeResistance(const BodyParams& b, double slope_rad) {
 
 /// lambda* of eq. 2.5 (optionally with the four wheel inertias, spec §15.29).
 inline double RotationalMassFactor(const BodyParams& b, const DrivelineParams& d) {
-  const double i = d.total_ratio();
-  double j = d.axle_inertia_front_kgm2 + d.axle_inertia_rear_kgm2 + i * i * d.motor_inertia_kgm2;
+  // eq. 2.5: J_a,f + J_a,r + (ig iD)^2 J_E, plus J_D and J_g when the vehicle gives them.
+  const double j_driven = d.powertrain_inertia_at_wheels_kgm2();
+  double j = j_driven + (d.front_wheel_drive ? d.axle_inertia_rear_kgm2 : d.axle_inertia_front_kgm2);
   if (d.wheel_inertia_in_lambda) j += 4.0 * d.wheel_inertia_kgm2;
   return 1.0 + j / (b.mass_kg * d.wheel_radius_m * d.wheel_radius_m);
 }

@@ -28,6 +28,7 @@
 //   StreetSummary s = model.Run(io::LoadDriveCycle("wltc_class3b"), &series);
 
 #include <string>
+#include <vector>
 
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
@@ -35,6 +36,16 @@
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::vehicle {
+
+/// Per-step references for the bench (forward mode): what the street car's driven wheels see.
+struct ReferenceTrace {
+  double step_s = 0.0;
+  std::vector<double> omega_driven_rad_s;  ///< driven-wheel speed (both sides, straight driving)
+  std::vector<double> powertrain_moment_nm;  ///< M_drive,ref: powertrain moment at the wheels, total
+  std::vector<double> brake_moment_nm;     ///< friction brake moment on the driven wheels, total
+  std::vector<double> speed_m_s;           ///< vehicle speed
+  std::vector<double> pedal;               ///< accelerator pedal 0..1
+};
 
 struct StreetOptions {
   enum class Mode { kBackward, kForward };
@@ -50,6 +61,7 @@ struct StreetOptions {
   /// between; the wheel/tire states run at every step). 0: every step.
   double load_step_s = 0.01;
   const core::StopFlag* stop = nullptr;  ///< polled every step; the run ends early when set
+  ReferenceTrace* references = nullptr;  ///< filled every step when set
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.

@@ -28,12 +28,24 @@ struct DrivelineParams {
   double axle_inertia_front_kgm2 = 3.7e-3;  ///< J_a,f
   double axle_inertia_rear_kgm2 = 3.7e-3;   ///< J_a,r
   double motor_inertia_kgm2 = 0.03;   ///< J_E
+  /// J_g and J_D: not in eq. 2.5 (ch. 2), but in the bench's J_Pt2W (eq. 4.3); a vehicle that is
+  /// replayed on the bench sets them so that street and bench turn the same powertrain inertia.
+  double gearbox_inertia_kgm2 = 0.0;
+  double differential_inertia_kgm2 = 0.0;
   double gear_ratio = 4.0;            ///< i_g
   double differential_ratio = 2.5;    ///< i_D
   bool front_wheel_drive = true;
   /// lambda* of eq. 2.5 excludes J_W as printed (spec §15.29); true adds 4 J_W / (m r_e^2).
   bool wheel_inertia_in_lambda = false;
   double total_ratio() const { return gear_ratio * differential_ratio; }
+  /// Powertrain inertia reflected to the driven wheels (both sides together):
+  /// J_a + J_D iD^2 + (J_E + J_g) (ig iD)^2, the structure of eq. 4.3 (x2 sides).
+  double powertrain_inertia_at_wheels_kgm2() const {
+    const double i = total_ratio();
+    return (front_wheel_drive ? axle_inertia_front_kgm2 : axle_inertia_rear_kgm2) +
+           differential_inertia_kgm2 * differential_ratio * differential_ratio +
+           (motor_inertia_kgm2 + gearbox_inertia_kgm2) * i * i;
+  }
 };
 
 /// Ficht & Lienkamp rolling resistance with tire temperature (eq. 2.7-2.10).
