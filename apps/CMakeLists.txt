@@ -4,6 +4,7 @@ add_executable(velbench
   velbench/json_format.cpp
   velbench/scenario_command.cpp
   velbench/replay_command.cpp
+  velbench/terminal_progress.cpp
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay nlohmann_json::nlohmann_json velbench_warnings)

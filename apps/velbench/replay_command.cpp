@@ -1,6 +1,7 @@
 #include "velbench/replay_command.hpp"
 
 #include "velbench/scenario_command.hpp"
+#include "velbench/terminal_progress.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -88,7 +89,10 @@ int RunVel(const ReplayOptions& o) {
       scenario::BenchSetup::FromConfig(io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config));
   replay::VelReplayOptions opt;
   opt.stop = o.stop;
+  TerminalProgress progress("replay " + cycle.name + " on the VEL bench", o.quiet);
+  opt.progress = &progress;
   const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, cycle, opt);
+  progress.Done();
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, r.series);
   auto metric = [](const replay::SignalMetrics& m) { return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}}; };
   if (o.json) {
@@ -134,11 +138,14 @@ int RunReplay(const ReplayOptions& o) {
                                                   : vehicle::StreetOptions::WheelIntegrator::kFixed;
   opt.step_s = o.step_s;
   opt.stop = o.stop;
+  TerminalProgress progress("replay " + cycle.name, o.quiet);
+  opt.progress = &progress;
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / o.rate_hz);
   const vehicle::StreetModel model(vehicle, opt);
   core::TimeSeries series;
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);
+  progress.Done();
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   if (o.json) {
     nlohmann::json j = StreetJson(s);
@@ -165,6 +172,7 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   cmd->add_option("--csv", o.csv, "write the time series");
   cmd->add_option("--rate", o.rate_hz, "CSV sample rate in Hz (default 10)");
   cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/street-model.md)");
+  cmd->add_flag("--quiet", o.quiet, "no progress bar on stderr");
   return cmd;
 }
 

@@ -20,6 +20,7 @@ struct ReplayOptions {
   double step_s = 1e-3;
   double rate_hz = 10.0;
   bool json = false;
+  bool quiet = false;  ///< no progress bar
   const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
 };
 

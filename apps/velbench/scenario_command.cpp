@@ -13,6 +13,7 @@
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/json_format.hpp"
 #include "velbench/scenario/scenario_library.hpp"
+#include "velbench/terminal_progress.hpp"
 
 namespace velbench::app {
 namespace {
@@ -85,9 +86,10 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
 }
 
 int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
-                  const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+                  const ScenarioCommandOptions& o, const scenario::RunOptions& run, TerminalProgress& progress) {
   const int requested_draws = o.draws > 0 ? o.draws : 200;
   const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
+  progress.Done();
   const bool interrupted = static_cast<int>(result.size()) < requested_draws ||
                            (!result.empty() && result.back().run.interrupted);
   const int draws = static_cast<int>(result.size());
@@ -135,9 +137,10 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
 }
 
 int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
-                   const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+                   const ScenarioCommandOptions& o, const scenario::RunOptions& run, TerminalProgress& progress) {
   const int draws = o.draws > 0 ? o.draws : 50;
   const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
+  progress.Done();
   if (!o.csv.empty()) {
     io::CsvWriter csv(o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s",
                               "recovery_time_s", "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
@@ -213,12 +216,14 @@ int RunScenarioCommand(const ScenarioCommandOptions& o) {
   run.controller = control::ParseAxleControllerKind(o.controller);
   run.seed = o.seed;
   run.stop = o.stop;
+  TerminalProgress progress("scenario " + o.name, o.quiet);
+  if (entry->kind != scenario::ScenarioKind::kSingleRun) run.progress = &progress;
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   run.record_every = std::max(1, static_cast<int>(std::llround(1.0 / (o.rate_hz * setup.step_s))));
   switch (entry->kind) {
     case scenario::ScenarioKind::kSingleRun: return RunSingle(setup, spec, o, run);
-    case scenario::ScenarioKind::kDelaySweep: return RunDelaySweep(setup, spec, o, run);
-    case scenario::ScenarioKind::kParameterUncertainty: return RunUncertainty(setup, spec, o, run);
+    case scenario::ScenarioKind::kDelaySweep: return RunDelaySweep(setup, spec, o, run, progress);
+    case scenario::ScenarioKind::kParameterUncertainty: return RunUncertainty(setup, spec, o, run, progress);
   }
   return 0;
 }
@@ -234,6 +239,7 @@ CLI::App* AddScenarioCommand(CLI::App& app, ScenarioCommandOptions& o) {
   cmd->add_option("--draws", o.draws, "Monte Carlo draws (delay-sweep 200, param-uncertainty 50 per group)");
   cmd->add_option("--config", o.config, "bench configuration (default: config/bench/default.yaml)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/scenarios.md)");
+  cmd->add_flag("--quiet", o.quiet, "no progress bar on stderr");
   return cmd;
 }
 

@@ -18,6 +18,7 @@ struct ScenarioCommandOptions {
   bool list = false;
   double rate_hz = 1000.0;
   int draws = 0;  ///< Monte Carlo draws (0: the scenario's default)
+  bool quiet = false;  ///< no progress bar
   const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
 };
 

@@ -96,6 +96,7 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
       r.interrupted = true;
       break;
     }
+    core::ReportProgress(o.progress, k, steps);
     const double t = static_cast<double>(k) * h;
     const double w_ref = At(ref.omega_driven_rad_s, ref.step_s, t);
     const double m_ref = At(ref.powertrain_moment_nm, ref.step_s, t);

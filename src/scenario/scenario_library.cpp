@@ -139,6 +139,7 @@ std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec
   run.record_every = 0;
   for (int i = 0; i < draws; ++i) {
     if (options.stop != nullptr && options.stop->requested()) break;
+    if (options.progress != nullptr) options.progress->Update(static_cast<double>(i) / draws);
     const double tm = rng.Uniform(T_m_min_s, T_m_max_s);
     BenchSetup s = setup;
     s.ForBothSides([tm](bench::LoopParams& p) { p.T_m_s = tm; });
@@ -172,6 +173,7 @@ std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, co
     const std::string g = group;
     for (int i = 0; i < draws_per_group; ++i) {
       if (options.stop != nullptr && options.stop->requested()) return out;
+      if (options.progress != nullptr) options.progress->Update(static_cast<double>(out.size()) / (1.0 + 3.0 * draws_per_group));
       const double j = g == "K_Ax" ? 1.0 : rng.Uniform(1.0 - spread, 1.0 + spread);
       const double k = g == "J_Pt2W" ? 1.0 : rng.Uniform(1.0 - spread, 1.0 + spread);
       add(g, j, k);

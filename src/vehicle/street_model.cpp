@@ -324,6 +324,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       }
       break;
     }
+    core::ReportProgress(o_.progress, k, steps);
     const double t = static_cast<double>(k) * h;
     const double V = x[kV];
     if (load_phase == 0) {

@@ -14,6 +14,7 @@
 
 #include <string>
 
+#include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/drive_cycle.hpp"
@@ -27,6 +28,7 @@ struct VelReplayOptions {
   double street_step_s = 1e-3;     ///< street model step; references are interpolated to the bench step
   double compare_rate_hz = 100.0;  ///< samples for the metrics and the CSV
   const core::StopFlag* stop = nullptr;
+  core::ProgressSink* progress = nullptr;
 };
 
 struct SignalMetrics {

@@ -15,6 +15,7 @@
 #include "velbench/bench/safety_monitor.hpp"
 #include "velbench/bench/two_wheel_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
+#include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/bench_config.hpp"
@@ -54,6 +55,7 @@ struct RunOptions {
   std::uint64_t seed = 1;
   int record_every = 10;  ///< steps between recorded rows (10: 1 kHz at 10 kHz); 0: no recording
   const core::StopFlag* stop = nullptr;  ///< checked every step; the run ends early when set
+  core::ProgressSink* progress = nullptr;  ///< Monte Carlo studies report draws done
 };
 
 using core::TimeSeries;

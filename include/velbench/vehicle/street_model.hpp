@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/drive_cycle.hpp"
@@ -62,6 +63,7 @@ struct StreetOptions {
   double load_step_s = 0.01;
   const core::StopFlag* stop = nullptr;  ///< polled every step; the run ends early when set
   ReferenceTrace* references = nullptr;  ///< filled every step when set
+  core::ProgressSink* progress = nullptr;
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.

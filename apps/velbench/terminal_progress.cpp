@@ -1,0 +1,38 @@
+#include "velbench/terminal_progress.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace velbench::app {
+
+TerminalProgress::TerminalProgress(std::string label, bool quiet)
+    : label_(std::move(label)), enabled_(!quiet && isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+
+TerminalProgress::~TerminalProgress() { Done(); }
+
+void TerminalProgress::Done() {
+  if (shown_) {
+    std::fprintf(stderr, "\r%*s\r", 100, "");
+    std::fflush(stderr);
+  }
+  shown_ = false;
+  enabled_ = false;
+}
+
+void TerminalProgress::Update(double f) {
+  if (!enabled_) return;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (elapsed < 1.0 || f <= 0.0) return;
+  const int width = 30;
+  const int filled = static_cast<int>(f * width);
+  char bar[width + 1];
+  for (int i = 0; i < width; ++i) bar[i] = i < filled ? '#' : '.';
+  bar[width] = '\0';
+  const double eta = elapsed * (1.0 - f) / f;
+  std::fprintf(stderr, "\r%s [%s] %5.1f %%  %.0f s elapsed, ~%.0f s left ", label_.c_str(), bar, 100.0 * f, elapsed, eta);
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+}  // namespace velbench::app
