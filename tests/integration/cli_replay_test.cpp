@@ -103,3 +103,20 @@ TEST(CliReplay, SigintWritesCompleteCsvAndPartialSummary) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliReplay, VelBenchJsonHasMetricKeys) {
+  const auto r = velbench::testing::RunCli("replay --bench vel --level 2 --cycle wltc_class1 --json --quiet");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* m : {"wheel_speed_fl", "wheel_speed_fr", "drive_moment", "mech_power"}) {
+    EXPECT_TRUE(j["metrics"][m].contains("pearson")) << m;
+    EXPECT_TRUE(j["metrics"][m].contains("rmse")) << m;
+  }
+  for (const char* k : {"street_j", "bench_j", "diff_pct"}) EXPECT_TRUE(j["energy"].contains(k)) << k;
+  EXPECT_GT(j["steps"].get<long long>(), 10000000);
+  EXPECT_NE(velbench::testing::RunCli("replay --bench vel --level 3 --cycle nedc").status, 0);
+}
+
+}  // namespace
