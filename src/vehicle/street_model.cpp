@@ -297,6 +297,42 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   double block_energy = 0.0, block_time = 0.0, block_motor_w = 0.0, block_v = 0.0;
   const auto oppose = [](double w) { return std::tanh(w / 0.2); };  // brakes oppose rotation
 
+  // The loss chain on the load interval's mean wheel power (eq. 2.83), and the battery on the
+  // battery interval's mean terminal power; each books its energies for its interval.
+  auto close_load_block = [&]() {
+    if (block_time <= 0.0) return;
+    const PowerFlow flow = ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
+                                            block_motor_w / block_time, !forward);
+    if (flow.regen_limited) s.motor_limited_steps += load_every;
+    e.loss_gear_j += flow.loss_gear_w * block_time;
+    e.loss_motor_j += flow.loss_motor_w * block_time;
+    e.loss_inverter_j += flow.loss_inverter_w * block_time;
+    e.loss_brake_j += flow.loss_brake_w * block_time;
+    e.aux_j += flow.aux_w * block_time;
+    e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
+    battery_power_sum += flow.battery_w * block_time;
+    battery_time += block_time;
+    battery_count += load_every;
+    block_energy = block_time = block_motor_w = block_v = 0.0;
+  };
+  auto close_battery_block = [&]() {
+    const double p_mean = battery_power_sum / battery_time;
+    b = battery.StepPower(p_mean, battery_time);
+    if (b.voltage_limited) {
+      ++s.voltage_limited_steps;
+      e.unserved_j += (p_mean - b.power_w) * battery_time;
+    }
+    e.terminal_j += b.power_w * battery_time;
+    e.loss_battery_j += b.loss_w * battery_time;
+    e.battery_j += (b.power_w + b.loss_w) * battery_time;
+    s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
+    s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
+    s.max_current_a = std::max(s.max_current_a, b.current_a);
+    s.min_current_a = std::min(s.min_current_a, b.current_a);
+    battery_power_sum = battery_time = 0.0;
+    battery_count = 0;
+  };
+
   // Countdowns instead of k % n: a 64-bit division per check costs more than the tire step.
   long long load_phase = 0, record_phase = 0, check_phase = 0;
   for (long long k = 0; k < steps; ++k) {
@@ -304,24 +340,9 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       s.interrupted = true;
       s.steps = k;
       s.duration_s = static_cast<double>(k) * h;
-      if (block_time > 0.0 || battery_time > 0.0) {
-        // Book the open intervals so that the balance still closes for the part that ran.
-        const PowerFlow flow = block_time > 0.0 ? ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
-                                                                   block_motor_w / block_time, !forward)
-                                                : PowerFlow{};
-        e.loss_gear_j += flow.loss_gear_w * block_time;
-        e.loss_motor_j += flow.loss_motor_w * block_time;
-        e.loss_inverter_j += flow.loss_inverter_w * block_time;
-        e.loss_brake_j += flow.loss_brake_w * block_time;
-        e.aux_j += flow.aux_w * block_time;
-        e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
-        battery_power_sum += flow.battery_w * block_time;
-        battery_time += block_time;
-        const BatteryStep last = battery.StepPower(battery_power_sum / battery_time, battery_time);
-        e.terminal_j += last.power_w * battery_time;
-        e.loss_battery_j += last.loss_w * battery_time;
-        e.battery_j += (last.power_w + last.loss_w) * battery_time;
-      }
+      // Book the open intervals so that the balance still closes for the part that ran.
+      close_load_block();
+      if (battery_time > 0.0) close_battery_block();
       break;
     }
     core::ReportProgress(o_.progress, k, steps);
@@ -409,38 +430,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
 
     if (++load_phase == load_every || k + 1 == steps) {
       load_phase = 0;
-      // The loss chain on the interval's mean wheel power (eq. 2.83).
-      const PowerFlow flow = ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
-                                              block_motor_w / block_time, !forward);
-      if (flow.regen_limited) s.motor_limited_steps += load_every;
-      e.loss_gear_j += flow.loss_gear_w * block_time;
-      e.loss_motor_j += flow.loss_motor_w * block_time;
-      e.loss_inverter_j += flow.loss_inverter_w * block_time;
-      e.loss_brake_j += flow.loss_brake_w * block_time;
-      e.aux_j += flow.aux_w * block_time;
-      e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
-      // The battery runs on the mean terminal power of its (longer) interval.
-      battery_power_sum += flow.battery_w * block_time;
-      battery_time += block_time;
-      battery_count += load_every;
-      block_energy = block_time = block_motor_w = block_v = 0.0;
-      if (battery_count >= battery_every || k + 1 == steps) {
-        const double p_mean = battery_power_sum / battery_time;
-        b = battery.StepPower(p_mean, battery_time);
-        if (b.voltage_limited) {
-          ++s.voltage_limited_steps;
-          e.unserved_j += (p_mean - b.power_w) * battery_time;
-        }
-        e.terminal_j += b.power_w * battery_time;
-        e.loss_battery_j += b.loss_w * battery_time;
-        e.battery_j += (b.power_w + b.loss_w) * battery_time;
-        s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
-        s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
-        s.max_current_a = std::max(s.max_current_a, b.current_a);
-        s.min_current_a = std::min(s.min_current_a, b.current_a);
-        battery_power_sum = battery_time = 0.0;
-        battery_count = 0;
-      }
+      close_load_block();
+      if (battery_count >= battery_every || k + 1 == steps) close_battery_block();
     }
 
     const bool record_now = record_every > 0 && record_phase == 0;
