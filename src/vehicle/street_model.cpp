@@ -134,12 +134,15 @@ class WheelTireSystem {
       x[blocks[i].u] += blocks[i].y1 - blocks[i].z1 * dv;
     }
     have_step_slip_ = true;
+    quasi_static_undriven_ = !in.forward;
   }
 
   void EndOfStep(State& x) {
     if (have_step_slip_) {  // the fixed-step path: reuse the slip of the step
-      x[kUf] = front_.EndOfStepWithSlip(x[kUf], x[kV], kappa_[0]);
-      x[kUr] = rear_.EndOfStepWithSlip(x[kUr], x[kV], kappa_[1]);
+      // The quasi-steady undriven axle of the backward mode has no relaxation state to update.
+      const int skip = quasi_static_undriven_ ? (v_.driveline.front_wheel_drive ? 1 : 0) : -1;
+      if (skip != 0) x[kUf] = front_.EndOfStepWithSlip(x[kUf], x[kV], kappa_[0]);
+      if (skip != 1) x[kUr] = rear_.EndOfStepWithSlip(x[kUr], x[kV], kappa_[1]);
       have_step_slip_ = false;
       return;
     }
@@ -161,6 +164,7 @@ class WheelTireSystem {
   double kappa_[2] = {0.0, 0.0};  // slip at the start of the current fixed step
   double inv_j_[2] = {0.0, 0.0}, inv_c_ = 0.0;
   bool have_step_slip_ = false;
+  bool quasi_static_undriven_ = false;
 };
 
 // Walks the cycle's samples forward with the model time (the run never goes back), so each
@@ -294,15 +298,19 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
   double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;
   double motor_w = 0.0, m_drive_front = 0.0, m_drive_rear = 0.0, p_wheel = 0.0;
-  double block_energy = 0.0, block_time = 0.0, block_motor_w = 0.0, block_v = 0.0;
+  double block_energy = 0.0, block_time = 0.0, block_v = 0.0;
   const auto oppose = [](double w) { return std::tanh(w / 0.2); };  // brakes oppose rotation
 
   // The loss chain on the load interval's mean wheel power (eq. 2.83), and the battery on the
   // battery interval's mean terminal power; each books its energies for its interval.
   auto close_load_block = [&]() {
     if (block_time <= 0.0) return;
+    // Wheel energy and distance are booked per interval too (the per-step sums, grouped).
+    e.wheel_j += block_energy;
+    (block_energy >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += block_energy;
+    s.distance_m += block_v;  // left rectangle of V over the steps
     const PowerFlow flow = ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
-                                            block_motor_w / block_time, !forward);
+                                            motor_w, !forward);
     if (flow.regen_limited) s.motor_limited_steps += load_every;
     e.loss_gear_j += flow.loss_gear_w * block_time;
     e.loss_motor_j += flow.loss_motor_w * block_time;
@@ -313,7 +321,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     battery_power_sum += flow.battery_w * block_time;
     battery_time += block_time;
     battery_count += load_every;
-    block_energy = block_time = block_motor_w = block_v = 0.0;
+    block_energy = block_time = block_v = 0.0;
   };
   auto close_battery_block = [&]() {
     const double p_mean = battery_power_sum / battery_time;
@@ -419,14 +427,10 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
     block_energy += p_wheel * h;
     block_time += h;
-    block_motor_w += motor_w * h;
     block_v += V * h;
-    e.wheel_j += p_wheel * h;
-    (p_wheel >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += p_wheel * h;
     if (brake_front > 0.0 || brake_rear > 0.0) {
       e.friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
     }
-    s.distance_m += V * h;  // left rectangle; V is piecewise linear in backward mode
 
     if (++load_phase == load_every || k + 1 == steps) {
       load_phase = 0;
