@@ -85,9 +85,13 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   const auto steps = static_cast<long long>(std::floor(duration / h + 1e-9));
   const long long compare_every = std::max(1LL, std::llround(1.0 / (o.compare_rate_hz * h)));
   const long long battery_every = std::max(1LL, std::llround(0.1 / h));
-  std::vector<double> s_wfl, s_wfr, s_m, s_p, b_wfl, b_wfr, b_m, b_p;
+  // Street side (s_) and bench side (b_) at the comparison rate; both wheels share one reference.
+  std::vector<double> s_w, s_m, s_p, b_wfl, b_wfr, b_m, b_p;
+  const auto samples = static_cast<std::size_t>(steps / compare_every + 1);
+  for (auto* v : {&s_w, &s_m, &s_p, &b_wfl, &b_wfr, &b_m, &b_p}) v->reserve(samples);
   r.series.columns = {"t_s", "w_ref_rad_s", "w_hub_left_rad_s", "w_hub_right_rad_s", "M_drive_ref_nm",
                       "M_drive_cmd_nm", "M_hub_sum_nm", "M_brake_nm", "P_street_w", "P_bench_w"};
+  r.series.values.reserve(samples * r.series.columns.size());
   double battery_power_sum = 0.0, battery_time = 0.0;
   long long phase_compare = 0, phase_battery = 0;
 
@@ -126,8 +130,7 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
       const double w_l = bench.side(bench::kLeft).wheel().omega_hub_rad_s();
       const double w_r = bench.side(bench::kRight).wheel().omega_hub_rad_s();
       const double p_street = m_ref * w_ref;
-      s_wfl.push_back(w_ref);
-      s_wfr.push_back(w_ref);
+      s_w.push_back(w_ref);
       b_wfl.push_back(w_l);
       b_wfr.push_back(w_r);
       s_m.push_back(m_ref / ratio);  // motor-level driving moment: street vs bench command
@@ -146,8 +149,8 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
     r.bench_energy_j += (b.power_w + b.loss_w) * battery_time;
   }
   r.duration_s = static_cast<double>(r.steps) * h;
-  r.wheel_speed_fl = Compare(s_wfl, b_wfl);
-  r.wheel_speed_fr = Compare(s_wfr, b_wfr);
+  r.wheel_speed_fl = Compare(s_w, b_wfl);
+  r.wheel_speed_fr = Compare(s_w, b_wfr);
   r.drive_moment = Compare(s_m, b_m);
   r.mech_power = Compare(s_p, b_p);
   r.energy_diff_pct = r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;

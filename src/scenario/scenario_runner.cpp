@@ -69,6 +69,7 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
   // Recovery: the last time after the event at which |e - e_end| >= 0.1; e_end is known only at
   // the end, so record e after the event at the recording-independent 1 kHz decimation.
   std::vector<double> after_event;
+  if (has_event) after_event.reserve(static_cast<std::size_t>(std::max(0.0, T - t_ev) / 1e-3) + 2);
   const int recovery_decimation = std::max(1, static_cast<int>(std::llround(1e-3 / h)));
   double sum_m2 = 0.0, sum_e2 = 0.0, sum_e2_after = 0.0;
   std::int64_t n_after = 0;

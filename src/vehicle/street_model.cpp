@@ -150,7 +150,6 @@ class WheelTireSystem {
     x[kUr] = rear_.EndOfStep(x[kUr], x[kV], x[kWr]);
   }
 
-  double front_force(const State& x) const { return front_.Force(x[kUf], x[kV], x[kWf]); }
   double front_slip() const { return front_.slip(); }
   double j_front() const { return j_front_; }
   double j_rear() const { return j_rear_; }

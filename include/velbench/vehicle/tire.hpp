@@ -58,10 +58,6 @@ class TransientTire {
   double Force(double u, double v, double omega) const {
     return MagicFormula(p_.B_x, p_.C_x, p_.D_x_n, p_.E_x, TransientSlip(u, v, omega));
   }
-  /// Force and dF/dkappa' at the same point.
-  void ForceAndSlope(double u, double v, double omega, double* force, double* slope) const {
-    MagicFormulaWithSlope(p_.B_x, p_.C_x, p_.D_x_n, p_.E_x, TransientSlip(u, v, omega), force, slope);
-  }
   /// After a step: deflection limit below V_low (2.25), then sigma from the new kappa' (2.26;
   /// kappa' of the previous step avoids an algebraic loop). Returns the possibly clamped u.
   double EndOfStep(double u, double v, double omega) {
