@@ -15,6 +15,7 @@ add_library(velbench_core
   io/config_reader.cpp
   io/bench_config.cpp
   io/csv_writer.cpp
+  io/text_fields.cpp
   io/drive_cycle.cpp
   bench/simulated_wheel.cpp
   bench/safety_monitor.cpp
@@ -37,10 +38,55 @@ add_library(velbench_vehicle
   vehicle/battery.cpp
   vehicle/powertrain.cpp
   vehicle/street_model.cpp
+  vehicle/energy_meter.cpp
   io/vehicle_config.cpp
 )
 target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE velbench_warnings)
 
 # Replay of drive cycles on the VEL bench (model levels, ch. 5).
-add_library(velbench_replay replay/vel_replay.cpp)
-target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle PRIVATE velbench_warnings)
+add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
+target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can PRIVATE velbench_lcm velbench_warnings)
+
+# LCM telemetry (liblcm-dev 1.3.1, no CMake config: pkg-config). Types in lcmtypes/velbench/*.lcm
+# are generated at build time: C++ headers for velbench_lcmtypes, Python for tests/peer scripts.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+# Prefer the distribution's lcm-gen matching liblcm (a pip/pyenv lcm-gen may be first on PATH).
+find_program(LCM_GEN lcm-gen HINTS /usr/bin NO_DEFAULT_PATH)
+find_program(LCM_GEN lcm-gen REQUIRED)
+execute_process(COMMAND ${LCM_GEN} --version OUTPUT_VARIABLE _velbench_lcm_gen_version OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT _velbench_lcm_gen_version MATCHES "${LCM_VERSION}")
+  message(WARNING "${LCM_GEN} is '${_velbench_lcm_gen_version}' but liblcm is ${LCM_VERSION}; set -DLCM_GEN=")
+endif()
+set(VELBENCH_LCM_TYPES bench_state_t energy_state_t bench_status_t)
+set(_velbench_lcm_src "${PROJECT_SOURCE_DIR}/lcmtypes/velbench")
+set(_velbench_lcm_out "${PROJECT_BINARY_DIR}/lcmtypes")
+set(_velbench_lcm_inputs)
+set(_velbench_lcm_outputs "${_velbench_lcm_out}/python/velbench/__init__.py")
+foreach(t IN LISTS VELBENCH_LCM_TYPES)
+  list(APPEND _velbench_lcm_inputs "${_velbench_lcm_src}/${t}.lcm")
+  list(APPEND _velbench_lcm_outputs "${_velbench_lcm_out}/include/velbench/${t}.hpp"
+                                    "${_velbench_lcm_out}/python/velbench/${t}.py")
+endforeach()
+add_custom_command(
+  OUTPUT ${_velbench_lcm_outputs}
+  # Start clean: lcm-gen appends to an existing python __init__.py and keeps removed types.
+  COMMAND ${CMAKE_COMMAND} -E rm -rf "${_velbench_lcm_out}/include/velbench" "${_velbench_lcm_out}/python/velbench"
+  COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath "${_velbench_lcm_out}/include"
+                     --python --ppath "${_velbench_lcm_out}/python" ${_velbench_lcm_inputs}
+  DEPENDS ${_velbench_lcm_inputs}
+  COMMENT "lcm-gen: velbench LCM types (C++ and Python)"
+  VERBATIM)
+add_custom_target(velbench_lcmtypes_gen DEPENDS ${_velbench_lcm_outputs})
+add_library(velbench_lcmtypes INTERFACE)
+target_include_directories(velbench_lcmtypes SYSTEM INTERFACE "${_velbench_lcm_out}/include")
+target_link_libraries(velbench_lcmtypes INTERFACE PkgConfig::LCM)
+add_dependencies(velbench_lcmtypes velbench_lcmtypes_gen)
+set_target_properties(velbench_lcmtypes PROPERTIES VELBENCH_PYTHON_DIR "${_velbench_lcm_out}/python")
+
+add_library(velbench_lcm io/lcm_log_writer.cpp)
+target_link_libraries(velbench_lcm PUBLIC velbench_core velbench_lcmtypes PkgConfig::LCM PRIVATE velbench_warnings)
+
+# CAN: DBC databases, candump logs and maneuver files for replay (ch. 5, model level 1).
+add_library(velbench_can io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp)
+target_link_libraries(velbench_can PUBLIC velbench_core PRIVATE velbench_warnings)

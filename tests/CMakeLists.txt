@@ -21,11 +21,45 @@ velbench_unit_test(vehicle_test unit/battery_test.cpp unit/vehicle_blocks_test.c
 # Integration tests: closed loops in lockstep time and the CLI as a separate process.
 add_executable(integration_test integration/single_wheel_loop_test.cpp integration/cli_analyze_test.cpp
                integration/scenarios_test.cpp integration/cli_scenario_test.cpp
-               integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp)
-target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay nlohmann_json::nlohmann_json
+               integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp
+               integration/cli_bench_replay_test.cpp)
+target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_lcm nlohmann_json::nlohmann_json
                       GTest::gtest_main velbench_warnings)
 target_compile_definitions(integration_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VELBENCH_CLI="$<TARGET_FILE:velbench>")
 add_dependencies(integration_test velbench)
 gtest_discover_tests(integration_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# LCM telemetry: log writer unit test, and a Python (lcm.EventLog) decode of a log written by
+# the small lcm_log_sample tool, with the generated Python bindings on PYTHONPATH.
+add_executable(lcm_test unit/lcm_log_writer_test.cpp)
+target_link_libraries(lcm_test PRIVATE velbench_lcm GTest::gtest_main velbench_warnings)
+gtest_discover_tests(lcm_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(lcm_log_sample integration/lcm_log_sample.cpp)
+target_link_libraries(lcm_log_sample PRIVATE velbench_lcm velbench_warnings)
+find_program(VELBENCH_PYTHON3 python3 REQUIRED)
+add_test(NAME lcm_log_decode_py
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/lcm_log_decode.py
+                 --writer $<TARGET_FILE:lcm_log_sample> --log ${CMAKE_CURRENT_BINARY_DIR}/lcm_log_sample.lcmlog)
+set_tests_properties(lcm_log_decode_py PROPERTIES LABELS integration SKIP_RETURN_CODE 77
+                     ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
+
+# CAN I/O: DBC, candump and maneuver-file unit tests, and a cross-check of the DBC decoding
+# against cantools (the script encodes random values, dbc_decode_tool decodes them).
+add_executable(can_io_test unit/dbc_test.cpp unit/candump_log_test.cpp unit/maneuver_file_test.cpp)
+target_link_libraries(can_io_test PRIVATE velbench_can GTest::gtest_main velbench_warnings)
+target_compile_definitions(can_io_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(can_io_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(dbc_decode_tool integration/dbc_decode_tool.cpp)
+target_link_libraries(dbc_decode_tool PRIVATE velbench_can velbench_warnings)
+find_program(VELBENCH_PYTHON3 python3 REQUIRED)
+add_test(NAME dbc_crosscheck_cantools
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/dbc_crosscheck.py
+                 --tool $<TARGET_FILE:dbc_decode_tool> --dbc ${PROJECT_SOURCE_DIR}/config/can/velbench.dbc
+                 --log ${CMAKE_CURRENT_BINARY_DIR}/dbc_crosscheck.log)
+set_tests_properties(dbc_crosscheck_cantools PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+
+# The HTML report of a bench replay (scripts/replay_report.py, matplotlib) on synthetic runs.
+add_test(NAME replay_report_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/replay_report_test.py)
+set_tests_properties(replay_report_py PROPERTIES LABELS integration)

@@ -8,7 +8,10 @@
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/io/config_reader.hpp"
+#include "velbench/io/candump_log.hpp"
+#include "velbench/io/dbc.hpp"
 #include "velbench/io/drive_cycle.hpp"
+#include "velbench/io/maneuver_file.hpp"
 
 namespace {
 
@@ -50,6 +53,15 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("replay")) return velbench::app::RunReplay(replay);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
+    return 2;
+  } catch (const velbench::io::ManeuverFileError& e) {
+    std::fprintf(stderr, "velbench: maneuver file error: %s\n", e.what());
+    return 2;
+  } catch (const velbench::io::DbcError& e) {
+    std::fprintf(stderr, "velbench: DBC error: %s\n", e.what());
+    return 2;
+  } catch (const velbench::io::CandumpError& e) {
+    std::fprintf(stderr, "velbench: candump log error: %s\n", e.what());
     return 2;
   } catch (const velbench::io::ConfigError& e) {
     std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());

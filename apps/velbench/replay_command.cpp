@@ -13,7 +13,6 @@
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/vehicle_config.hpp"
-#include "velbench/replay/vel_replay.hpp"
 #include "velbench/vehicle/street_model.hpp"
 
 namespace velbench::app {
@@ -81,51 +80,11 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
 }
 
-int RunVel(const ReplayOptions& o) {
-  if (o.level != 2) throw std::invalid_argument("replay --bench vel: only --level 2 is available so far");
-  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
-  const scenario::BenchSetup setup =
-      scenario::BenchSetup::FromConfig(io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config));
-  replay::VelReplayOptions opt;
-  opt.stop = o.stop;
-  TerminalProgress progress("replay " + cycle.name + " on the VEL bench", o.quiet);
-  opt.progress = &progress;
-  const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, cycle, opt);
-  progress.Done();
-  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, r.series);
-  auto metric = [](const replay::SignalMetrics& m) { return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}}; };
-  if (o.json) {
-    nlohmann::json j = {{"bench", "vel"}, {"level", 2}, {"cycle", r.cycle}, {"vehicle", r.vehicle}, {"steps", r.steps},
-                        {"wall_s", r.wall_s}, {"duration_s", r.duration_s}, {"interrupted", r.interrupted},
-                        {"tripped", r.tripped}, {"trip_reason", r.trip_reason},
-                        {"metrics", {{"wheel_speed_fl", metric(r.wheel_speed_fl)}, {"wheel_speed_fr", metric(r.wheel_speed_fr)},
-                                     {"drive_moment", metric(r.drive_moment)}, {"mech_power", metric(r.mech_power)}}},
-                        {"energy", {{"street_j", r.street_energy_j}, {"bench_j", r.bench_energy_j}, {"diff_pct", r.energy_diff_pct}}}};
-    if (!o.csv.empty()) j["csv"] = o.csv;
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::printf("replay %s on the VEL bench, level 2 (LQI*, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
-                r.cycle.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
-    std::printf("  %-16s %12s %14s\n", "bench vs street", "Pearson", "RMSE");
-    std::printf("  %-16s %12.7f %11.4f rad/s\n", "wheel speed FL", r.wheel_speed_fl.pearson, r.wheel_speed_fl.rmse);
-    std::printf("  %-16s %12.7f %11.4f rad/s\n", "wheel speed FR", r.wheel_speed_fr.pearson, r.wheel_speed_fr.rmse);
-    std::printf("  %-16s %12.7f %11.4f N·m (motor level)\n", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
-    std::printf("  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
-    std::printf("  energy           street %.4f kWh, bench %.4f kWh, difference %+.3f %%\n", r.street_energy_j / 3.6e6,
-                r.bench_energy_j / 3.6e6, r.energy_diff_pct);
-    if (r.tripped) std::printf("  SAFETY TRIP      %s\n", r.trip_reason.c_str());
-    if (r.interrupted) std::printf("  INTERRUPTED      after %.1f s\n", r.duration_s);
-    if (!o.csv.empty()) std::printf("  time series      %s (%zu rows)\n", o.csv.c_str(), r.series.rows());
-  }
-  return r.interrupted ? kExitInterrupted : 0;
-}
-
 }  // namespace
 
 int RunReplay(const ReplayOptions& o) {
-  if (o.cycle.empty()) throw std::invalid_argument("replay: --cycle NAME|FILE is required");
-  if (o.bench == "vel") return RunVel(o);
+  if (o.cycle.empty() && o.maneuver.empty()) throw std::invalid_argument("replay: --cycle NAME|FILE is required");
+  if (o.bench == "vel") return RunBenchReplay(o);
   if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel");
   if (o.model != "street") throw std::invalid_argument("replay: --model must be street (or use --bench vel)");
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
@@ -140,8 +99,9 @@ int RunReplay(const ReplayOptions& o) {
   opt.stop = o.stop;
   TerminalProgress progress("replay " + cycle.name, o.quiet);
   opt.progress = &progress;
-  if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / o.rate_hz);
+  const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
+  if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
+  opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / rate_hz);
   const vehicle::StreetModel model(vehicle, opt);
   core::TimeSeries series;
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);
@@ -161,8 +121,14 @@ int RunReplay(const ReplayOptions& o) {
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   CLI::App* cmd = app.add_subcommand("replay", "Replay a drive cycle through a model (street: ch. 2)");
   cmd->add_option("--model", o.model, "street (default)");
-  cmd->add_option("--bench", o.bench, "vel: replay on the simulated VEL bench (model level 2)");
-  cmd->add_option("--level", o.level, "VEL model level (2)");
+  cmd->add_option("--bench", o.bench, "vel: replay on the simulated VEL bench (docs/replay.md)");
+  cmd->add_option("--level", o.level, "VEL model level: 2 (street model makes the references, default) or 1 (maneuver file)");
+  cmd->add_option("--maneuver", o.maneuver, "level 1: maneuver CSV (docs/replay.md); --cycle FILE does the same")->check(CLI::ExistingFile);
+  cmd->add_option("--pedal-log", o.pedal_log, "level 1: candump log whose pedal signal replaces the file's pedal")->check(CLI::ExistingFile);
+  cmd->add_option("--dbc", o.dbc, "DBC for --pedal-log (default config/can/velbench.dbc)")->check(CLI::ExistingFile);
+  cmd->add_option("--pedal-signal", o.pedal_signal, "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
+  cmd->add_option("--lcm-log", o.lcm_log, "bench: write an LCM log (lcm-logplayer, lcm-spy; lcmtypes/velbench)");
+  cmd->add_option("--report", o.report, "bench: write an HTML report with plots (python3 + matplotlib)");
   cmd->add_option("--config", o.config, "bench configuration for --bench vel")->check(CLI::ExistingFile);
   cmd->add_option("--cycle", o.cycle, "a shipped cycle (wltc_class1|2|2_3phase|3a|3b, nedc) or a CSV file");
   cmd->add_option("--vehicle", o.vehicle, "vehicle name (config/vehicles/NAME.yaml) or file (default a_class_research_ev)");
@@ -170,7 +136,7 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   cmd->add_option("--step", o.step_s, "model step in s (default 1e-3)");
   cmd->add_option("--integrator", o.integrator, "wheel/tire states: fixed (linearly implicit Euler, default) or arkode");
   cmd->add_option("--csv", o.csv, "write the time series");
-  cmd->add_option("--rate", o.rate_hz, "CSV sample rate in Hz (default 10)");
+  cmd->add_option("--rate", o.rate_hz, "CSV (and LCM log) sample rate in Hz (default 10 street, 100 bench)");
   cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/street-model.md)");
   cmd->add_flag("--quiet", o.quiet, "no progress bar on stderr");
   return cmd;

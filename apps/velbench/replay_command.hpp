@@ -9,8 +9,14 @@ namespace velbench::app {
 
 struct ReplayOptions {
   std::string model = "street";
-  std::string bench;        ///< "vel": replay on the VEL bench (level 2)
+  std::string bench;        ///< "vel": replay on the VEL bench (levels 1 and 2)
   int level = 2;
+  std::string maneuver;     ///< level 1: maneuver file (--cycle FILE works too)
+  std::string pedal_log;    ///< level 1: candump log as the pedal source
+  std::string dbc;          ///< DBC for --pedal-log (default config/can/velbench.dbc)
+  std::string pedal_signal = "VCU_Pedal.AccelPedal";
+  std::string lcm_log;      ///< LCM log of the bench replay
+  std::string report;       ///< HTML report of the bench replay
   std::string config;       ///< bench configuration (default config/bench/default.yaml)
   std::string cycle;
   std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml
@@ -18,7 +24,7 @@ struct ReplayOptions {
   std::string mode = "backward";
   std::string integrator = "fixed";
   double step_s = 1e-3;
-  double rate_hz = 10.0;
+  double rate_hz = 0.0;      ///< CSV rate; 0: 10 Hz street, 100 Hz bench
   bool json = false;
   bool quiet = false;  ///< no progress bar
   const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
@@ -26,6 +32,8 @@ struct ReplayOptions {
 
 /// `velbench replay --model street`: a drive cycle through the street vehicle model (ch. 2).
 int RunReplay(const ReplayOptions& options);
+/// `velbench replay --bench vel`: the VEL bench follows level-1 or level-2 references.
+int RunBenchReplay(const ReplayOptions& options);
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& options);
 
 }  // namespace velbench::app

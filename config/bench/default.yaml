@@ -25,7 +25,7 @@ drive:                      # eq. 4.5
 
 sensor:                     # eq. 4.6
   T_m_s: 7.0e-4             # measurement dead time
-  encoder_counts_per_rev: 0 # 0 = ideal speed measurement
+  encoder_counts_per_rev: 2097152  # sin/cos encoder, 2048 lines x 1024 interpolation (0 = ideal)
 
 differential:               # eq. 4.1 (optional section; these are the defaults)
   M_F0_nm: 0.5

@@ -1,4 +1,5 @@
 #include "velbench/io/drive_cycle.hpp"
+#include "velbench/io/text_fields.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -57,48 +58,6 @@ std::string AllAccepted() {
   return Accepted(Quantity::kTime) + ", " + Accepted(Quantity::kSpeed) + ", " + Accepted(Quantity::kRoad);
 }
 
-std::string_view Trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t");
-  return s.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                             : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-// The whole cell must be a number; from_chars also accepts "nan"/"inf", which the caller rejects
-// separately so the message can say "not finite" rather than "not a number".
-bool ParseNumber(std::string_view cell, double& out) {
-  if (cell.size() > 1 && cell.front() == '+' && cell[1] != '-' && cell[1] != '+') cell.remove_prefix(1);
-  if (cell.empty()) return false;
-  const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), out);
-  return res.ec == std::errc() && res.ptr == cell.data() + cell.size();
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  return out;
-}
-
-std::string Format(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
-
 std::string JoinQuoted(const std::vector<std::string_view>& cells) {
   std::string out;
   for (const auto& c : cells) {
@@ -140,14 +99,6 @@ std::vector<double> SlopeFromElevation(const std::vector<double>& t, const std::
   return slope;
 }
 
-// "file:line: problem", or "file: problem" when the problem is not on one line. Built with append:
-// GCC 12 reports a false -Wrestrict on `":" + std::to_string(line)`.
-std::string ErrorText(const std::string& file, int line, const std::string& message) {
-  std::string out = file;
-  if (line > 0) out.append(":").append(std::to_string(line));
-  return out.append(": ").append(message);
-}
-
 }  // namespace
 
 DriveCycleError::DriveCycleError(const std::string& file, int line, const std::string& message)
@@ -182,7 +133,7 @@ DriveCycle DriveCycle::Truncated(double end_s, const std::string& new_name) cons
   const auto keep = static_cast<std::size_t>(std::upper_bound(time_s.begin(), time_s.end(), end_s) -
                                              time_s.begin());
   if (keep < 2) {
-    throw DriveCycleError(source, 0, "'" + name + "' truncated at " + Format(end_s) +
+    throw DriveCycleError(source, 0, "'" + name + "' truncated at " + FormatShortest(end_s) +
                                          " s keeps fewer than two samples");
   }
   DriveCycle out;
@@ -217,15 +168,12 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   std::string prev_time_text;
   int prev_line = 0;
 
-  std::string line;
   int line_no = 0;
   auto error = [&](const std::string& problem) { return DriveCycleError(path, line_no, problem); };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files from spreadsheets
-    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string_view text = Trim(line);
-    if (text.empty() || text.front() == '#') continue;
+  SignificantLines lines(in);
+  std::string_view text;
+  while (lines.Next(text)) {
+    line_no = lines.line();
 
     if (header.empty()) {
       header_line = std::string(text);

@@ -134,6 +134,7 @@ vehicle::VehicleParams LoadVehicleConfig(const std::string& path) {
     const Reader r{*n, false};
     v.driver.kp_per_s = r.NonNeg("kp_per_s", v.driver.kp_per_s);
     v.driver.ki_per_s2 = r.NonNeg("ki_per_s2", v.driver.ki_per_s2);
+    v.driver.preview_window_s = r.NonNeg("preview_window_s", v.driver.preview_window_s);
     n->RejectUnknownKeys();
   }
   v.ambient_K = root.PositiveOr("ambient_K", v.ambient_K);

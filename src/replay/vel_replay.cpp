@@ -1,22 +1,14 @@
 #include "velbench/replay/vel_replay.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-#include "velbench/vehicle/battery.hpp"
-#include "velbench/vehicle/powertrain.hpp"
-#include "velbench/vehicle/street_model.hpp"
+#include "velbench/vehicle/energy_meter.hpp"
 
 namespace velbench::replay {
 namespace {
-
-// Slope of a uniformly sampled trace at t (the interval containing t).
-double SlopeAt(const std::vector<double>& v, double step_s, double t) {
-  const auto i = static_cast<std::size_t>(t / step_s);
-  if (i + 1 >= v.size()) return 0.0;
-  return (v[i + 1] - v[i]) / step_s;
-}
 
 // Linear interpolation in a uniformly sampled trace.
 double At(const std::vector<double>& v, double step_s, double t) {
@@ -27,7 +19,27 @@ double At(const std::vector<double>& v, double step_s, double t) {
   return v[i] + f * (v[i + 1] - v[i]);
 }
 
+// Slope of a uniformly sampled trace at t (the interval containing t).
+double SlopeAt(const std::vector<double>& v, double step_s, double t) {
+  const auto i = static_cast<std::size_t>(t / step_s);
+  if (i + 1 >= v.size()) return 0.0;
+  return (v[i + 1] - v[i]) / step_s;
+}
+
+long long EverySteps(double rate_hz, double step_s) {
+  if (!(rate_hz > 0.0)) throw std::invalid_argument("replay: sample rates must be > 0");
+  return std::max(1LL, std::llround(1.0 / (rate_hz * step_s)));
+}
+
 }  // namespace
+
+const std::vector<std::string>& ReplaySeriesColumns() {
+  static const std::vector<std::string> columns = {
+      "t_s", "speed_m_s", "pedal", "w_ref_fl_rad_s", "w_ref_fr_rad_s", "w_hub_fl_rad_s", "w_hub_fr_rad_s",
+      "M_drive_ref_nm", "M_drive_bench_nm", "M_hub_sum_nm", "M_brake_nm", "M_machine_fl_nm", "M_machine_fr_nm",
+      "P_street_w", "P_bench_w", "soc_street", "soc_bench"};
+  return columns;
+}
 
 SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) throw std::invalid_argument("Compare: series of different length");
@@ -50,26 +62,14 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
 }
 
 VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
-                             const io::DriveCycle& cycle, const VelReplayOptions& o) {
+                             const BenchReferences& ref, const VelReplayOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   VelReplayResult r;
-  r.cycle = cycle.name;
+  r.name = ref.name;
   r.vehicle = vehicle.name;
+  r.level = ref.level;
+  r.interrupted = ref.interrupted;
 
-  // 1. Street model, forward, with its driver model: the references.
-  vehicle::ReferenceTrace ref;
-  vehicle::StreetOptions so;
-  so.mode = vehicle::StreetOptions::Mode::kForward;
-  so.step_s = o.street_step_s;
-  so.record_interval_s = 0.0;
-  so.references = &ref;
-  so.stop = o.stop;
-  const vehicle::StreetSummary street = vehicle::StreetModel(vehicle, so).Run(cycle);
-  r.street_wall_s = street.wall_s;
-  r.street_energy_j = street.energy.battery_j;
-  if (street.interrupted) r.interrupted = true;
-
-  // 2. The bench follows them.
   const double h = setup.step_s;
   const double ratio = vehicle.driveline.total_ratio();
   // The hub torque sensors see what crosses the hubs: on the street that is the powertrain moment
@@ -80,20 +80,26 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   bench::TwoWheelBench bench(setup.bench);
   control::AxleController ctl(o.controller, setup.gains, setup.limits, setup.moment, h);
   bench::SafetyMonitor monitor(setup.safety, h);
-  vehicle::Battery battery(vehicle.battery, vehicle.initial_soc, vehicle.ambient_K);
-  const double duration = static_cast<double>(ref.omega_driven_rad_s.size()) * ref.step_s;
+  // The energy chain on the bench's quantities (the friction brakes took their share physically),
+  // and the same chain on the references' (level 1 has no other; level 2 checks the street
+  // model's own figure with it and uses it when the run is stopped early).
+  const vehicle::EnergyMeterOptions meter_options{.split_braking = false};
+  vehicle::EnergyMeter bench_meter(vehicle, h, meter_options);
+  vehicle::EnergyMeter reference_meter(vehicle, h, meter_options);
+  const bool reference_soc = !ref.soc.empty();
+  const double duration = ref.duration_s;
   const auto steps = static_cast<long long>(std::floor(duration / h + 1e-9));
-  const long long compare_every = std::max(1LL, std::llround(1.0 / (o.compare_rate_hz * h)));
-  const long long battery_every = std::max(1LL, std::llround(0.1 / h));
-  // Street side (s_) and bench side (b_) at the comparison rate; both wheels share one reference.
-  std::vector<double> s_w, s_m, s_p, b_wfl, b_wfr, b_m, b_p;
+  const long long compare_every = EverySteps(o.compare_rate_hz, h);
+  const long long record_every = EverySteps(o.record_rate_hz, h);
+  // Street side (s_) and bench side (b_) at the comparison rate.
+  std::vector<double> s_wl, s_wr, s_m, s_p, b_wl, b_wr, b_m, b_p;
   const auto samples = static_cast<std::size_t>(steps / compare_every + 1);
-  for (auto* v : {&s_w, &s_m, &s_p, &b_wfl, &b_wfr, &b_m, &b_p}) v->reserve(samples);
-  r.series.columns = {"t_s", "w_ref_rad_s", "w_hub_left_rad_s", "w_hub_right_rad_s", "M_drive_ref_nm",
-                      "M_drive_cmd_nm", "M_hub_sum_nm", "M_brake_nm", "P_street_w", "P_bench_w"};
-  r.series.values.reserve(samples * r.series.columns.size());
-  double battery_power_sum = 0.0, battery_time = 0.0;
-  long long phase_compare = 0, phase_battery = 0;
+  for (auto* v : {&s_wl, &s_wr, &s_m, &s_p, &b_wl, &b_wr, &b_m, &b_p}) v->reserve(samples);
+  const auto& columns = ReplaySeriesColumns();
+  r.series.columns = columns;
+  r.series.values.reserve(static_cast<std::size_t>(steps / record_every + 1) * columns.size());
+  long long phase_compare = 0, phase_record = 0;
+  ReplaySample x;
 
   for (long long k = 0; k < steps; ++k) {
     if (o.stop != nullptr && o.stop->requested()) {
@@ -102,57 +108,90 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
     }
     core::ReportProgress(o.progress, k, steps);
     const double t = static_cast<double>(k) * h;
-    const double w_ref = At(ref.omega_driven_rad_s, ref.step_s, t);
-    const double m_ref = At(ref.powertrain_moment_nm, ref.step_s, t);
-    const double m_brake = At(ref.brake_moment_nm, ref.step_s, t);
-    const double m_hub_ref = m_ref - j_behind_hubs * SlopeAt(ref.omega_driven_rad_s, ref.step_s, t);
-    control::AxleReferences refs{{w_ref, w_ref}, m_hub_ref};
+    const std::array<double, 2> w_ref{At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
+    const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
+    const double m_ref = At(ref.drive_moment_nm, ref.step_s, t);
+    const double m_brake = At(ref.brake_moment_nm, ref.step_s, t) *
+                           vehicle::FrictionBrakeDirection(0.5 * (bench.side(bench::kLeft).wheel().omega_hub_rad_s() +
+                                                                  bench.side(bench::kRight).wheel().omega_hub_rad_s()));
+    const double speed = At(ref.speed_m_s, ref.step_s, t);
+    const double dw_ref = 0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
+    const double m_hub_ref = m_ref - j_behind_hubs * dw_ref;
+    control::AxleReferences refs{w_ref, m_hub_ref};
     const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(), bench.side(bench::kRight).measured_speed_rad_s()};
     // The moment loop sees the powertrain's share of the hub moments: the brake moment is known
     // on the bench (its pressure is measured).
     const double m_hub = bench.hub_moment_sum_nm();
     const bench::AxleCommands cmd = monitor.Apply(ctl.Update(refs, y, m_hub + m_brake), {refs.omega_ref_rad_s, y}, k);
-    const double w_side = 0.5 * (bench.side(bench::kLeft).wheel().omega_side_shaft_rad_s() +
-                                 bench.side(bench::kRight).wheel().omega_side_shaft_rad_s());
+    const auto& left = bench.side(bench::kLeft).wheel();
+    const auto& right = bench.side(bench::kRight).wheel();
+    const double w_side = 0.5 * (left.omega_side_shaft_rad_s() + right.omega_side_shaft_rad_s());
     const double p_bench = cmd.drive_moment_nm * w_side;  // powertrain power on the bench
-    // Energy chain on the bench's quantities (the braking split already happened physically).
-    const vehicle::PowerFlow flow = vehicle::ComputePowerFlow(vehicle.powertrain, p_bench, At(ref.speed_m_s, ref.step_s, t),
-                                                              ratio * w_side, false);
-    battery_power_sum += flow.battery_w * h;
-    battery_time += h;
-    if (++phase_battery == battery_every) {
-      const vehicle::BatteryStep b = battery.StepPower(battery_power_sum / battery_time, battery_time);
-      r.bench_energy_j += (b.power_w + b.loss_w) * battery_time;
-      battery_power_sum = battery_time = 0.0;
-      phase_battery = 0;
-    }
+    const double p_street = m_ref * w_ref_mean;
+    const bool last = k + 1 == steps;
+    bench_meter.Step(p_bench, speed, ratio * w_side, last);
+    reference_meter.Step(p_street, speed, ratio * w_ref_mean, last);
+
     if (phase_compare == 0) {
-      const double w_l = bench.side(bench::kLeft).wheel().omega_hub_rad_s();
-      const double w_r = bench.side(bench::kRight).wheel().omega_hub_rad_s();
-      const double p_street = m_ref * w_ref;
-      s_w.push_back(w_ref);
-      b_wfl.push_back(w_l);
-      b_wfr.push_back(w_r);
+      s_wl.push_back(w_ref[0]);
+      s_wr.push_back(w_ref[1]);
+      b_wl.push_back(left.omega_hub_rad_s());
+      b_wr.push_back(right.omega_hub_rad_s());
       s_m.push_back(m_ref / ratio);  // motor-level driving moment: street vs bench command
       b_m.push_back(cmd.drive_moment_nm / ratio);
       s_p.push_back(p_street);
       b_p.push_back(p_bench);
-      const double row[] = {t, w_ref, w_l, w_r, m_ref, cmd.drive_moment_nm, m_hub, m_brake, p_street, p_bench};
-      r.series.values.insert(r.series.values.end(), std::begin(row), std::end(row));
+      r.drive_moment_peak_nm = std::max(r.drive_moment_peak_nm, std::abs(m_ref / ratio));
     }
     if (++phase_compare == compare_every) phase_compare = 0;
+    if (phase_record == 0) {
+      const vehicle::BatteryStep& bb = bench_meter.battery();
+      x.step = k;
+      x.t_s = t;
+      x.speed_m_s = speed;
+      x.pedal = At(ref.pedal, ref.step_s, t);
+      x.omega_ref_rad_s = w_ref;
+      x.omega_hub_rad_s = {left.omega_hub_rad_s(), right.omega_hub_rad_s()};
+      x.omega_machine_rad_s = {left.omega_machine_rad_s(), right.omega_machine_rad_s()};
+      x.machine_moment_nm = cmd.machine_moment_nm;
+      x.hub_moment_nm = {bench.side(bench::kLeft).hub_drive_moment_nm(), bench.side(bench::kRight).hub_drive_moment_nm()};
+      x.drive_moment_ref_nm = m_ref;
+      x.drive_moment_bench_nm = cmd.drive_moment_nm;
+      x.hub_moment_sum_nm = m_hub;
+      x.brake_moment_nm = m_brake;
+      x.power_street_w = p_street;
+      x.power_bench_w = p_bench;
+      x.soc_street = reference_soc ? At(ref.soc, ref.step_s, t) : reference_meter.battery().soc;
+      x.soc_bench = bb.soc;
+      x.battery_voltage_v = bb.voltage_v;
+      x.battery_current_a = bb.current_a;
+      x.battery_power_w = bb.power_w;
+      x.bench_energy_j = bench_meter.energy().battery_j;
+      x.distance_m = bench_meter.stats().distance_m;
+      const double row[] = {t, speed, x.pedal, w_ref[0], w_ref[1], x.omega_hub_rad_s[0], x.omega_hub_rad_s[1],
+                            m_ref, cmd.drive_moment_nm, m_hub, m_brake, cmd.machine_moment_nm[0], cmd.machine_moment_nm[1],
+                            p_street, p_bench, x.soc_street, x.soc_bench};
+      static_assert(std::size(row) == 17);
+      r.series.values.insert(r.series.values.end(), std::begin(row), std::end(row));
+      if (o.recorder != nullptr) o.recorder->Record(x);
+    }
+    if (++phase_record == record_every) phase_record = 0;
     bench.Step(cmd.machine_moment_nm, cmd.drive_moment_nm, m_brake);
     r.steps = k + 1;
   }
-  if (battery_time > 0.0) {
-    const vehicle::BatteryStep b = battery.StepPower(battery_power_sum / battery_time, battery_time);
-    r.bench_energy_j += (b.power_w + b.loss_w) * battery_time;
-  }
+  bench_meter.Finish();
+  reference_meter.Finish();
   r.duration_s = static_cast<double>(r.steps) * h;
-  r.wheel_speed_fl = Compare(s_w, b_wfl);
-  r.wheel_speed_fr = Compare(s_w, b_wfr);
+  r.wheel_speed_fl = Compare(s_wl, b_wl);
+  r.wheel_speed_fr = Compare(s_wr, b_wr);
   r.drive_moment = Compare(s_m, b_m);
   r.mech_power = Compare(s_p, b_p);
+  r.bench_energy_j = bench_meter.energy().battery_j;
+  r.final_soc_bench = bench_meter.battery().soc;
+  r.reference_chain_energy_j = reference_meter.energy().battery_j;
+  const bool whole_street_run = ref.has_street_energy && r.steps == steps && !ref.interrupted;
+  r.street_energy_j = whole_street_run ? ref.street_energy_j : r.reference_chain_energy_j;
+  r.final_soc_street = reference_soc ? At(ref.soc, ref.step_s, r.duration_s) : reference_meter.battery().soc;
   r.energy_diff_pct = r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;
   r.tripped = monitor.tripped();
   r.trip_reason = bench::ToString(monitor.reason());

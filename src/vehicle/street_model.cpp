@@ -10,6 +10,7 @@
 
 #include "velbench/core/arkode_integrator.hpp"
 #include "velbench/vehicle/battery.hpp"
+#include "velbench/vehicle/energy_meter.hpp"
 #include "velbench/vehicle/magic_formula_table.hpp"
 #include "velbench/vehicle/powertrain.hpp"
 #include "velbench/vehicle/road_load.hpp"
@@ -166,6 +167,38 @@ class WheelTireSystem {
   bool quasi_static_undriven_ = false;
 };
 
+// The driver's view of the cycle in forward mode: the trace averaged over a window centred on
+// now. A driver reads ahead (the cycle display, CarMaker's preview driver) and does not jump the
+// pedal at every 1 s sample where the linearly interpolated trace changes its acceleration; the
+// averaged trace has a continuous acceleration, (v(t + T/2) - v(t - T/2)) / T. Window 0: the
+// trace itself.
+class PreviewedTrace {
+ public:
+  PreviewedTrace(const io::DriveCycle& c, double window_s) : c_(c), half_(0.5 * window_s) {
+    distance_m_.resize(c.time_s.size(), 0.0);
+    for (std::size_t i = 1; i < c.time_s.size(); ++i) {
+      distance_m_[i] = distance_m_[i - 1] + 0.5 * (c.speed_mps[i] + c.speed_mps[i - 1]) * (c.time_s[i] - c.time_s[i - 1]);
+    }
+  }
+  bool active() const { return half_ > 0.0; }
+  double Speed(double t) const { return (DistanceAt(t + half_) - DistanceAt(t - half_)) / (2.0 * half_); }
+  double Acceleration(double t) const { return (c_.SpeedAt(t + half_) - c_.SpeedAt(t - half_)) / (2.0 * half_); }
+
+ private:
+  // Travelled distance of the trace, extended with the end speeds beyond its ends.
+  double DistanceAt(double t) const {
+    const auto& ts = c_.time_s;
+    if (t <= ts.front()) return c_.speed_mps.front() * (t - ts.front());
+    if (t >= ts.back()) return distance_m_.back() + c_.speed_mps.back() * (t - ts.back());
+    const auto i = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()) - 1;
+    const double dt = t - ts[i];
+    return distance_m_[i] + c_.speed_mps[i] * dt + 0.5 * c_.AccelerationAt(t) * dt * dt;
+  }
+  const io::DriveCycle& c_;
+  double half_;
+  std::vector<double> distance_m_;
+};
+
 // Walks the cycle's samples forward with the model time (the run never goes back), so each
 // step costs O(1) instead of a binary search; the same linear interpolation as DriveCycle.
 class CycleCursor {
@@ -234,7 +267,6 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
 
   WheelTireSystem wheels(v_, forward);
   RollingResistance rolling(v_.rolling, v_.ambient_K);
-  Battery battery(v_.battery, v_.initial_soc, v_.ambient_K);
   std::unique_ptr<core::ArkodeIntegrator> ode;
   StepInputs in;
   if (o_.wheel_integrator == StreetOptions::WheelIntegrator::kArkode) {
@@ -254,18 +286,17 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   s.step_s = h;
   s.initial_soc = v_.initial_soc;
   s.cycle_distance_m = cycle.DistanceM();
-  s.min_voltage_v = 1e300;
-  s.max_voltage_v = -1e300;
   const auto steps = static_cast<long long>(std::floor(cycle.duration_s() / h + 1e-9));
   s.steps = steps;
   s.duration_s = static_cast<double>(steps) * h;
 
   CycleCursor cursor(cycle);
+  const PreviewedTrace preview(cycle, forward ? v_.driver.preview_window_s : 0.0);
   if (o_.references != nullptr) {
     ReferenceTrace& trace = *o_.references;
     trace = ReferenceTrace{};
     trace.step_s = h;
-    for (auto* v : {&trace.omega_driven_rad_s, &trace.powertrain_moment_nm, &trace.brake_moment_nm, &trace.speed_m_s, &trace.pedal}) {
+    for (auto* v : {&trace.omega_driven_rad_s, &trace.powertrain_moment_nm, &trace.brake_moment_nm, &trace.speed_m_s, &trace.pedal, &trace.soc}) {
       v->reserve(static_cast<std::size_t>(steps));
     }
   }
@@ -282,63 +313,20 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     series->values.clear();
     if (record_every > 0) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / record_every + 2));
   }
-  StreetEnergy& e = s.energy;
-  const long long battery_every = std::max(1LL, std::llround(std::max(o_.battery_step_s, h) / h));
-  long long battery_count = 0;
-  double battery_power_sum = 0.0, battery_time = 0.0;
-  BatteryStep b = battery.StepPower(0.0, 0.0);  // the state at t = 0, for the first records
+  EnergyMeter meter(v_, h, {.load_step_s = o_.load_step_s, .battery_step_s = o_.battery_step_s, .split_braking = !forward});
+  const BatteryStep& b = meter.battery();
+  double friction_brake_j = 0.0;
 
   // Multi-rate: the wheel/tire states every step; the resistances, the driver and the loss
   // chain every `load_every` steps on held values (they change on the time scale of the cycle's
   // 1 s samples), booked with the mean wheel power of the interval so the energy stays exact.
-  const long long load_every = std::max(1LL, std::llround(std::max(o_.load_step_s, h) / h));
+  const long long load_every = meter.load_every();
   const double load_dt = static_cast<double>(load_every) * h;
   const double brake_alpha_load = 1.0 - std::exp(-load_dt / v_.brake.pressure_time_constant_s);
   double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
   double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;
   double motor_w = 0.0, m_drive_front = 0.0, m_drive_rear = 0.0, p_wheel = 0.0;
-  double block_energy = 0.0, block_time = 0.0, block_v = 0.0;
-  const auto oppose = [](double w) { return std::tanh(w / 0.2); };  // brakes oppose rotation
-
-  // The loss chain on the load interval's mean wheel power (eq. 2.83), and the battery on the
-  // battery interval's mean terminal power; each books its energies for its interval.
-  auto close_load_block = [&]() {
-    if (block_time <= 0.0) return;
-    // Wheel energy and distance are booked per interval too (the per-step sums, grouped).
-    e.wheel_j += block_energy;
-    (block_energy >= 0.0 ? e.wheel_traction_j : e.wheel_braking_j) += block_energy;
-    s.distance_m += block_v;  // left rectangle of V over the steps
-    const PowerFlow flow = ComputePowerFlow(pt, block_energy / block_time, block_v / block_time,
-                                            motor_w, !forward);
-    if (flow.regen_limited) s.motor_limited_steps += load_every;
-    e.loss_gear_j += flow.loss_gear_w * block_time;
-    e.loss_motor_j += flow.loss_motor_w * block_time;
-    e.loss_inverter_j += flow.loss_inverter_w * block_time;
-    e.loss_brake_j += flow.loss_brake_w * block_time;
-    e.aux_j += flow.aux_w * block_time;
-    e.regen_j += std::max(0.0, -flow.dc_w) * block_time;
-    battery_power_sum += flow.battery_w * block_time;
-    battery_time += block_time;
-    battery_count += load_every;
-    block_energy = block_time = block_v = 0.0;
-  };
-  auto close_battery_block = [&]() {
-    const double p_mean = battery_power_sum / battery_time;
-    b = battery.StepPower(p_mean, battery_time);
-    if (b.voltage_limited) {
-      ++s.voltage_limited_steps;
-      e.unserved_j += (p_mean - b.power_w) * battery_time;
-    }
-    e.terminal_j += b.power_w * battery_time;
-    e.loss_battery_j += b.loss_w * battery_time;
-    e.battery_j += (b.power_w + b.loss_w) * battery_time;
-    s.min_voltage_v = std::min(s.min_voltage_v, b.voltage_v);
-    s.max_voltage_v = std::max(s.max_voltage_v, b.voltage_v);
-    s.max_current_a = std::max(s.max_current_a, b.current_a);
-    s.min_current_a = std::min(s.min_current_a, b.current_a);
-    battery_power_sum = battery_time = 0.0;
-    battery_count = 0;
-  };
+  const auto oppose = FrictionBrakeDirection;
 
   // Countdowns instead of k % n: a 64-bit division per check costs more than the tire step.
   long long load_phase = 0, record_phase = 0, check_phase = 0;
@@ -348,8 +336,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       s.steps = k;
       s.duration_s = static_cast<double>(k) * h;
       // Book the open intervals so that the balance still closes for the part that ran.
-      close_load_block();
-      if (battery_time > 0.0) close_battery_block();
+      meter.Finish();
       break;
     }
     core::ReportProgress(o_.progress, k, steps);
@@ -375,8 +362,10 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       } else {
         // Driver: PI on the speed error with feed-forward of the reference acceleration and the
         // resistances; integral frozen while a pedal is saturated.
-        const double err = v_ref - V;
-        const double a_cmd = a_ref + v_.driver.kp_per_s * err + v_.driver.ki_per_s2 * driver_integral;
+        const double v_driver = preview.active() ? preview.Speed(t) : v_ref;
+        const double a_driver = preview.active() ? preview.Acceleration(t + 0.5 * load_dt) : a_ref;
+        const double err = v_driver - V;
+        const double a_cmd = a_driver + v_.driver.kp_per_s * err + v_.driver.ki_per_s2 * driver_integral;
         f_drive = body.mass_kg * lambda_fwd * a_cmd + f_aero + f_roll + f_grade;
         const double m_req = f_drive * r;
         bool saturated = false;
@@ -418,23 +407,17 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       const bool fwd_axle = dl.front_wheel_drive;
       trace.omega_driven_rad_s.push_back(fwd_axle ? x[kWf] : x[kWr]);
       trace.powertrain_moment_nm.push_back(m_powertrain);
-      trace.brake_moment_nm.push_back(2.0 * (fwd_axle ? brake_front * oppose(x[kWf]) : brake_rear * oppose(x[kWr])));
+      trace.brake_moment_nm.push_back(2.0 * (fwd_axle ? brake_front : brake_rear));
       trace.speed_m_s.push_back(V);
       trace.pedal.push_back(pedal);
+      trace.soc.push_back(b.soc);
     }
     // Power at the wheels (eq. 2.80), accumulated over the load interval.
     p_wheel = 2.0 * (m_drive_front * x[kWf] + m_drive_rear * x[kWr]);
-    block_energy += p_wheel * h;
-    block_time += h;
-    block_v += V * h;
+    meter.Step(p_wheel, V, motor_w, k + 1 == steps);
+    if (++load_phase == load_every) load_phase = 0;
     if (brake_front > 0.0 || brake_rear > 0.0) {
-      e.friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
-    }
-
-    if (++load_phase == load_every || k + 1 == steps) {
-      load_phase = 0;
-      close_load_block();
-      if (battery_count >= battery_every || k + 1 == steps) close_battery_block();
+      friction_brake_j += 2.0 * (brake_front * std::abs(x[kWf]) + brake_rear * std::abs(x[kWr])) * h;
     }
 
     const bool record_now = record_every > 0 && record_phase == 0;
@@ -476,7 +459,18 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     }
     wheels.EndOfStep(x);
   }
-  s.final_soc = battery.soc();
+  s.energy = meter.energy();
+  s.energy.friction_brake_j = friction_brake_j;
+  const EnergyMeterStats& st = meter.stats();
+  s.distance_m = st.distance_m;
+  s.min_voltage_v = st.min_voltage_v;
+  s.max_voltage_v = st.max_voltage_v;
+  s.min_current_a = st.min_current_a;
+  s.max_current_a = st.max_current_a;
+  s.voltage_limited_steps = st.voltage_limited_intervals;
+  s.motor_limited_steps += st.regen_limited_intervals * load_every;
+  s.final_soc = b.soc;
+  const StreetEnergy& e = s.energy;
   s.consumption_wh_per_km = s.distance_m > 0.0 ? e.battery_j / 3600.0 / (s.distance_m / 1000.0) : 0.0;
   s.regen_share = e.wheel_braking_j < 0.0 ? e.regen_j / -e.wheel_braking_j : 0.0;
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

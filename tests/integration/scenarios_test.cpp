@@ -106,9 +106,13 @@ TEST(Scenarios, NoiseMomentPiFarAboveLqAndLqi) {
 }
 
 // ch4b §6.1: T_m random in 0.5-5 ms (200 draws, fixed seed): LQI stays stable up to 5 ms; PI
-// loses stability beyond about 3.5 ms (frequency analysis: 3.52 ms continuous).
+// loses stability beyond about 3.5 ms (frequency analysis: 3.52 ms continuous). Chapter 4 models
+// the measurement as the pure delay M(s) = e^(-s T_m) (eq. 4.6), so the encoder is ideal here:
+// the default bench's encoder (a difference quotient over one step) adds h/2 = 0.05 ms, which
+// takes the 4.99 ms draw past LQI's 5.1 ms limit (docs/scenarios.md).
 TEST(Scenarios, RandomDelayMonteCarlo) {
-  const BenchSetup setup = DefaultSetup();
+  BenchSetup setup = DefaultSetup();
+  setup.bench.left.encoder = setup.bench.right.encoder = bench::EncoderParams{};
   RunOptions o;
   o.seed = 2024;
   o.controller = AxleControllerKind::kLqi;

@@ -3,6 +3,7 @@
 // Usage: built into vehicle_test; run `vehicle_test --gtest_filter='Battery*'`.
 
 #include "velbench/vehicle/battery.hpp"
+#include "velbench/vehicle/energy_meter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -324,3 +325,21 @@ TEST(BatteryParamsValidation, InvalidParametersThrow) {
 
 }  // namespace
 }  // namespace velbench::vehicle
+
+// The shared energy booking (street model and bench replay): every joule lands in one account,
+// also when the run stops between intervals.
+TEST(EnergyMeter, BalanceClosesAlsoWhenStoppedEarly) {
+  const velbench::vehicle::VehicleParams v;
+  velbench::vehicle::EnergyMeter meter(v, 1e-3, {.split_braking = true});
+  for (int k = 0; k < 12345; ++k) {
+    const double t = k * 1e-3;
+    meter.Step(20e3 * std::sin(0.7 * t), 10.0 + 5.0 * std::sin(0.3 * t), 600.0);
+  }
+  meter.Finish();
+  velbench::vehicle::StreetSummary s;
+  s.energy = meter.energy();
+  EXPECT_LT(s.BalanceResidual(), 1e-12);
+  const double T = 12.345;  // integral of the speed: 10 T + (5 / 0.3)(1 - cos(0.3 T))
+  EXPECT_NEAR(meter.stats().distance_m, 10.0 * T + 5.0 / 0.3 * (1.0 - std::cos(0.3 * T)), 0.01);
+  EXPECT_LT(meter.battery().soc, v.initial_soc);
+}

@@ -1,34 +1,64 @@
 #pragma once
-// Replay of a drive cycle on the simulated VEL bench, model level 2 (dissertation ch. 5 §3-§4,
-// spec ch5 §2.8): the street model in forward mode (driver model, physical powertrain) produces
-// the references — driven-wheel speed, powertrain moment M_drive,ref, friction-brake moment — and
-// the two-wheel bench with LQI* follows them at 10 kHz with its dead times and encoder: the speed
-// loops drive the loading machines to the wheel-speed reference, the moment loop sets the
-// powertrain moment so that the hub moments (plus the known brake moment) follow M_drive,ref.
-// The energy model then runs on the bench's quantities (powertrain moment x side-shaft speed),
-// and bench and street are compared (Pearson, RMSE at the comparison rate; energy difference).
+// Replay on the simulated VEL bench (dissertation ch. 5 §3-§4, spec ch5 §2.8): the two-wheel
+// bench with LQI* follows BenchReferences (level 1: a maneuver file, level 2: the street model in
+// forward mode) at 10 kHz with its dead times and encoder: the speed loops drive the loading
+// machines to the wheel-speed references, the moment loop sets the powertrain moment M*_drive so
+// that the hub moments (plus the known brake moment) follow M_drive,ref. The energy model then
+// runs on the bench's quantities (M*_drive x side-shaft speed, the same loss chain and battery as
+// the street model), and bench and street are compared: Pearson and RMSE at `compare_rate_hz`,
+// energy difference in %.
+//
+// Outputs: `result.series` at `record_rate_hz` (the CSV columns, docs/replay.md), and the same
+// samples to an optional ReplayRecorder as they happen (the LCM log). A stop request ends the run
+// after the current step; everything up to it is in the result.
 //
 // Usage:
-//   VelReplayResult r = RunVelReplay(setup, vehicle, cycle, {});
-//   r.metrics.drive_moment.pearson, r.energy.diff_pct
+//   BenchReferences refs = StreetReferences(vehicle, cycle, 1e-3, nullptr);
+//   VelReplayResult r = RunVelReplay(setup, vehicle, refs, {});
+//   r.drive_moment.pearson, r.energy_diff_pct
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
-#include "velbench/io/drive_cycle.hpp"
+#include "velbench/replay/bench_references.hpp"
 #include "velbench/scenario/scenario_runner.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::replay {
 
+/// One recorded instant of a replay (index 0 = FL/left, 1 = FR/right).
+struct ReplaySample {
+  long long step = 0;
+  double t_s = 0.0;
+  double speed_m_s = 0.0, pedal = 0.0;
+  std::array<double, 2> omega_ref_rad_s{}, omega_hub_rad_s{}, omega_machine_rad_s{};
+  std::array<double, 2> machine_moment_nm{}, hub_moment_nm{};
+  double drive_moment_ref_nm = 0.0;    ///< street / maneuver, total at the wheels
+  double drive_moment_bench_nm = 0.0;  ///< M*_drive of the moment loop
+  double hub_moment_sum_nm = 0.0, brake_moment_nm = 0.0;
+  double power_street_w = 0.0, power_bench_w = 0.0;  ///< powertrain power at the wheels
+  double soc_street = 0.0, soc_bench = 0.0;
+  double battery_voltage_v = 0.0, battery_current_a = 0.0, battery_power_w = 0.0;  ///< bench side
+  double bench_energy_j = 0.0, distance_m = 0.0;
+};
+
+class ReplayRecorder {
+ public:
+  virtual ~ReplayRecorder() = default;
+  virtual void Record(const ReplaySample& sample) = 0;
+};
+
 struct VelReplayOptions {
   control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
-  double street_step_s = 1e-3;     ///< street model step; references are interpolated to the bench step
-  double compare_rate_hz = 100.0;  ///< samples for the metrics and the CSV
+  double compare_rate_hz = 100.0;  ///< samples for the metrics
+  double record_rate_hz = 100.0;   ///< samples for the series and the recorder
   const core::StopFlag* stop = nullptr;
   core::ProgressSink* progress = nullptr;
+  ReplayRecorder* recorder = nullptr;
 };
 
 struct SignalMetrics {
@@ -37,23 +67,32 @@ struct SignalMetrics {
 };
 
 struct VelReplayResult {
-  std::string cycle, vehicle;
+  std::string name, vehicle;
+  int level = 2;
   long long steps = 0;       ///< bench steps
-  double duration_s = 0.0, wall_s = 0.0, street_wall_s = 0.0;
-  SignalMetrics wheel_speed_fl, wheel_speed_fr;  ///< hub speed vs street driven-wheel speed, rad/s
-  SignalMetrics drive_moment;  ///< motor-level moment: bench (hub + brake) / i vs street, N·m
+  double duration_s = 0.0, wall_s = 0.0;
+  SignalMetrics wheel_speed_fl, wheel_speed_fr;  ///< hub speed vs reference, rad/s
+  SignalMetrics drive_moment;  ///< motor level: M*_drive / i vs M_drive,ref / i, N·m
   SignalMetrics mech_power;    ///< powertrain power, W
+  double drive_moment_peak_nm = 0.0;  ///< largest |M_drive,ref| / i (motor level)
+  /// street_energy_j: the street model's battery energy (level 2, whole run) or the references'
+  /// energy booked through the same chain as the bench's (level 1, or a run stopped early).
   double street_energy_j = 0.0, bench_energy_j = 0.0, energy_diff_pct = 0.0;
+  double reference_chain_energy_j = 0.0;  ///< the references through the bench's chain
+  double final_soc_street = 0.0, final_soc_bench = 0.0;
   bool tripped = false;
   std::string trip_reason;
   bool interrupted = false;
-  core::TimeSeries series;  ///< at the comparison rate
+  core::TimeSeries series;  ///< at record_rate_hz
 };
 
 VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
-                             const io::DriveCycle& cycle, const VelReplayOptions& options);
+                             const BenchReferences& references, const VelReplayOptions& options);
 
 /// Pearson correlation and RMSE of two equally long series.
 SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b);
+
+/// The CSV columns of VelReplayResult::series, in order.
+const std::vector<std::string>& ReplaySeriesColumns();
 
 }  // namespace velbench::replay

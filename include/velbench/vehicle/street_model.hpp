@@ -43,9 +43,10 @@ struct ReferenceTrace {
   double step_s = 0.0;
   std::vector<double> omega_driven_rad_s;  ///< driven-wheel speed (both sides, straight driving)
   std::vector<double> powertrain_moment_nm;  ///< M_drive,ref: powertrain moment at the wheels, total
-  std::vector<double> brake_moment_nm;     ///< friction brake moment on the driven wheels, total
+  std::vector<double> brake_moment_nm;     ///< friction brakes on the driven wheels, total magnitude
   std::vector<double> speed_m_s;           ///< vehicle speed
   std::vector<double> pedal;               ///< accelerator pedal 0..1
+  std::vector<double> soc;                 ///< battery state of charge
 };
 
 struct StreetOptions {

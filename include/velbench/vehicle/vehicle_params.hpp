@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 // Parameters of the street vehicle model (dissertation ch. 2, spec ch2 §12), SI units.
 // Defaults are the dissertation's test vehicle (front-driven battery-electric Mercedes A-Class
 // research vehicle, Table 2.8); values the text lacks are marked and come from
@@ -96,10 +97,18 @@ struct BrakeParams {
   double pressure_time_constant_s = 0.08;   ///< booster + lines
 };
 
+/// Direction factor of a friction brake's moment: it opposes the rotation, and fades out within
+/// +-0.2 rad/s so that a held wheel at standstill is not pushed backwards (smooth for the solver).
+inline double FrictionBrakeDirection(double omega_rad_s) { return std::tanh(omega_rad_s / 0.2); }
+
 /// Driver model of the forward mode: PI speed follower with feed-forward.
 struct DriverParams {
   double kp_per_s = 2.0;        ///< acceleration per speed error
   double ki_per_s2 = 0.5;
+  /// The driver follows the trace averaged over this window centred on now (reads ahead); one
+  /// sample interval of the 1 Hz cycles smooths the acceleration steps a real driver does not
+  /// make. 0: the raw trace.
+  double preview_window_s = 1.0;
 };
 
 struct VehicleParams {

@@ -1,0 +1,209 @@
+// `velbench replay --bench vel`: a drive cycle (level 2) or a maneuver file (level 1) on the
+// simulated VEL bench; summary table, JSON, CSV, LCM log and HTML report.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "velbench/io/bench_config.hpp"
+#include "velbench/io/candump_log.hpp"
+#include "velbench/io/csv_writer.hpp"
+#include "velbench/io/dbc.hpp"
+#include "velbench/io/maneuver_file.hpp"
+#include "velbench/io/vehicle_config.hpp"
+#include "velbench/replay/bench_references.hpp"
+#include "velbench/replay/lcm_replay_recorder.hpp"
+#include "velbench/replay/vel_replay.hpp"
+#include "velbench/replay_command.hpp"
+#include "velbench/scenario_command.hpp"
+#include "velbench/terminal_progress.hpp"
+
+#ifndef VELBENCH_SCRIPTS_DIR
+#define VELBENCH_SCRIPTS_DIR "scripts"
+#endif
+
+extern char** environ;
+
+namespace velbench::app {
+namespace {
+
+// The dissertation's level-2 result on WLTP class 3 (ch. 5 §5.1.4, Figs 5.12/5.13, spec ch5 §8),
+// and the energy bound: shown next to the figures of a level-2 run on a class-3 cycle.
+struct Targets {
+  double speed_pearson_min = 0.99999, speed_rmse_max = 0.067;
+  double moment_pearson_min = 0.9995, moment_rmse_max = 1.95;
+  double energy_diff_pct_max = 0.5;
+};
+bool HasTargets(const replay::VelReplayResult& r) { return r.level == 2 && r.name.rfind("wltc_class3", 0) == 0; }
+
+nlohmann::json Json(const replay::VelReplayResult& r, const std::string& controller, double step_s) {
+  auto metric = [](const replay::SignalMetrics& m) {
+    return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}, {"samples", m.samples}};
+  };
+  nlohmann::json j = {{"bench", "vel"}, {"level", r.level}, {"cycle", r.name}, {"vehicle", r.vehicle},
+                      {"controller", controller}, {"step_s", step_s}, {"steps", r.steps}, {"wall_s", r.wall_s},
+                      {"duration_s", r.duration_s}, {"interrupted", r.interrupted}, {"tripped", r.tripped},
+                      {"trip_reason", r.trip_reason}, {"drive_moment_peak_nm", r.drive_moment_peak_nm},
+                      {"metrics", {{"wheel_speed_fl", metric(r.wheel_speed_fl)}, {"wheel_speed_fr", metric(r.wheel_speed_fr)},
+                                   {"drive_moment", metric(r.drive_moment)}, {"mech_power", metric(r.mech_power)}}},
+                      {"energy", {{"street_j", r.street_energy_j}, {"bench_j", r.bench_energy_j}, {"diff_pct", r.energy_diff_pct},
+                                  {"reference_chain_j", r.reference_chain_energy_j}}},
+                      {"soc", {{"street_final", r.final_soc_street}, {"bench_final", r.final_soc_bench}}}};
+  if (HasTargets(r)) {
+    const Targets t;
+    const nlohmann::json speed = {{"pearson_min", t.speed_pearson_min}, {"rmse_max", t.speed_rmse_max}};
+    j["targets"] = {{"source", "dissertation ch. 5 (Figs 5.12, 5.13): level 2, WLTP class 3"},
+                    {"wheel_speed_fl", speed}, {"wheel_speed_fr", speed},
+                    {"drive_moment", {{"pearson_min", t.moment_pearson_min}, {"rmse_max", t.moment_rmse_max}}},
+                    {"energy", {{"diff_pct_max", t.energy_diff_pct_max}}}};
+  }
+  return j;
+}
+
+void PrintSummary(const replay::VelReplayResult& r, const std::string& controller, const io::CandumpReadResult* pedal_log) {
+  std::printf("replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
+              r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
+  const bool targets = HasTargets(r);
+  const Targets t;
+  auto verdict = [&](bool ok) { return targets ? (ok ? "  met" : "  MISSED") : ""; };
+  const char* ref = r.level == 2 ? "street" : "maneuver";
+  std::printf("  %-16s %12s %14s%s\n", (std::string("bench vs ") + ref).c_str(), "Pearson", "RMSE",
+              targets ? "          target (ch. 5 §5.1.4)" : "");
+  auto speed_row = [&](const char* name, const replay::SignalMetrics& m) {
+    std::printf("  %-16s %12.7f %11.4f rad/s", name, m.pearson, m.rmse);
+    if (targets) std::printf("   >= %.5f, <= %.3f%s", t.speed_pearson_min, t.speed_rmse_max,
+                             verdict(m.pearson >= t.speed_pearson_min && m.rmse <= t.speed_rmse_max));
+    std::printf("\n");
+  };
+  speed_row("wheel speed FL", r.wheel_speed_fl);
+  speed_row("wheel speed FR", r.wheel_speed_fr);
+  std::printf("  %-16s %12.7f %11.4f N·m ", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
+  if (targets) std::printf("  >= %.4f, <= %.2f%s", t.moment_pearson_min, t.moment_rmse_max,
+                           verdict(r.drive_moment.pearson >= t.moment_pearson_min && r.drive_moment.rmse <= t.moment_rmse_max));
+  std::printf("\n  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
+  std::printf("  drive moment     motor level (M / i); peak of the reference %.1f N·m\n", r.drive_moment_peak_nm);
+  std::printf("  energy           %s %.4f kWh, bench %.4f kWh, difference %+.3f %%", ref, r.street_energy_j / 3.6e6,
+              r.bench_energy_j / 3.6e6, r.energy_diff_pct);
+  if (targets) std::printf("   |diff| <= %.1f %%%s", t.energy_diff_pct_max, verdict(std::abs(r.energy_diff_pct) <= t.energy_diff_pct_max));
+  std::printf("\n  SOC              %s %.4f, bench %.4f at the end\n", ref, r.final_soc_street, r.final_soc_bench);
+  if (pedal_log != nullptr) {
+    std::printf("  pedal log        %s: %zu frames, %d malformed lines", pedal_log->source.c_str(), pedal_log->frames.size(),
+                pedal_log->malformed_lines);
+    for (const auto& m : pedal_log->malformed) std::printf("%s line %d (%s)", &m == &pedal_log->malformed.front() ? ": " : ", ", m.line, m.reason.c_str());
+    std::printf("\n");
+  }
+  if (r.tripped) std::printf("  SAFETY TRIP      %s\n", r.trip_reason.c_str());
+  if (r.interrupted) std::printf("  INTERRUPTED      after %.1f s; the figures cover that part\n", r.duration_s);
+}
+
+// Runs scripts/replay_report.py (matplotlib) on the run's CSV and summary. Returns its exit code.
+int WriteReport(const std::string& report, const std::string& csv, const nlohmann::json& summary) {
+  namespace fs = std::filesystem;
+  const char* env = std::getenv("VELBENCH_SCRIPTS_DIR");
+  const std::string script = std::string(env != nullptr && *env != '\0' ? env : VELBENCH_SCRIPTS_DIR) + "/replay_report.py";
+  if (!fs::exists(script)) throw std::runtime_error("--report: " + script + " not found (set VELBENCH_SCRIPTS_DIR)");
+  const std::string json_path = report + ".summary.json";
+  {
+    std::ofstream out(json_path);
+    out << summary.dump(2) << "\n";
+    if (!out) throw std::runtime_error("--report: cannot write " + json_path);
+  }
+  std::vector<std::string> args = {"python3", script, csv, "--summary", json_path, "-o", report};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), environ) != 0) {
+    throw std::runtime_error("--report: cannot start python3");
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  fs::remove(json_path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+}  // namespace
+
+int RunBenchReplay(const ReplayOptions& o) {
+  if (o.level != 1 && o.level != 2) throw std::invalid_argument("replay --bench vel: --level must be 1 or 2");
+  const double rate_hz = o.rate_hz == 0.0 ? 100.0 : o.rate_hz;
+  if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
+  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
+  const scenario::BenchSetup setup =
+      scenario::BenchSetup::FromConfig(io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config));
+
+  // References: level 2 from the street model on a cycle, level 1 from a maneuver file.
+  replay::BenchReferences refs;
+  std::optional<io::CandumpReadResult> pedal_log;
+  if (o.level == 2) {
+    if (!o.maneuver.empty() || !o.pedal_log.empty()) throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
+    const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
+    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop);
+  } else {
+    const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
+    if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");
+    io::Maneuver maneuver = io::LoadManeuverCsv(path);
+    if (!o.pedal_log.empty()) {
+      const auto dot = o.pedal_signal.find('.');
+      if (dot == std::string::npos) throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
+      const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
+      pedal_log = io::ReadCandumpLog(o.pedal_log);
+      io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot), o.pedal_signal.substr(dot + 1));
+    }
+    refs = replay::ManeuverReferences(vehicle, maneuver, 1e-3);
+  }
+
+  replay::VelReplayOptions opt;
+  opt.stop = o.stop;
+  opt.record_rate_hz = rate_hz;
+  TerminalProgress progress("replay " + refs.name + " on the VEL bench", o.quiet);
+  opt.progress = &progress;
+  std::optional<replay::LcmReplayRecorder> lcm;
+  if (!o.lcm_log.empty()) {
+    lcm.emplace(o.lcm_log);
+    opt.recorder = &*lcm;
+  }
+  const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, refs, opt);
+  progress.Done();
+  if (lcm) lcm->Finish(r);
+  const std::string controller = control::ToString(opt.controller);
+  const nlohmann::json summary = Json(r, controller, setup.step_s);
+
+  // The CSV: asked for, or a temporary one for the report.
+  std::string csv = o.csv;
+  const bool temp_csv = csv.empty() && !o.report.empty();
+  if (temp_csv) csv = o.report + ".csv";
+  if (!csv.empty()) io::WriteTimeSeriesCsv(csv, r.series);
+  int report_status = 0;
+  if (!o.report.empty()) {
+    report_status = WriteReport(o.report, csv, summary);
+    if (temp_csv) std::filesystem::remove(csv);
+  }
+
+  if (o.json) {
+    nlohmann::json j = summary;
+    if (!o.csv.empty()) j["csv"] = o.csv;
+    if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
+    if (!o.report.empty()) j["report"] = o.report;
+    if (pedal_log) j["pedal_log"] = {{"path", o.pedal_log}, {"frames", pedal_log->frames.size()}, {"malformed_lines", pedal_log->malformed_lines}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr);
+    if (!o.csv.empty()) std::printf("  time series      %s (%zu rows at %g Hz)\n", o.csv.c_str(), r.series.rows(), rate_hz);
+    if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());
+    if (!o.report.empty()) std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");
+  }
+  if (r.interrupted) return kExitInterrupted;
+  return report_status == 0 ? 0 : 1;
+}
+
+}  // namespace velbench::app

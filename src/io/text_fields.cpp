@@ -1,0 +1,65 @@
+#include "velbench/io/text_fields.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+
+namespace velbench::io {
+
+// Built with append: GCC 12 reports a false -Wrestrict on `":" + std::to_string(line)`.
+std::string ErrorText(const std::string& file, int line, const std::string& message) {
+  std::string out = file;
+  if (line > 0) out.append(":").append(std::to_string(line));
+  return out.append(": ").append(message);
+}
+
+std::string_view Trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> SplitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    cells.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+bool ParseNumber(std::string_view cell, double& out) {
+  if (cell.size() > 1 && cell.front() == '+' && cell[1] != '-' && cell[1] != '+') cell.remove_prefix(1);
+  if (cell.empty()) return false;
+  const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), out);
+  return res.ec == std::errc() && res.ptr == cell.data() + cell.size();
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return out;
+}
+
+bool SignificantLines::Next(std::string_view& text) {
+  while (std::getline(in_, buffer_)) {
+    ++line_;
+    if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
+    if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
+    text = Trim(buffer_);
+    if (!text.empty() && text.front() != '#') return true;
+  }
+  return false;
+}
+
+std::string FormatShortest(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+}  // namespace velbench::io
