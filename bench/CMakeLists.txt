@@ -9,3 +9,7 @@ set_target_properties(velbench_two_wheel_bench PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_executable(velbench_street_bench street_model_bench.cpp)
 target_link_libraries(velbench_street_bench PRIVATE velbench_vehicle benchmark::benchmark velbench_warnings)
 set_target_properties(velbench_street_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+add_executable(velbench_replay_bench vel_replay_bench.cpp)
+target_link_libraries(velbench_replay_bench PRIVATE velbench_replay benchmark::benchmark velbench_warnings)
+set_target_properties(velbench_replay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

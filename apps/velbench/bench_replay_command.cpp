@@ -147,7 +147,9 @@ int RunBenchReplay(const ReplayOptions& o) {
   if (o.level == 2) {
     if (!o.maneuver.empty() || !o.pedal_log.empty()) throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
     const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop);
+    TerminalProgress street_progress("street model (references) for " + cycle.name, o.quiet);
+    street_progress.set_simulated_duration_s(cycle.duration_s());
+    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop, nullptr, &street_progress);
   } else {
     const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
     if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");
@@ -167,6 +169,7 @@ int RunBenchReplay(const ReplayOptions& o) {
   opt.record_rate_hz = rate_hz;
   TerminalProgress progress("replay " + refs.name + " on the VEL bench", o.quiet);
   opt.progress = &progress;
+  progress.set_simulated_duration_s(refs.duration_s);
   std::optional<replay::LcmReplayRecorder> lcm;
   if (!o.lcm_log.empty()) {
     lcm.emplace(o.lcm_log);

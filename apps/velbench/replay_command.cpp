@@ -99,6 +99,7 @@ int RunReplay(const ReplayOptions& o) {
   opt.stop = o.stop;
   TerminalProgress progress("replay " + cycle.name, o.quiet);
   opt.progress = &progress;
+  progress.set_simulated_duration_s(cycle.duration_s());
   const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / rate_hz);

@@ -30,7 +30,9 @@ void TerminalProgress::Update(double f) {
   for (int i = 0; i < width; ++i) bar[i] = i < filled ? '#' : '.';
   bar[width] = '\0';
   const double eta = elapsed * (1.0 - f) / f;
-  std::fprintf(stderr, "\r%s [%s] %5.1f %%  %.0f s elapsed, ~%.0f s left ", label_.c_str(), bar, 100.0 * f, elapsed, eta);
+  char rate[32] = "";
+  if (simulated_s_ > 0.0) std::snprintf(rate, sizeof rate, ", %.0fx real time", f * simulated_s_ / elapsed);
+  std::fprintf(stderr, "\r%s [%s] %5.1f %%  %.0f s elapsed, ~%.0f s left%s ", label_.c_str(), bar, 100.0 * f, elapsed, eta, rate);
   std::fflush(stderr);
   shown_ = true;
 }

@@ -14,6 +14,8 @@ class TerminalProgress final : public core::ProgressSink {
   TerminalProgress(std::string label, bool quiet);
   ~TerminalProgress() override;
   void Update(double fraction_done) override;
+  /// With the run's simulated duration the bar also shows the rate (x real time).
+  void set_simulated_duration_s(double seconds) { simulated_s_ = seconds; }
   /// Clears the bar (call before printing the summary).
   void Done();
 
@@ -21,6 +23,7 @@ class TerminalProgress final : public core::ProgressSink {
   std::string label_;
   bool enabled_;
   bool shown_ = false;
+  double simulated_s_ = 0.0;
   std::chrono::steady_clock::time_point start_;
 };
 

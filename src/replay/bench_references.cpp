@@ -18,7 +18,8 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& v, s
 }  // namespace
 
 BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io::DriveCycle& cycle, double step_s,
-                                 const core::StopFlag* stop, vehicle::StreetSummary* summary) {
+                                 const core::StopFlag* stop, vehicle::StreetSummary* summary,
+                                 core::ProgressSink* progress) {
   vehicle::ReferenceTrace trace;
   vehicle::StreetOptions so;
   so.mode = vehicle::StreetOptions::Mode::kForward;
@@ -26,6 +27,7 @@ BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io
   so.record_interval_s = 0.0;
   so.references = &trace;
   so.stop = stop;
+  so.progress = progress;
   const vehicle::StreetSummary street = vehicle::StreetModel(vehicle, so).Run(cycle);
   if (summary != nullptr) *summary = street;
   BenchReferences r;

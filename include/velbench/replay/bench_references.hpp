@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
@@ -54,7 +55,8 @@ struct BenchReferences {
 /// Level 2: runs the street model forward on the cycle at `step_s`. `summary` (optional) gets its
 /// summary. Polls `stop`.
 BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io::DriveCycle& cycle, double step_s,
-                                 const core::StopFlag* stop, vehicle::StreetSummary* summary = nullptr);
+                                 const core::StopFlag* stop, vehicle::StreetSummary* summary = nullptr,
+                                 core::ProgressSink* progress = nullptr);
 
 /// Level 1: the maneuver resampled to `step_s` (linear interpolation between its rows; the brake
 /// moment and pedal likewise). Vehicle speed: the file's column, else the mean reference wheel
