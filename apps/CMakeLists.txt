@@ -5,12 +5,22 @@ add_executable(velbench
   velbench/scenario_command.cpp
   velbench/replay_command.cpp
   velbench/bench_replay_command.cpp
+  velbench/ecu_sim_command.cpp
   velbench/terminal_progress.cpp
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_can nlohmann_json::nlohmann_json velbench_warnings)
+target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_can velbench_canbus nlohmann_json::nlohmann_json velbench_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(velbench PRIVATE CLI11::CLI11)
 endif()
 target_compile_definitions(velbench PRIVATE VELBENCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(velbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# velbenchd: the bench daemon (issue 6).
+add_executable(velbenchd velbenchd/main.cpp velbenchd/daemon_runner.cpp)
+target_include_directories(velbenchd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/velbenchd)
+target_link_libraries(velbenchd PRIVATE velbench_daemon velbench_canbus velbench_rt nlohmann_json::nlohmann_json velbench_warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(velbenchd PRIVATE CLI11::CLI11)
+endif()
+set_target_properties(velbenchd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

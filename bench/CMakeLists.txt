@@ -13,3 +13,8 @@ set_target_properties(velbench_street_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 add_executable(velbench_replay_bench vel_replay_bench.cpp)
 target_link_libraries(velbench_replay_bench PRIVATE velbench_replay benchmark::benchmark velbench_warnings)
 set_target_properties(velbench_replay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Real-time loop latency at 10 kHz next to cyclictest (a plain executable: one long run).
+add_executable(velbench_rt_latency_bench rt_latency_bench.cpp)
+target_link_libraries(velbench_rt_latency_bench PRIVATE velbench_rt velbench_warnings)
+set_target_properties(velbench_rt_latency_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -39,6 +39,7 @@ add_library(velbench_vehicle
   vehicle/powertrain.cpp
   vehicle/street_model.cpp
   vehicle/energy_meter.cpp
+  vehicle/virtual_vehicle.cpp
   io/vehicle_config.cpp
 )
 target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE velbench_warnings)
@@ -58,7 +59,7 @@ execute_process(COMMAND ${LCM_GEN} --version OUTPUT_VARIABLE _velbench_lcm_gen_v
 if(NOT _velbench_lcm_gen_version MATCHES "${LCM_VERSION}")
   message(WARNING "${LCM_GEN} is '${_velbench_lcm_gen_version}' but liblcm is ${LCM_VERSION}; set -DLCM_GEN=")
 endif()
-set(VELBENCH_LCM_TYPES bench_state_t energy_state_t bench_status_t)
+set(VELBENCH_LCM_TYPES bench_state_t energy_state_t bench_status_t controller_status_t can_inputs_t loop_stats_t run_summary_t)
 set(_velbench_lcm_src "${PROJECT_SOURCE_DIR}/lcmtypes/velbench")
 set(_velbench_lcm_out "${PROJECT_BINARY_DIR}/lcmtypes")
 set(_velbench_lcm_inputs)
@@ -90,3 +91,17 @@ target_link_libraries(velbench_lcm PUBLIC velbench_core velbench_lcmtypes PkgCon
 # CAN: DBC databases, candump logs and maneuver files for replay (ch. 5, model level 1).
 add_library(velbench_can io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp)
 target_link_libraries(velbench_can PUBLIC velbench_core PRIVATE velbench_warnings)
+
+# The bench daemon's core (issue 6): virtual vehicle + bench + LQI* per period, no I/O.
+add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp)
+target_link_libraries(velbench_daemon PUBLIC velbench_scenario velbench_vehicle PRIVATE velbench_warnings)
+
+# CAN transports for the bench daemon (issue 6): SocketCAN, cannelloni UDP, candump log replay;
+# the receiver thread and the signal mailbox of the real-time loop.
+add_library(velbench_canbus can/can_bus.cpp can/udp_bus.cpp can/log_bus.cpp can/can_receiver.cpp)
+target_link_libraries(velbench_canbus PUBLIC velbench_can Threads::Threads PRIVATE velbench_warnings)
+
+# Real-time machinery of the bench daemon (issue 6): RtLoop (SCHED_FIFO, absolute deadlines,
+# latency histograms) and the LCM publisher fed through a lock-free queue.
+add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher.cpp)
+target_link_libraries(velbench_rt PUBLIC velbench_core velbench_lcm Threads::Threads PRIVATE velbench_warnings)

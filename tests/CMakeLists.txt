@@ -63,3 +63,51 @@ set_tests_properties(dbc_crosscheck_cantools PROPERTIES LABELS integration SKIP_
 # The HTML report of a bench replay (scripts/replay_report.py, matplotlib) on synthetic runs.
 add_test(NAME replay_report_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/replay_report_test.py)
 set_tests_properties(replay_report_py PROPERTIES LABELS integration)
+
+# The bench daemon's core: tracking, watchdog, no allocation per step (counting operator new).
+add_executable(daemon_core_test unit/bench_core_test.cpp)
+target_link_libraries(daemon_core_test PRIVATE velbench_daemon GTest::gtest_main velbench_warnings)
+target_compile_definitions(daemon_core_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(daemon_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# HIL style: velbenchd and `velbench ecu-sim` as processes over the UDP CAN bus and LCM.
+add_executable(hil_test integration/hil_test.cpp)
+target_link_libraries(hil_test PRIVATE velbench_lcmtypes GTest::gtest_main velbench_warnings Threads::Threads)
+target_compile_definitions(hil_test PRIVATE
+  VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCHD="$<TARGET_FILE:velbenchd>")
+add_dependencies(hil_test velbench velbenchd)
+gtest_discover_tests(hil_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
+
+# CAN transports (issue 6): UDP/cannelloni, log replay, SocketCAN (skipped without kernel
+# support), the receiver thread and the signal mailbox; Python peers check config/can/vehicle.dbc
+# against cantools and the log: transport against python-can's candump writer, via canbus_tool.
+add_executable(canbus_test unit/can_bus_test.cpp unit/can_receiver_test.cpp)
+target_link_libraries(canbus_test PRIVATE velbench_canbus GTest::gtest_main velbench_warnings)
+target_compile_definitions(canbus_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(canbus_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(canbus_tool integration/canbus_tool.cpp)
+target_link_libraries(canbus_tool PRIVATE velbench_canbus velbench_warnings)
+add_test(NAME vehicle_dbc_crosscheck_cantools
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/vehicle_dbc_crosscheck.py
+                 --tool $<TARGET_FILE:canbus_tool> --dbc ${PROJECT_SOURCE_DIR}/config/can/vehicle.dbc
+                 --log ${CMAKE_CURRENT_BINARY_DIR}/vehicle_dbc_crosscheck.log)
+add_test(NAME canbus_log_python_can
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/canbus_log_crosscheck.py
+                 --tool $<TARGET_FILE:canbus_tool> --log ${CMAKE_CURRENT_BINARY_DIR}/canbus_log_crosscheck.log)
+set_tests_properties(vehicle_dbc_crosscheck_cantools canbus_log_python_can PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+
+# Real-time machinery (issue 6): histogram, RtLoop, LcmPublisher (udpm on a per-process port);
+# and the Python example subscriber against a small RtLoop + LcmPublisher tool: 0 seq gaps.
+add_executable(rt_test unit/rt_test.cpp)
+target_link_libraries(rt_test PRIVATE velbench_rt GTest::gtest_main velbench_warnings)
+gtest_discover_tests(rt_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(lcm_publish_sample integration/lcm_publish_sample.cpp)
+target_link_libraries(lcm_publish_sample PRIVATE velbench_rt velbench_warnings)
+add_test(NAME lcm_subscriber_example_py
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/lcm_subscriber_test.py
+                 --tool $<TARGET_FILE:lcm_publish_sample> --script ${PROJECT_SOURCE_DIR}/scripts/lcm_subscriber_example.py)
+set_tests_properties(lcm_subscriber_example_py PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")

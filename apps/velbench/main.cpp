@@ -1,13 +1,15 @@
-// velbench: the command-line front end (subcommands: analyze, scenario, replay; more follow with their issues).
+// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 
 #include "velbench/analyze_command.hpp"
+#include "velbench/ecu_sim_command.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/io/config_reader.hpp"
+#include "velbench/can/can_bus.hpp"
 #include "velbench/io/candump_log.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/io/drive_cycle.hpp"
@@ -42,6 +44,9 @@ int main(int argc, char** argv) {
   velbench::app::ReplayOptions replay;
   replay.stop = &g_stop;
   velbench::app::AddReplayCommand(app, replay);
+  velbench::app::EcuSimOptions ecu_sim;
+  ecu_sim.stop = &g_stop;
+  velbench::app::AddEcuSimCommand(app, ecu_sim);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +56,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("analyze")) return velbench::app::RunAnalyze(analyze);
     if (app.got_subcommand("scenario")) return velbench::app::RunScenarioCommand(scenario);
     if (app.got_subcommand("replay")) return velbench::app::RunReplay(replay);
+    if (app.got_subcommand("ecu-sim")) return velbench::app::RunEcuSim(ecu_sim);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
     return 2;
@@ -62,6 +68,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const velbench::io::CandumpError& e) {
     std::fprintf(stderr, "velbench: candump log error: %s\n", e.what());
+    return 2;
+  } catch (const velbench::can::CanBusError& e) {
+    std::fprintf(stderr, "velbench: CAN error: %s\n", e.what());
     return 2;
   } catch (const velbench::io::ConfigError& e) {
     std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());

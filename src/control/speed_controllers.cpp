@@ -34,6 +34,7 @@ PiSpeedController::PiSpeedController(const PiGains& gains, double step_s, Moment
 }
 
 double PiSpeedController::Update(double omega_ref_rad_s, double omega_meas_rad_s) {
+  last_meas_ = omega_meas_rad_s;
   const double e = omega_ref_rad_s - omega_meas_rad_s;
   const double unlimited = gains_.kp * e + gains_.ki * integral_;
   const double u = limit_.Clamp(unlimited);

@@ -12,9 +12,11 @@ namespace {
 
 std::int64_t Microseconds(double t_s) { return std::llround(t_s * 1e6); }
 
-void WriteStatus(io::LcmLogWriter& log, std::int64_t utime, std::int8_t state, const std::string& message) {
+void WriteStatus(io::LcmLogWriter& log, std::int64_t utime, long long& seq, std::int8_t state,
+                 const std::string& message) {
   velbench::bench_status_t s{};
   s.utime = utime;
+  s.seq = seq++;
   s.state = state;
   s.message = message;
   log.Write(io::kStatusChannel, utime, s);
@@ -23,7 +25,7 @@ void WriteStatus(io::LcmLogWriter& log, std::int64_t utime, std::int8_t state, c
 }  // namespace
 
 LcmReplayRecorder::LcmReplayRecorder(const std::string& path) : log_(std::make_unique<io::LcmLogWriter>(path)) {
-  WriteStatus(*log_, 0, velbench::bench_status_t::RUNNING, "");
+  WriteStatus(*log_, 0, status_seq_, velbench::bench_status_t::RUNNING, "");
 }
 
 LcmReplayRecorder::~LcmReplayRecorder() = default;
@@ -34,6 +36,7 @@ void LcmReplayRecorder::Record(const ReplaySample& x) {
   const std::int64_t utime = Microseconds(x.t_s);
   velbench::bench_state_t s{};
   s.utime = utime;
+  s.seq = state_seq_++;
   s.step = x.step;
   for (int i = 0; i < 2; ++i) {
     s.omega_ref_rad_s[i] = x.omega_ref_rad_s[i];
@@ -50,6 +53,7 @@ void LcmReplayRecorder::Record(const ReplaySample& x) {
   log_->Write(io::kStateChannel, utime, s);
   velbench::energy_state_t e{};
   e.utime = utime;
+  e.seq = energy_seq_++;
   e.soc = x.soc_bench;
   e.battery_voltage_v = x.battery_voltage_v;
   e.battery_current_a = x.battery_current_a;
@@ -70,7 +74,7 @@ void LcmReplayRecorder::Finish(const VelReplayResult& r) {
                             : r.interrupted ? velbench::bench_status_t::STOPPED
                                             : velbench::bench_status_t::FINISHED;
   const std::string message = r.tripped ? "safety trip: " + r.trip_reason : (r.interrupted ? "interrupted" : "");
-  WriteStatus(*log_, Microseconds(r.duration_s), state, message);
+  WriteStatus(*log_, Microseconds(r.duration_s), status_seq_, state, message);
   log_->Close();
 }
 

@@ -36,6 +36,7 @@ def main() -> int:
         subprocess.run([args.writer, args.log, str(args.steps)], check=True)
 
     counts = {ch: 0 for ch in TYPES}
+    next_seq = {ch: 0 for ch in TYPES}  # seq is per channel: 0, 1, 2, ...
     last = None
     last_utime = -1
     n = 0
@@ -48,6 +49,10 @@ def main() -> int:
             print(f"FAIL: event {ev.eventnum} (#{n}): timestamp {ev.timestamp}, utime {msg.utime}, "
                   f"previous {last_utime}")
             return 1
+        if msg.seq != next_seq[ev.channel]:
+            print(f"FAIL: event {ev.eventnum}: {ev.channel} seq {msg.seq}, want {next_seq[ev.channel]}")
+            return 1
+        next_seq[ev.channel] += 1
         last_utime = ev.timestamp
         counts[ev.channel] += 1
         last = (ev.channel, msg)

@@ -1,7 +1,8 @@
 // lcm_log_sample PATH [STEPS]: writes a deterministic LCM log (for tests and peer scripts).
 // Per step i (utime = 1000*i µs): bench_state_t on VELBENCH_STATE; every 2nd step energy_state_t
 // on VELBENCH_ENERGY; every 10th bench_status_t RUNNING on VELBENCH_STATUS; finally one
-// bench_status_t FINISHED with message "finished" at utime 1000*STEPS.
+// bench_status_t FINISHED with message "finished" at utime 1000*STEPS. `seq` counts per channel
+// from 0 (so the status seq of step i is i/10, the final one (STEPS+9)/10).
 #include <velbench/bench_state_t.hpp>
 #include <velbench/bench_status_t.hpp>
 #include <velbench/energy_state_t.hpp>
@@ -22,11 +23,13 @@ int main(int argc, char** argv) {
   const int steps = argc == 3 ? std::atoi(argv[2]) : 500;
   try {
     velbench::io::LcmLogWriter log(argv[1]);
+    std::int64_t state_seq = 0, energy_seq = 0, status_seq = 0;
     for (int i = 0; i < steps; ++i) {
       const std::int64_t t = std::int64_t{1000} * i;
       const double x = static_cast<double>(i);
       velbench::bench_state_t s{};
       s.utime = t;
+      s.seq = state_seq++;
       s.step = i;
       for (int w = 0; w < 2; ++w) {
         s.omega_ref_rad_s[w] = 10.0 * x + w;
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
       if (i % 2 == 0) {
         velbench::energy_state_t e{};
         e.utime = t;
+        e.seq = energy_seq++;
         e.soc = 0.9 - 1e-4 * x;
         e.battery_voltage_v = 400.0 - 0.01 * x;
         e.battery_current_a = 0.5 * x;
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
       if (i % 10 == 0) {
         velbench::bench_status_t st{};
         st.utime = t;
+        st.seq = status_seq++;
         st.state = velbench::bench_status_t::RUNNING;
         st.message = "step " + std::to_string(i);
         log.Write(velbench::io::kStatusChannel, t, st);
@@ -63,6 +68,7 @@ int main(int argc, char** argv) {
     }
     velbench::bench_status_t done{};
     done.utime = std::int64_t{1000} * steps;
+    done.seq = status_seq++;
     done.state = velbench::bench_status_t::FINISHED;
     done.message = "finished";
     log.Write(velbench::io::kStatusChannel, done.utime, done);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
+#include "velbench/core/spsc_queue.hpp"
+
 namespace velbench::core {
 namespace {
 
@@ -47,3 +51,35 @@ TEST(DeadTime, RejectsNegativeDelayAndStep) {
 
 }  // namespace
 }  // namespace velbench::core
+
+// The lock-free queue between the real-time loop and its I/O threads: one producer, one consumer,
+// every item arrives once and in order, full and empty are reported, not blocked on.
+TEST(SpscQueue, TwoThreadsPassEveryItemInOrder) {
+  static velbench::core::SpscQueue<long long, 1024> q;
+  constexpr long long kItems = 1000000;
+  long long full_seen = 0;
+  std::thread producer([&] {
+    for (long long i = 0; i < kItems;) {
+      if (q.TryPush(i)) {
+        ++i;
+      } else {
+        ++full_seen;
+      }
+    }
+  });
+  long long expected = 0, bad = 0;
+  while (expected < kItems) {
+    long long v = 0;
+    if (q.TryPop(v)) {
+      if (v != expected) ++bad;
+      ++expected;
+    }
+  }
+  producer.join();
+  EXPECT_EQ(bad, 0);
+  long long v = 0;
+  EXPECT_FALSE(q.TryPop(v));
+  for (int i = 0; i < 1024; ++i) EXPECT_TRUE(q.TryPush(i));
+  EXPECT_FALSE(q.TryPush(1024));  // full
+  (void)full_seen;
+}

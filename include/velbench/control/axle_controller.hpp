@@ -53,6 +53,8 @@ class AxleController {
   }
 
   AxleControllerKind kind() const { return kind_; }
+  const SpeedController& speed_controller(int side) const { return *speed_[side]; }
+  double moment_integral_nms() const { return moment_ ? moment_->integral_nms() : 0.0; }
 
  private:
   AxleControllerKind kind_;

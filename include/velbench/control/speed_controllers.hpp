@@ -45,6 +45,10 @@ class SpeedController {
   virtual double Update(double omega_ref_rad_s, double omega_meas_rad_s) = 0;
   virtual void Reset() = 0;
   virtual ControllerKind kind() const = 0;
+  /// For status telemetry: the integrator (PI: int e dt, LQI: xi; LQ: 0), rad.
+  virtual double integrator_state() const { return 0.0; }
+  /// For status telemetry: the observer's machine speed (PI has none: the measurement), rad/s.
+  virtual double observed_machine_speed_rad_s() const = 0;
 };
 
 class PiSpeedController final : public SpeedController {
@@ -53,12 +57,15 @@ class PiSpeedController final : public SpeedController {
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { integral_ = 0.0; }
   ControllerKind kind() const override { return ControllerKind::kPi; }
+  double integrator_state() const override { return integral_; }
+  double observed_machine_speed_rad_s() const override { return last_meas_; }
 
  private:
   PiGains gains_;
   double step_s_;
   MomentLimit limit_;
   double integral_ = 0.0;  // int(e) dt, rad
+  double last_meas_ = 0.0;
 };
 
 /// Luenberger observer x_hat' = A x_hat + B1 u + L (y - C x_hat), discretised by ZOH.
@@ -82,6 +89,7 @@ class LqSpeedController final : public SpeedController {
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { observer_.Reset(); }
   ControllerKind kind() const override { return ControllerKind::kLq; }
+  double observed_machine_speed_rad_s() const override { return observer_.estimate()[0]; }
   const Vector5d& estimate() const { return observer_.estimate(); }
 
  private:
@@ -97,6 +105,8 @@ class LqiSpeedController final : public SpeedController {
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { observer_.Reset(); xi_ = 0.0; }
   ControllerKind kind() const override { return ControllerKind::kLqi; }
+  double integrator_state() const override { return xi_; }
+  double observed_machine_speed_rad_s() const override { return observer_.estimate()[0]; }
   const Vector5d& estimate() const { return observer_.estimate(); }
   double integral() const { return xi_; }
 

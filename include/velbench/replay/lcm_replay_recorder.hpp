@@ -35,6 +35,8 @@ class LcmReplayRecorder : public ReplayRecorder {
  private:
   std::unique_ptr<io::LcmLogWriter> log_;
   long long last_flush_us_ = 0, last_utime_us_ = 0;
+  // Next `seq` per channel (each message type carries its channel's sequence number).
+  long long state_seq_ = 0, energy_seq_ = 0, status_seq_ = 0;
 };
 
 }  // namespace velbench::replay

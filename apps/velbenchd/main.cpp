@@ -1,0 +1,64 @@
+// velbenchd: the VEL bench daemon (issue 6; docs/daemon.md). Runs the bench core in a 10 kHz
+// real-time loop, reads the car's pedal/torque from CAN, publishes every state over LCM.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+#include "daemon_runner.hpp"
+#include "velbench/can/can_bus.hpp"
+#include "velbench/can/can_receiver.hpp"
+#include "velbench/daemon/daemon_config.hpp"
+#include "velbench/io/bench_config.hpp"
+#include "velbench/io/config_reader.hpp"
+#include "velbench/io/dbc.hpp"
+
+namespace {
+
+velbench::core::StopFlag g_stop;
+extern "C" void RequestStop(int) { g_stop.Request(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  struct sigaction sa {};
+  sa.sa_handler = RequestStop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  CLI::App app{"velbenchd: the VEL bench daemon (CAN in, 10 kHz bench + LQI*, LCM out)"};
+  app.set_version_flag("--version", "velbenchd 0.1.0");
+  std::string config = velbench::io::ConfigPath("daemon/default.yaml"), clock = "real", can_url, lcm_url, lcm_log;
+  velbench::app::DaemonRunOptions o;
+  app.add_option("--config", config, "daemon configuration (default config/daemon/default.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--clock", clock, "real (10 kHz on the wall clock, default) or sim (lockstep with the CAN sender's time)")
+      ->check(CLI::IsMember({"real", "sim"}));
+  app.add_option("--duration", o.duration_s, "seconds to run (0: until SIGINT/SIGTERM or the end of the input)");
+  app.add_option("--can", can_url, "CAN transport URL, overrides can.url (socketcan:IFACE, udp:listen=..,peer=.., log:FILE)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL, overrides lcm.url");
+  app.add_option("--lcm-log", lcm_log, "also write every published message to this LCM log");
+  app.add_option("--sim-idle-timeout", o.sim_idle_timeout_s, "sim clock: end after this many wall seconds without frames (5)");
+  app.add_flag("--json", o.json, "print the summary as JSON");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    o.config = velbench::daemon::LoadDaemonConfig(config);
+    if (!can_url.empty()) o.config.can_url = can_url;
+    if (!lcm_url.empty()) o.config.lcm_url = lcm_url;
+    o.lcm_log = lcm_log;
+    o.sim_clock = clock == "sim";
+    o.stop = &g_stop;
+    return velbench::app::RunDaemon(o);
+  } catch (const velbench::io::ConfigError& e) {
+    std::fprintf(stderr, "velbenchd: configuration error: %s\n", e.what());
+  } catch (const velbench::io::DbcError& e) {
+    std::fprintf(stderr, "velbenchd: DBC error: %s\n", e.what());
+  } catch (const velbench::can::CanBusError& e) {
+    std::fprintf(stderr, "velbenchd: CAN error: %s\n", e.what());
+  } catch (const velbench::can::SignalLookupError& e) {
+    std::fprintf(stderr, "velbenchd: DBC error: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "velbenchd: error: %s\n", e.what());
+  }
+  return 2;
+}

@@ -1,0 +1,44 @@
+#pragma once
+// The bench daemon's configuration file (config/daemon/default.yaml; keys in
+// docs/daemon.md). Paths in it are relative to the configuration directory
+// ($VELBENCH_CONFIG_DIR or the source tree's config/), or absolute.
+//
+// Usage:
+//   DaemonConfig c = LoadDaemonConfig(ConfigPath("daemon/default.yaml"));  // throws ConfigError
+//   c.can_url, c.lcm_url, c.realtime.priority
+
+#include <string>
+
+#include "velbench/control/axle_controller.hpp"
+
+namespace velbench::daemon {
+
+struct DaemonConfig {
+  std::string source_file;
+  std::string bench_config;  ///< resolved path of the bench YAML
+  std::string vehicle;       ///< name or path (io::LoadVehicle)
+  control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
+  // CAN
+  std::string can_url = "udp:listen=127.0.0.1:5001,peer=127.0.0.1:5002";
+  std::string dbc;  ///< resolved path
+  double input_timeout_s = 0.05;
+  double torque_command_rate_hz = 100.0;
+  // LCM
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  std::string channel_prefix;
+  double state_rate_hz = 1000.0, stats_rate_hz = 10.0;
+  // Real time
+  struct Realtime {
+    double period_s = 1e-4;
+    int priority = 80;
+    int cpu = -1;
+    bool lock_memory = true;
+    bool catch_up = false;
+    int max_catch_up = 0;
+  } realtime;
+  double vehicle_step_s = 1e-3;
+};
+
+DaemonConfig LoadDaemonConfig(const std::string& path);
+
+}  // namespace velbench::daemon

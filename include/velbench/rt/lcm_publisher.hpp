@@ -1,0 +1,257 @@
+#pragma once
+// LCM telemetry out of the real-time loop. The loop thread only copies a small POD message into a
+// lock-free SPSC queue (Post: no lock, no allocation, no system call, never blocks; a full queue
+// drops the message and counts it). A separate, normal-priority publisher thread drains the
+// queue, converts each message to its lcmtypes/velbench type, assigns the channel's `seq`,
+// encodes and publishes it, and optionally appends it to an LCM log (io::LcmLogWriter).
+//
+// Usage:
+//   LcmPublisherOptions o;  o.url = "udpm://239.255.76.67:7667?ttl=0";  o.log_path = "run.lcmlog";
+//   LcmPublisher pub(o);                        // throws std::runtime_error naming the URL
+//   RT thread:   BenchState s{};  s.utime = t_us;  ...;  pub.Post(s);   // false: dropped (counted)
+//   any thread:  LcmPublisherStats st = pub.Stats();
+//   pub.Stop();  // after the RT thread stopped posting: publishes what is queued, closes the log
+//
+// Messages: one POD struct per lcm type, the same fields minus `seq` (assigned by the publisher
+// thread per channel: 0, 1, 2, ... in publish order, so a subscriber sees a network loss as a gap;
+// queue drops never get a seq, they are counted in dropped() / loop_stats_t.lcm_dropped). Strings
+// (status message, trip reason, exit reason) are FixedText, 63 characters at most. Each struct
+// goes on its own channel: the io/lcm_channels.hpp name, after `channel_prefix`.
+//
+// Delivery: the publisher thread polls the queue (sleeping poll_interval_s when it is empty)
+// rather than being woken, because waking it would cost the RT thread a futex system call per
+// message. Messages are therefore published up to poll_interval_s (1 ms) late; order is kept.
+// A failed lcm_publish (e.g. no route) is counted in `errors`, its seq is used up (receivers see
+// a gap) and the last error text is kept; the message still goes to the log.
+//
+// What LCM 1.3.1 does with bad URLs (checked here, so the error names the problem):
+//   - unknown provider ("bogus://"): lcm_create prints 'LCM provider "bogus" not found', NULL;
+//   - udpm port outside 1..65535 or not a number, or an address that is not IPv4: NULL with
+//     'Bad multicast port/IP address' on stderr; a unicast address (1.2.3.4) fails in
+//     IP_ADD_MEMBERSHIP; port 0 is accepted by lcm_create and only fails when publishing (EINVAL);
+//   - unknown udpm options and a non-numeric ttl are only warnings, LCM goes on with defaults;
+//   - "busy port": a udpm publisher does not bind at all, so it never sees one. Only a subscriber
+//     binds, with SO_REUSEADDR/SO_REUSEPORT, so many LCM processes share one multicast port by
+//     design; a non-LCM socket holding the port without SO_REUSEADDR makes lcm_subscribe fail
+//     ("bind: Address already in use", NULL) while lcm_create and publishing still work. tcpq://
+//     to a closed port returns a valid lcm_t (it retries the connection when publishing).
+//   - subscribers: LCM queues at most 30 received messages per subscription by default and
+//     silently drops the rest while the handler lags; a subscriber of the 10 kHz state channel
+//     should raise it (lcm_subscription_set_queue_capacity, Python set_queue_capacity).
+// This constructor rejects all of the above for udpm (ttl 0..255, recv_buf_size > 0) and, for
+// udpm, also checks that the kernel has a route to the group (a UDP connect, nothing is sent):
+// without one every publish would fail with ENETUNREACH.
+//
+// Threads: Post from one producer thread only (single-producer queue); Stats, dropped and
+// channel from any thread; Stop from the owning thread.
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "velbench/core/spsc_queue.hpp"
+#include "velbench/rt/rt_loop.hpp"
+
+struct _lcm_t;  // lcm/lcm.h, kept out of this header
+namespace velbench {
+class bench_state_t;
+class energy_state_t;
+class bench_status_t;
+class controller_status_t;
+class can_inputs_t;
+}  // namespace velbench
+
+namespace velbench::io {
+class LcmLogWriter;
+}
+
+namespace velbench::rt {
+
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+/// A string in a trivially copyable message: at most 63 characters, NUL-terminated.
+struct FixedText {
+  static constexpr std::size_t kCapacity = 64;
+  char data[kCapacity] = {};
+  /// Copies and truncates to 63 characters; no allocation.
+  void Set(std::string_view text) noexcept;
+  std::string_view view() const noexcept;
+};
+
+// One struct per lcm type (lcmtypes/velbench/*.lcm documents the fields), minus `seq`.
+struct BenchState {
+  std::int64_t utime = 0, step = 0;
+  std::array<double, 2> omega_ref_rad_s{}, omega_hub_rad_s{}, omega_machine_rad_s{};
+  std::array<double, 2> machine_moment_nm{}, hub_moment_nm{};
+  double drive_moment_ref_nm = 0.0, drive_moment_nm = 0.0, brake_moment_nm = 0.0;
+  double vehicle_speed_m_s = 0.0, pedal = 0.0;
+};
+struct EnergyState {
+  std::int64_t utime = 0;
+  double soc = 0.0, battery_voltage_v = 0.0, battery_current_a = 0.0, battery_power_w = 0.0;
+  double energy_j = 0.0, mech_power_w = 0.0, distance_m = 0.0;
+};
+struct BenchStatus {
+  std::int64_t utime = 0;
+  std::int8_t state = 0;  ///< bench_status_t::IDLE .. FINISHED
+  FixedText message;
+  std::int64_t malformed_frames = 0, overruns = 0;
+};
+struct ControllerStatus {
+  std::int64_t utime = 0;
+  std::int8_t controller = 0;  ///< controller_status_t::PI .. LQI_STAR
+  std::array<double, 2> integrator_state{}, observer_speed_rad_s{};
+  double moment_integral_nms = 0.0;
+  std::array<bool, 2> saturated{};
+  bool tripped = false;
+  FixedText trip_reason;
+};
+struct CanInputs {
+  std::int64_t utime = 0;
+  double accel_pedal_pct = 0.0, brake_pressure_bar = 0.0, motor_torque_req_nm = 0.0;
+  double motor_torque_act_nm = 0.0, motor_speed_rpm = 0.0, vehicle_speed_kmh = 0.0;
+  std::array<double, 6> age_s{};
+  std::int64_t frames = 0, malformed = 0, out_of_range = 0;
+  bool watchdog_tripped = false;
+};
+/// The loop-statistics fields shared by loop_stats_t and run_summary_t [µs].
+struct LoopLatencies {
+  double wakeup_p50_us = 0.0, wakeup_p99_us = 0.0, wakeup_p999_us = 0.0, wakeup_max_us = 0.0;
+  double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p999_us = 0.0, compute_max_us = 0.0;
+};
+struct LoopStats {
+  std::int64_t utime = 0, steps = 0, overruns = 0;
+  LoopLatencies latency;
+  std::int64_t lcm_dropped = 0;
+};
+struct RunSummary {
+  std::int64_t utime = 0;
+  double duration_s = 0.0;
+  std::int64_t steps = 0, overruns = 0;
+  FixedText exit_reason;
+  double energy_j = 0.0;
+  std::array<double, 2> speed_rmse_rad_s{};
+  double drive_moment_rmse_nm = 0.0;
+  LoopLatencies latency;
+  std::int64_t lcm_dropped = 0;
+};
+
+/// The queue element; the alternative's index is its channel (Channel below).
+using OutMessage = std::variant<BenchState, EnergyState, BenchStatus, ControllerStatus, CanInputs, LoopStats, RunSummary>;
+static_assert(std::is_trivially_copyable_v<OutMessage>, "OutMessage goes through an SPSC queue by copy");
+
+enum class Channel { kState, kEnergy, kStatus, kController, kCanInputs, kLoopStats, kSummary };
+inline constexpr std::size_t kChannelCount = std::variant_size_v<OutMessage>;
+/// The lcm types of the message structs (seq left 0: the publisher sets it). Also used by the
+/// replay's LCM recorder, so a log from a replay and one from the daemon carry the same fields.
+velbench::bench_state_t ToLcm(const BenchState& x);
+velbench::energy_state_t ToLcm(const EnergyState& x);
+velbench::bench_status_t ToLcm(const BenchStatus& x);
+velbench::controller_status_t ToLcm(const ControllerStatus& x);
+velbench::can_inputs_t ToLcm(const CanInputs& x);
+
+/// The default name (io/lcm_channels.hpp) of a channel, without prefix.
+const char* DefaultChannelName(Channel c);
+
+/// LoopStatistics (ns) as the µs fields of loop_stats_t / run_summary_t.
+LoopLatencies ToLatencies(const LoopStatistics& s);
+LoopStats MakeLoopStats(std::int64_t utime_us, const LoopStatistics& s, std::int64_t lcm_dropped);
+
+struct LcmPublisherOptions {
+  std::string url = kDefaultLcmUrl;  ///< empty: LCM's default ($LCM_DEFAULT_URL, else its built-in)
+  std::string channel_prefix;        ///< e.g. "BENCH2_" -> "BENCH2_VELBENCH_STATE"
+  std::string log_path;              ///< non-empty: also write every message to this LCM log
+  double poll_interval_s = 1e-3;     ///< publisher thread sleep when the queue is empty
+  double log_flush_interval_s = 1.0;  ///< wall time between log flushes (a crash loses at most this)
+};
+
+struct ChannelStats {
+  std::string channel;        ///< with prefix
+  std::int64_t published = 0;  ///< handed to LCM successfully
+  std::int64_t dropped = 0;    ///< Post found the queue full (or the publisher stopped)
+  std::int64_t errors = 0;     ///< lcm_publish failed
+};
+
+struct LcmPublisherStats {
+  std::array<ChannelStats, kChannelCount> channels;
+  std::int64_t published = 0, dropped = 0, errors = 0;  ///< sums over the channels
+  std::int64_t log_events = 0;
+  std::string last_error;  ///< last lcm_publish failure; empty if none
+  std::string log_error;   ///< the log write/close failure that ended logging; empty if none
+};
+
+class LcmPublisher {
+ public:
+  static constexpr std::size_t kQueueCapacity = 16384;  ///< 0.5 s of 3 messages per 10 kHz step
+
+  /// Validates the URL, opens LCM (and the log), starts the publisher thread. Throws
+  /// std::runtime_error "LCM: cannot open '<url>': <reason>" (or the log writer's error), and
+  /// std::invalid_argument for poll_interval_s / log_flush_interval_s <= 0.
+  explicit LcmPublisher(const LcmPublisherOptions& options = {});
+  /// Stop(), then closes LCM.
+  ~LcmPublisher();
+  LcmPublisher(const LcmPublisher&) = delete;
+  LcmPublisher& operator=(const LcmPublisher&) = delete;
+
+  /// Producer thread only. Wait-free, no allocation; false when the queue is full or after Stop()
+  /// (the message is dropped and counted on its channel).
+  bool Post(const OutMessage& message) {
+    if (accepting_.load(std::memory_order_relaxed) && queue_->TryPush(message)) return true;
+    dropped_[message.index()].fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+
+  /// Stops accepting, publishes everything still queued, joins the thread, closes the log (an
+  /// error is reported in Stats().log_error, not thrown). Idempotent. Stop the producer first:
+  /// a message posted while Stop runs may stay unpublished.
+  void Stop();
+
+  LcmPublisherStats Stats() const;
+  /// Total drops over all channels (cheap: relaxed loads; e.g. for loop_stats_t.lcm_dropped).
+  std::int64_t dropped() const;
+  const std::string& channel(Channel c) const { return channels_[static_cast<std::size_t>(c)]; }
+  const std::string& url() const { return options_.url; }
+
+ private:
+  using Queue = core::SpscQueue<OutMessage, kQueueCapacity>;
+  void ThreadMain();
+  std::size_t Drain();  // publishes everything queued; returns how many
+  void PublishEncoded(std::size_t channel, std::int64_t utime, int size);
+  template <class Lcm>
+  void Send(std::size_t channel, std::int64_t utime, Lcm& msg);
+  void MaybeFlushLog(bool force);
+  void CloseLog();
+
+  LcmPublisherOptions options_;
+  std::array<std::string, kChannelCount> channels_;
+  _lcm_t* lcm_ = nullptr;
+  std::unique_ptr<io::LcmLogWriter> log_;
+  std::unique_ptr<Queue> queue_;
+
+  std::atomic<bool> accepting_{true};
+  std::atomic<bool> stop_{false};
+  bool stopped_ = false;
+  std::thread thread_;
+
+  // Publisher side (its thread, then Stop's caller after the join).
+  std::array<std::int64_t, kChannelCount> seq_{};
+  std::vector<std::uint8_t> buffer_;
+  std::int64_t last_flush_ns_ = 0;
+
+  std::array<std::atomic<std::int64_t>, kChannelCount> published_{};
+  std::array<std::atomic<std::int64_t>, kChannelCount> errors_{};
+  std::array<std::atomic<std::int64_t>, kChannelCount> dropped_{};
+  std::atomic<std::int64_t> log_events_{0};
+  mutable std::mutex error_mutex_;  // last_error_, log_error_: never taken by the producer
+  std::string last_error_, log_error_;
+};
+
+}  // namespace velbench::rt

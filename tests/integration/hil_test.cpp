@@ -1,0 +1,385 @@
+// Hardware-in-the-loop style tests (issue 6): velbenchd and `velbench ecu-sim` as separate
+// processes talking over the virtual CAN bus (UDP on loopback) and LCM multicast (ttl=0) on
+// test-unique ports; the test subscribes over LCM like the automation system would. Lockstep
+// simulated time wherever timing is asserted; every test is bounded in time and kills what it
+// started.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <lcm/lcm-cpp.hpp>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "velbench/bench_state_t.hpp"
+#include "velbench/bench_status_t.hpp"
+#include "velbench/can_inputs_t.hpp"
+#include "velbench/controller_status_t.hpp"
+#include "velbench/energy_state_t.hpp"
+#include "velbench/run_summary_t.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string Temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("velbench_hil_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Ports unique to this test process (ctest runs tests in parallel): CAN pair and LCM.
+int PortBase() { return 20000 + static_cast<int>(::getpid() % 4000) * 5; }
+std::string LcmUrl() { return "udpm://239.255.76.67:" + std::to_string(PortBase() + 4) + "?ttl=0"; }
+std::string DaemonBus() {
+  return "udp:listen=127.0.0.1:" + std::to_string(PortBase()) + ",peer=127.0.0.1:" + std::to_string(PortBase() + 1);
+}
+std::string EcuBus() {
+  return "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 1) + ",peer=127.0.0.1:" + std::to_string(PortBase());
+}
+
+// A child process with its output in a file; killed (SIGKILL) and reaped if still running when
+// the test ends, however it ends.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::string& out) : out_(out) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> args;
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !done_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    std::filesystem::remove(out_);
+  }
+  /// Exit status, or -1 if it did not end within `timeout_s` (then it is killed).
+  int Wait(double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        done_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+  void Signal(int sig) const { kill(pid_, sig); }
+  std::string output() const { return Slurp(out_); }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+  std::string out_;
+};
+
+// Subscribes to the daemon's channels on its own thread.
+class Telemetry {
+ public:
+  explicit Telemetry(const std::string& url) : lcm_(url) {
+    // LCM queues 30 messages per subscription by default and drops the rest silently.
+    for (lcm::Subscription* sub : {lcm_.subscribe("VELBENCH_STATE", &Telemetry::OnState, this),
+                                   lcm_.subscribe("VELBENCH_CAN_INPUTS", &Telemetry::OnInputs, this),
+                                   lcm_.subscribe("VELBENCH_STATUS", &Telemetry::OnStatus, this),
+                                   lcm_.subscribe("VELBENCH_SUMMARY", &Telemetry::OnSummary, this)}) {
+      if (sub != nullptr) sub->setQueueCapacity(1 << 20);
+    }
+    thread_ = std::thread([this] {
+      while (!stop_) lcm_.handleTimeout(20);
+    });
+  }
+  ~Telemetry() {
+    stop_ = true;
+    thread_.join();
+  }
+  bool good() const { return lcm_.good(); }
+  bool WaitFor(const std::function<bool()>& cond, double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < end) {
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        if (cond()) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  std::mutex m_;
+  std::vector<velbench::bench_state_t> states;
+  std::vector<velbench::can_inputs_t> inputs;
+  std::vector<velbench::bench_status_t> statuses;
+  std::vector<velbench::run_summary_t> summaries;
+
+ private:
+  void OnState(const lcm::ReceiveBuffer*, const std::string&, const velbench::bench_state_t* m) {
+    std::lock_guard<std::mutex> lock(m_);
+    states.push_back(*m);
+  }
+  void OnInputs(const lcm::ReceiveBuffer*, const std::string&, const velbench::can_inputs_t* m) {
+    std::lock_guard<std::mutex> lock(m_);
+    inputs.push_back(*m);
+  }
+  void OnStatus(const lcm::ReceiveBuffer*, const std::string&, const velbench::bench_status_t* m) {
+    std::lock_guard<std::mutex> lock(m_);
+    statuses.push_back(*m);
+  }
+  void OnSummary(const lcm::ReceiveBuffer*, const std::string&, const velbench::run_summary_t* m) {
+    std::lock_guard<std::mutex> lock(m_);
+    summaries.push_back(*m);
+  }
+  lcm::LCM lcm_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// A daemon configuration for the tests: the shipped one with this test's ports and rates.
+std::string WriteConfig(const std::string& name, double state_rate_hz, const std::string& can_url = DaemonBus(),
+                        const std::string& dbc = "can/vehicle.dbc") {
+  const std::string path = Temp(name + ".yaml");
+  std::ofstream(path) << "bench: bench/default.yaml\nvehicle: a_class_research_ev\n"
+                      << "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
+                      << "can: {url: '" << can_url << "', dbc: '" << dbc << "', input_timeout_s: 0.05}\n"
+                      << "lcm: {url: '" << LcmUrl() << "', state_rate_hz: " << state_rate_hz << ", stats_rate_hz: 10}\n";
+  return path;
+}
+
+std::vector<std::string> Daemon(const std::string& config, const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {VELBENCHD, "--config", config};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+bool Running(Telemetry& tm) {
+  return tm.WaitFor([&] { return !tm.statuses.empty(); }, 10.0);
+}
+
+// A WLTC class-1 minute played by ecu-sim in lockstep: the bench tracks the car.
+TEST(Hil, TrackingDuringAManeuverInLockstep) {
+  Telemetry tm(LcmUrl());
+  ASSERT_TRUE(tm.good());
+  const std::string cfg = WriteConfig("track", 100.0);
+  Child daemon(Daemon(cfg, {"--clock", "sim", "--json"}), Temp("track_daemon.out"));
+  ASSERT_TRUE(Running(tm)) << daemon.output();
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "60", "--bus", EcuBus(), "--clock", "sim", "--speed", "20"},
+            Temp("track_ecu.out"));
+  EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
+  ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
+  ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
+  std::lock_guard<std::mutex> lock(tm.m_);
+  const auto& s = tm.summaries.back();
+  EXPECT_EQ(std::string(s.exit_reason), "end of maneuver (SIM_Clock)");
+  EXPECT_NEAR(s.duration_s, 60.0, 0.2);
+  EXPECT_LT(s.speed_rmse_rad_s[0], 0.1);
+  EXPECT_LT(s.speed_rmse_rad_s[1], 0.1);
+  EXPECT_GT(s.energy_j, 0.0);
+  // The states: the car moved, the hubs followed, the sequence has no gaps.
+  ASSERT_GT(tm.states.size(), 5000u);
+  double max_w = 0.0;
+  for (std::size_t i = 1; i < tm.states.size(); ++i) {
+    EXPECT_EQ(tm.states[i].seq, tm.states[i - 1].seq + 1);
+    max_w = std::max(max_w, tm.states[i].omega_ref_rad_s[0]);
+    EXPECT_NEAR(tm.states[i].omega_hub_rad_s[0], tm.states[i].omega_ref_rad_s[0], 1.0);
+  }
+  EXPECT_GT(max_w, 10.0);  // class 1 reaches ~50 km/h in its first minute
+  EXPECT_EQ(tm.statuses.back().state, velbench::bench_status_t::FINISHED);
+}
+
+// CAN silence: ecu-sim stops the pedal/torque frames at 5 s but keeps the clock. The watchdog
+// trips within the 50 ms timeout plus one period after the last frame (lockstep).
+TEST(Hil, WatchdogTripsOnCanSilence) {
+  Telemetry tm(LcmUrl());
+  const std::string cfg = WriteConfig("watchdog", 1000.0);
+  Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("wd_daemon.out"));
+  ASSERT_TRUE(Running(tm)) << daemon.output();
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "8", "--silence-after", "5", "--bus", EcuBus(),
+             "--clock", "sim", "--speed", "4"},
+            Temp("wd_ecu.out"));
+  EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
+  ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
+  ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
+  std::lock_guard<std::mutex> lock(tm.m_);
+  double trip_t = -1.0;
+  for (const auto& in : tm.inputs) {
+    if (in.watchdog_tripped) {
+      trip_t = static_cast<double>(in.utime) * 1e-6;
+      EXPECT_GT(in.age_s[0], 0.05);  // the pedal's age when it tripped
+      break;
+    }
+    EXPECT_LE(in.age_s[0], 0.05 + 1e-9);
+  }
+  ASSERT_GT(trip_t, 0.0) << "no watchdog trip seen";
+  const double last_frame = 4.99;  // ecu-sim's last pedal tick before 5 s
+  EXPECT_GE(trip_t, last_frame + 0.05 - 1e-6);
+  EXPECT_LE(trip_t, last_frame + 0.05 + 1e-4 + 1e-3 + 1e-6);  // timeout + one period (+ the 1 kHz sampling)
+  EXPECT_EQ(std::string(tm.summaries.back().exit_reason), "safe state: CAN watchdog");
+  // Safe state: machine moments ramp to zero, the powertrain moment command is zero.
+  const auto& last = tm.states.back();
+  EXPECT_EQ(last.machine_moment_nm[0], 0.0);
+  EXPECT_EQ(last.machine_moment_nm[1], 0.0);
+  EXPECT_EQ(last.drive_moment_nm, 0.0);
+  EXPECT_EQ(tm.statuses.back().state, velbench::bench_status_t::TRIPPED);
+}
+
+// SIGTERM on the real clock (no car on the bus: the watchdog is not armed): controlled ramp-down,
+// summary, exit 0.
+TEST(Hil, CleanShutdownOnSigterm) {
+  Telemetry tm(LcmUrl());
+  const std::string cfg = WriteConfig("shutdown", 100.0);
+  Child daemon(Daemon(cfg, {}), Temp("stop_daemon.out"));
+  ASSERT_TRUE(Running(tm)) << daemon.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  daemon.Signal(SIGTERM);
+  ASSERT_EQ(daemon.Wait(10.0), 0) << daemon.output();
+  const std::string out = daemon.output();
+  EXPECT_NE(out.find("stopped (signal)"), std::string::npos) << out;
+  EXPECT_NE(out.find("wake-up latency"), std::string::npos) << out;
+  ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
+  std::lock_guard<std::mutex> lock(tm.m_);
+  EXPECT_EQ(tm.statuses.back().state, velbench::bench_status_t::STOPPED);
+}
+
+// Start-up errors are clear and early: a malformed DBC, an unknown transport, a CAN port in use,
+// a bad LCM URL — exit 2 with the reason.
+TEST(Hil, StartupErrorsAreClear) {
+  const std::string bad_dbc = Temp("bad.dbc");
+  std::ofstream(bad_dbc) << "VERSION \"\"\n\nBO_ 256 VCU_Pedal: 8 VCU\n SG_ AccelPedalPos : 0|16@1+ (0.1,0 [0|100] \"%\" BENCH\n";
+  struct Case {
+    std::string name, config;
+    std::vector<std::string> extra;
+    std::string expect;
+  };
+  int busy = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(PortBase() + 2));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(busy, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::vector<Case> cases = {
+      {"dbc", WriteConfig("e_dbc", 100.0, DaemonBus(), bad_dbc), {}, bad_dbc + ":4:"},
+      {"transport", WriteConfig("e_url", 100.0, "carrier-pigeon:coop1"), {}, "unknown CAN transport"},
+      {"port", WriteConfig("e_port", 100.0, "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 2) + ",peer=127.0.0.1:9"), {},
+       "Address already in use"},
+      {"lcm", WriteConfig("e_lcm", 100.0), {"--lcm-url", "udpm://239.255.76.67:99999?ttl=0"}, "LCM"},
+  };
+  for (const auto& c : cases) {
+    Child d(Daemon(c.config, c.extra), Temp("e_" + c.name + ".out"));
+    EXPECT_EQ(d.Wait(10.0), 2) << c.name << ": " << d.output();
+    EXPECT_NE(d.output().find(c.expect), std::string::npos) << c.name << ": " << d.output();
+  }
+  close(busy);
+}
+
+// A candump log written by python-can (can.CanutilsLogWriter) replays through velbenchd.
+TEST(Hil, PythonCanLogReplaysThroughTheDaemon) {
+  const std::string log = Temp("python_can.log");
+  const std::string cmd = "python3 " + Source("tests/integration/write_pedal_log.py") + " " + log + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (WIFEXITED(rc) && WEXITSTATUS(rc) == 77) GTEST_SKIP() << "python-can not installed";
+  ASSERT_EQ(rc, 0);
+  Telemetry tm(LcmUrl());
+  const std::string cfg = WriteConfig("log", 100.0, "log:" + log + "?fast");
+  Child daemon(Daemon(cfg, {"--clock", "sim", "--json"}), Temp("log_daemon.out"));
+  ASSERT_EQ(daemon.Wait(60.0), 0) << daemon.output();
+  const std::string out = daemon.output();
+  EXPECT_NE(out.find("\"exit_reason\": \"end of the CAN log\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"malformed\": 0"), std::string::npos) << out;
+  ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
+  std::lock_guard<std::mutex> lock(tm.m_);
+  EXPECT_NEAR(tm.summaries.back().duration_s, 10.0, 0.2);
+  double max_speed = 0.0;
+  for (const auto& s : tm.states) max_speed = std::max(max_speed, s.vehicle_speed_m_s);
+  EXPECT_GT(max_speed, 2.0);  // the logged pedal drove the virtual car
+  std::filesystem::remove(log);
+}
+
+// lcm-logger (liblcm-bin) records the daemon's channels; the log decodes with the generated types.
+TEST(Hil, LcmLoggerRecordsTheDaemonChannels) {
+  const std::string lcm_log = Temp("logger.lcmlog");
+  // lcm-logger 1.3.1 takes only the long form of the URL option (its -l is missing from getopt).
+  Child logger({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + LcmUrl(), lcm_log}, Temp("logger.out"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Telemetry tm(LcmUrl());
+  const std::string cfg = WriteConfig("logger", 100.0);
+  Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("logger_daemon.out"));
+  ASSERT_TRUE(Running(tm)) << daemon.output();
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "5", "--bus", EcuBus(), "--clock", "sim", "--speed", "10"},
+            Temp("logger_ecu.out"));
+  EXPECT_EQ(ecu.Wait(30.0), 0) << ecu.output();
+  ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  logger.Signal(SIGINT);
+  EXPECT_EQ(logger.Wait(10.0), 0) << logger.output();
+  lcm::LogFile log(lcm_log, "r");
+  ASSERT_TRUE(log.good());
+  long long states = 0, summaries = 0, decoded_other = 0;
+  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+    if (ev->channel == "VELBENCH_STATE") {
+      velbench::bench_state_t m;
+      ASSERT_GE(m.decode(ev->data, 0, ev->datalen), 0);
+      ++states;
+    } else if (ev->channel == "VELBENCH_SUMMARY") {
+      velbench::run_summary_t m;
+      ASSERT_GE(m.decode(ev->data, 0, ev->datalen), 0);
+      ++summaries;
+    } else if (ev->channel == "VELBENCH_ENERGY") {
+      velbench::energy_state_t m;
+      ASSERT_GE(m.decode(ev->data, 0, ev->datalen), 0);
+      ++decoded_other;
+    } else if (ev->channel == "VELBENCH_CONTROLLER") {
+      velbench::controller_status_t m;
+      ASSERT_GE(m.decode(ev->data, 0, ev->datalen), 0);
+      ++decoded_other;
+    }
+  }
+  EXPECT_GT(states, 400);
+  EXPECT_EQ(summaries, 1);
+  EXPECT_GT(decoded_other, 800);
+  std::filesystem::remove(lcm_log);
+}
+
+// SocketCAN: the transport exists and compiles; on a kernel without CAN the daemon says so.
+TEST(Hil, SocketCanSkipsWithoutKernelSupport) {
+  const std::string cfg = WriteConfig("socketcan", 100.0, "socketcan:vcan0");
+  Child d(Daemon(cfg, {}), Temp("socketcan.out"));
+  const int status = d.Wait(10.0);
+  const std::string out = d.output();
+  if (out.find("no SocketCAN support") != std::string::npos) {
+    EXPECT_EQ(status, 2);
+    GTEST_SKIP() << "this kernel has no SocketCAN: " << out;
+  }
+  // With SocketCAN but no vcan0 the error names the interface; with vcan0 the daemon runs.
+  if (status == 2) {
+    EXPECT_NE(out.find("vcan0"), std::string::npos) << out;
+  } else {
+    d.Signal(SIGTERM);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,124 @@
+// The bench daemon's per-period core (issue 6): tracking, the CAN watchdog and no allocation in
+// the loop. Lockstep: simulated time only.
+#include "velbench/daemon/bench_core.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "velbench/io/bench_config.hpp"
+#include "velbench/io/vehicle_config.hpp"
+
+// Counting global allocator: the loop must not allocate once started.
+namespace {
+std::atomic<long long> g_allocations{0};
+}
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace velbench::daemon {
+namespace {
+
+std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
+
+BenchCore MakeCore() {
+  const auto setup = scenario::BenchSetup::FromConfig(io::LoadBenchConfig(Source("config/bench/default.yaml")));
+  return BenchCore(setup, io::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")), {});
+}
+
+CarInputs Fresh(double pedal_pct) {
+  CarInputs in;
+  in.accel_pedal_pct = pedal_pct;
+  in.pedal_age_s = in.brake_age_s = 0.001;
+  return in;
+}
+
+TEST(BenchCore, BenchFollowsThePedalDrivenCar) {
+  BenchCore core = MakeCore();
+  // The pedal: up to 30 % within 1 s, held 2 s, released within 1 s, then 1 s coasting.
+  for (int k = 0; k < 50000; ++k) {
+    const double t = k * 1e-4;
+    core.Step(Fresh(30.0 * std::clamp(std::min(t, 4.0 - t), 0.0, 1.0)));
+  }
+  const BenchCoreState& s = core.state();
+  EXPECT_FALSE(s.tripped);
+  EXPECT_GT(s.vehicle_speed_m_s, 2.0);
+  EXPECT_GT(s.distance_m, 5.0);
+  EXPECT_LT(core.SpeedRmse(0), 0.2);
+  EXPECT_LT(core.SpeedRmse(1), 0.2);
+  EXPECT_NEAR(s.omega_hub_rad_s[0], s.omega_ref_rad_s[0], 0.2);
+  EXPECT_GT(s.energy_j, 0.0);
+}
+
+TEST(BenchCore, TorqueRequestDrivesTheCarWhenSent) {
+  BenchCore core = MakeCore();
+  CarInputs in = Fresh(0.0);
+  in.motor_torque_req_nm = 100.0;
+  in.torque_req_age_s = 0.001;
+  for (int k = 0; k < 10000; ++k) core.Step(in);
+  EXPECT_TRUE(core.state().using_torque_request);
+  EXPECT_NEAR(core.state().drive_moment_ref_nm, 100.0 * 10.0 * 0.97, 1e-9);  // T i eta_g
+  EXPECT_GT(core.state().vehicle_speed_m_s, 1.0);
+}
+
+// Pedal frames stop: once their age passes the 50 ms timeout the safe state holds from the next
+// period on — torque command zero, machine moments ramping to zero.
+TEST(BenchCore, WatchdogTripsWithinOnePeriodOfTheTimeout) {
+  BenchCore core = MakeCore();
+  for (int k = 0; k < 20000; ++k) core.Step(Fresh(40.0));
+  ASSERT_FALSE(core.state().tripped);
+  const double h = core.step_s();
+  CarInputs in = Fresh(40.0);
+  long long first_safe = -1;
+  const long long silence_start = core.state().step;
+  for (int k = 0; k < 3000; ++k) {
+    in.pedal_age_s = in.brake_age_s = static_cast<double>(k) * h;  // last frame at silence_start
+    core.Step(in);
+    if (first_safe < 0 && core.state().tripped) first_safe = core.state().step - 1;
+  }
+  ASSERT_GE(first_safe, 0);
+  const double detected_after_s = static_cast<double>(first_safe - silence_start) * h;
+  EXPECT_GT(detected_after_s, 0.05 - 1e-9);
+  EXPECT_LE(detected_after_s, 0.05 + h + 1e-9);
+  EXPECT_TRUE(core.state().watchdog_tripped);
+  EXPECT_EQ(core.state().torque_command_nm, 0.0);
+  EXPECT_EQ(core.state().trip_reason, bench::TripReason::kExternal);
+  // 0.25 s after the trip at 25 kN·m/s the machine moments are at zero.
+  EXPECT_EQ(core.state().machine_moment_nm[0], 0.0);
+  EXPECT_EQ(core.state().machine_moment_nm[1], 0.0);
+}
+
+// Before the car's first pedal frame the watchdog is not armed: the bench holds standstill.
+TEST(BenchCore, WatchdogArmsWithTheFirstPedalFrame) {
+  BenchCore core = MakeCore();
+  for (int k = 0; k < 5000; ++k) core.Step(CarInputs{});  // nothing received yet
+  EXPECT_FALSE(core.state().tripped);
+  EXPECT_EQ(core.state().vehicle_speed_m_s, 0.0);
+  CarInputs late = Fresh(10.0);
+  late.pedal_age_s = 0.2;  // received once, long ago
+  core.Step(late);
+  core.Step(late);
+  EXPECT_TRUE(core.state().watchdog_tripped);
+}
+
+TEST(BenchCore, StepDoesNotAllocate) {
+  BenchCore core = MakeCore();
+  core.Step(Fresh(20.0));  // first step outside the count (nothing is lazy, but be fair)
+  const long long before = g_allocations.load();
+  for (int k = 0; k < 20000; ++k) core.Step(Fresh(k < 10000 ? 50.0 : 0.0));
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace velbench::daemon
