@@ -9,7 +9,7 @@ APT_PACKAGES=(
   libeigen3-dev libsundials-dev libceres-dev
   liblcm-dev liblcm-bin libglib2.0-dev
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  can-utils python3 python3-pip
+  can-utils rt-tests python3 python3-pip
 )
 PY_MODULES=(control lcm can cantools matplotlib numpy scipy)   # import names
 PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy)

@@ -98,7 +98,7 @@ target_link_libraries(velbench_daemon PUBLIC velbench_scenario velbench_vehicle 
 
 # CAN transports for the bench daemon (issue 6): SocketCAN, cannelloni UDP, candump log replay;
 # the receiver thread and the signal mailbox of the real-time loop.
-add_library(velbench_canbus can/can_bus.cpp can/udp_bus.cpp can/log_bus.cpp can/can_receiver.cpp)
+add_library(velbench_canbus can/can_bus.cpp can/udp_bus.cpp can/log_bus.cpp can/can_receiver.cpp can/can_sender.cpp)
 target_link_libraries(velbench_canbus PUBLIC velbench_can Threads::Threads PRIVATE velbench_warnings)
 
 # Real-time machinery of the bench daemon (issue 6): RtLoop (SCHED_FIFO, absolute deadlines,

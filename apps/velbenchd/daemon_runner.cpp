@@ -1,5 +1,8 @@
 #include "daemon_runner.hpp"
 
+#include <sched.h>
+#include <unistd.h>
+
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -13,6 +16,7 @@
 #include "velbench/bench_status_t.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/can/can_receiver.hpp"
+#include "velbench/can/can_sender.hpp"
 #include "velbench/controller_status_t.hpp"
 #include "velbench/daemon/bench_core.hpp"
 #include "velbench/io/bench_config.hpp"
@@ -171,6 +175,19 @@ int RunDaemon(const DaemonRunOptions& o) {
     throw std::runtime_error(c.dbc + ": --clock sim on a live bus needs the SIM_Clock message with SimTimeUs");
   }
   std::unique_ptr<can::CanBus> bus = can::OpenCanBus(c.can_url);
+  // The loop's CPU is the loop's: every other thread (CAN in and out, LCM, this one) is kept off it
+  // by the affinity they inherit from here; the loop thread then pins itself to it.
+  if (!o.sim_clock && c.realtime.cpu >= 0) {
+    cpu_set_t others;
+    CPU_ZERO(&others);
+    const long n = sysconf(_SC_NPROCESSORS_ONLN);
+    for (int i = 0; i < n; ++i) {
+      if (i != c.realtime.cpu) CPU_SET(i, &others);
+    }
+    if (CPU_COUNT(&others) > 0 && sched_setaffinity(0, sizeof others, &others) != 0) {
+      std::fprintf(stderr, "velbenchd: warning: cannot keep the I/O threads off CPU %d\n", c.realtime.cpu);
+    }
+  }
   rt::LcmPublisherOptions po;
   po.url = c.lcm_url;
   po.channel_prefix = c.channel_prefix;
@@ -185,6 +202,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   const long long max_steps = o.duration_s > 0.0 ? std::llround(o.duration_s / h) : 0;
 
   std::optional<can::CanReceiver> receiver;
+  can::CanSender sender(*bus);
   std::optional<LockstepInput> lockstep;
   if (o.sim_clock) {
     lockstep.emplace(*bus, clock_msg, clock_time, clock_end, log_bus, o.sim_idle_timeout_s);
@@ -312,7 +330,7 @@ int RunDaemon(const DaemonRunOptions& o) {
       torque_sig.Encode(s.torque_command_nm / ratio, torque_frame.data);  // at the motor shaft (DBC)
       if (counter_sig != nullptr) counter_sig->Encode(counter, torque_frame.data);
       counter = static_cast<std::uint8_t>((counter + 1) & 0x0F);
-      bus->Send(torque_frame);
+      sender.Post(torque_frame);  // the send system call runs on the sender thread
       ++torque_sent;
     }
     // A stop (signal, end of input) ends the run once the machines have ramped down.
@@ -330,6 +348,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   for (const std::string& w : loop.warnings()) std::fprintf(stderr, "velbenchd: warning: %s\n", w.c_str());
   loop.Join();
   if (receiver) receiver->Stop();
+  sender.Stop();
 
   // --- Summary.
   const daemon::BenchCoreState& s = core.state();

@@ -1,0 +1,59 @@
+#!/bin/bash
+# Issue 6 benchmark: velbenchd on the real clock for S seconds at 10 kHz, fed by ecu-sim (WLTC 3b,
+# real time) over the UDP CAN bus, publishing states at 1 kHz to a Python subscriber that checks
+# the sequence numbers; then cyclictest with the same period, loop count, priority and CPU in the
+# same session. Prints both latency summaries and the p99 ratio. Run from the source tree after
+# the release build:  bench/daemon_latency.sh [SECONDS=60] [PRIORITY=80] [CPU=1]
+set -euo pipefail
+S=${1:-60}; PRIO=${2:-80}; CPU=${3:-1}
+B=build/release
+PORT=$((30000 + RANDOM % 20000))
+URL="udpm://239.255.76.67:$PORT?ttl=0"
+TMP=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$TMP"' EXIT
+cat > "$TMP/daemon.yaml" <<YAML
+bench: bench/default.yaml
+realtime: {priority: $PRIO, cpu: $CPU, lock_memory: true}
+can: {url: 'udp:listen=127.0.0.1:$((PORT+1)),peer=127.0.0.1:$((PORT+2))'}
+lcm: {url: '$URL', state_rate_hz: 1000, stats_rate_hz: 10}
+YAML
+# The car and the subscriber run on the other CPUs, as they would on other hosts.
+OTHER=$(python3 -c "import os; print(','.join(str(c) for c in sorted(os.sched_getaffinity(0)) if c != $CPU) or '0')")
+PYTHONPATH=$B/lcmtypes/python taskset -c "$OTHER" python3 scripts/lcm_subscriber_example.py --url "$URL" --until-summary \
+  --print-hz 0.2 --duration $((S + 30)) > "$TMP/sub.txt" 2>&1 &
+SUB=$!
+sleep 1
+$B/velbenchd --config "$TMP/daemon.yaml" --duration "$S" --json > "$TMP/daemon.json" 2> "$TMP/daemon.err" &
+DAEMON=$!
+sleep 0.5
+taskset -c "$OTHER" $B/velbench ecu-sim --cycle wltc_class3b --duration "$((S + 5))" --quiet \
+  --bus "udp:listen=127.0.0.1:$((PORT+2)),peer=127.0.0.1:$((PORT+1))" &
+wait $DAEMON
+wait $SUB || true
+kill %3 2>/dev/null || true
+LOOPS=$(python3 -c "print(int($S * 10000))")
+cyclictest -m -q -i 100 -l "$LOOPS" -p "$PRIO" -t 1 -a "$CPU" -h 10000 > "$TMP/cyclictest.txt" 2>&1 || true
+python3 - "$TMP" <<'PY'
+import json, sys, re
+tmp = sys.argv[1]
+d = json.load(open(f"{tmp}/daemon.json"))
+hist = {}
+for line in open(f"{tmp}/cyclictest.txt"):
+    m = re.match(r"^(\d+)\s+(\d+)\s*$", line)
+    if m: hist[int(m.group(1))] = int(m.group(2))
+total = sum(hist.values())
+def pct(q):
+    acc = 0
+    for us in sorted(hist):
+        acc += hist[us]
+        if acc >= q * total: return us + 1   # upper edge of the 1 us bin, as RtLoop reports
+    return float("nan")
+mx = max((l for l in open(f"{tmp}/cyclictest.txt") if "Max Latencies" in l), default="")
+w, c = d["wakeup_us"], d["compute_us"]
+print(f"velbenchd  {d['duration_s']:.1f} s, {d['steps']} steps, {d['overruns']} overruns; warnings: {d['warnings']}")
+print(f"  wake-up us   p50 {w['p50']:.0f}  p99 {w['p99']:.0f}  p99.9 {w['p999']:.0f}  max {w['max']:.0f}")
+print(f"  compute us   p50 {c['p50']:.2f}  p99 {c['p99']:.2f}  max {c['max']:.1f}")
+print(f"  CAN frames {d['can']['frames']}, LCM published {d['lcm']['published']} dropped {d['lcm']['dropped']}")
+print(f"cyclictest {total} samples: p50 {pct(0.5)}  p99 {pct(0.99)}  p99.9 {pct(0.999)}  {mx.strip()}")
+print(f"ratio p99 daemon / cyclictest: {w['p99'] / pct(0.99):.2f}")
+print("subscriber: " + " | ".join(l.strip() for l in open(f"{tmp}/sub.txt") if "gaps" in l or "VELBENCH_STATE" in l))
+PY
