@@ -17,7 +17,7 @@ target_compile_definitions(velbench PRIVATE VELBENCH_SCRIPTS_DIR="${PROJECT_SOUR
 set_target_properties(velbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # velbenchd: the bench daemon (issue 6).
-add_executable(velbenchd velbenchd/main.cpp velbenchd/daemon_runner.cpp)
+add_executable(velbenchd velbenchd/main.cpp velbenchd/daemon_runner.cpp velbenchd/loop_allocations.cpp)
 target_include_directories(velbenchd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/velbenchd)
 target_link_libraries(velbenchd PRIVATE velbench_daemon velbench_canbus velbench_rt nlohmann_json::nlohmann_json velbench_warnings)
 if(TARGET CLI11::CLI11)

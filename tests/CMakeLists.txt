@@ -72,7 +72,7 @@ gtest_discover_tests(daemon_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 
 # HIL style: velbenchd and `velbench ecu-sim` as processes over the UDP CAN bus and LCM.
 add_executable(hil_test integration/hil_test.cpp)
-target_link_libraries(hil_test PRIVATE velbench_lcmtypes GTest::gtest_main velbench_warnings Threads::Threads)
+target_link_libraries(hil_test PRIVATE velbench_lcmtypes nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings Threads::Threads)
 target_compile_definitions(hil_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VELBENCH_CLI="$<TARGET_FILE:velbench>"

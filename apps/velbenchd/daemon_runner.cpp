@@ -1,4 +1,5 @@
 #include "daemon_runner.hpp"
+#include "loop_allocations.hpp"
 
 #include <sched.h>
 #include <unistd.h>
@@ -232,6 +233,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   torque_frame.len = static_cast<std::uint8_t>(torque_msg.dlc);
 
   auto step = [&](const rt::StepInfo& info) -> bool {
+    if (info.step == 0) MarkLoopThread();  // from here on every allocation on this thread counts
     // Inputs: in lockstep the frames due by this step, in real time what arrived.
     double now = 0.0;
     auto apply = [&](const can_frame& f, double stamp) {
@@ -392,6 +394,7 @@ int RunDaemon(const DaemonRunOptions& o) {
                         {"tracking", {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
                                       {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
                         {"energy_j", s.energy_j}, {"distance_m", s.distance_m}, {"tripped", s.tripped},
+                        {"loop_allocations", LoopAllocations()},
                         {"trip_reason", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason)},
                         {"warnings", loop.warnings()}};
     std::printf("%s\n", j.dump(2).c_str());
@@ -402,7 +405,8 @@ int RunDaemon(const DaemonRunOptions& o) {
       std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", L.wakeup_p50_us,
                   L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
     }
-    std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us\n", L.compute_p50_us, L.compute_p99_us, L.compute_max_us);
+    std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us; %lld heap allocations in the loop\n",
+                L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
     std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n", frames,
                 mailbox.malformed() + bus->malformed(), mailbox.out_of_range() + mailbox.nan_count(), torque_sent,
                 s.watchdog_tripped ? "; WATCHDOG TRIPPED" : "");

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -191,6 +192,10 @@ TEST(Hil, TrackingDuringAManeuverInLockstep) {
             Temp("track_ecu.out"));
   EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
   ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
+  // No heap allocation on the loop thread after its start (velbenchd counts them).
+  const std::string out = daemon.output();
+  const auto json = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(json["loop_allocations"].get<long long>(), 0) << out;
   ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
   std::lock_guard<std::mutex> lock(tm.m_);
   const auto& s = tm.summaries.back();
