@@ -323,6 +323,11 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   const long long load_every = meter.load_every();
   const double load_dt = static_cast<double>(load_every) * h;
   const double brake_alpha_load = 1.0 - std::exp(-load_dt / v_.brake.pressure_time_constant_s);
+  if (o_.motor_model != nullptr && std::abs(o_.motor_model->sample_period_s() - load_dt) > 1e-12) {
+    throw std::invalid_argument("street model: the motor-moment model's sample period (" +
+                                std::to_string(o_.motor_model->sample_period_s()) + " s) must equal load_step_s (" +
+                                std::to_string(load_dt) + " s)");
+  }
   double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
   double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;
   double motor_w = 0.0, m_drive_front = 0.0, m_drive_rear = 0.0, p_wheel = 0.0;
@@ -370,7 +375,21 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
         const double m_req = f_drive * r;
         bool saturated = false;
         m_powertrain = 0.0;
-        if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
+        if (o_.motor_model != nullptr) {
+          // Level 3: the driver's pedal goes through the identified model; the friction brakes
+          // take what its regeneration does not.
+          const double motor_t = m_req >= 0.0 ? m_req / (ratio * pt.gear_efficiency) : 0.0;
+          pedal = t_max > 0.0 ? std::min(1.0, motor_t / t_max) : 0.0;
+          saturated = motor_t >= t_max;
+          const double me = o_.motor_model->Step(pedal, V, dl.front_wheel_drive ? x[kWf] : x[kWr]);
+          m_powertrain = me >= 0.0 ? me * ratio * pt.gear_efficiency : me * ratio / pt.gear_efficiency;
+          if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
+            brake = 0.3;
+          } else if (m_req < 0.0) {
+            brake = std::min(1.0, std::max(0.0, -m_req + std::min(0.0, m_powertrain)) / (fric_total_per_pa * v_.brake.max_pressure_pa));
+            saturated = brake >= 1.0;
+          }
+        } else if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
           brake = 0.3;  // standstill: hold the car on the brake
         } else if (m_req >= 0.0) {
           const double motor_t = m_req / (ratio * pt.gear_efficiency);

@@ -49,6 +49,17 @@ struct ReferenceTrace {
   std::vector<double> soc;                 ///< battery state of charge
 };
 
+/// Level 3 (ch. 5 §4): the motor moment from an identified model (the NARX of ch. 5 §6) instead
+/// of the physical pedal map. Stepped once per load interval, which must equal its sample period.
+class MotorMomentModel {
+ public:
+  virtual ~MotorMomentModel() = default;
+  virtual double sample_period_s() const = 0;
+  /// The motor moment (N·m, < 0: regeneration) for the driver's pedal (0..1), the vehicle speed
+  /// and the mean driven-wheel speed of this sample.
+  virtual double Step(double pedal, double speed_m_s, double wheel_speed_rad_s) = 0;
+};
+
 struct StreetOptions {
   enum class Mode { kBackward, kForward };
   enum class WheelIntegrator { kFixed, kArkode };
@@ -64,6 +75,7 @@ struct StreetOptions {
   double load_step_s = 0.01;
   const core::StopFlag* stop = nullptr;  ///< polled every step; the run ends early when set
   ReferenceTrace* references = nullptr;  ///< filled every step when set
+  MotorMomentModel* motor_model = nullptr;  ///< forward mode: level 3 (nullptr: physical map)
   core::ProgressSink* progress = nullptr;
 };
 
