@@ -18,3 +18,13 @@ set_target_properties(velbench_replay_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 add_executable(velbench_rt_latency_bench rt_latency_bench.cpp)
 target_link_libraries(velbench_rt_latency_bench PRIVATE velbench_rt velbench_warnings)
 set_target_properties(velbench_rt_latency_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Offline plant identification (issue 7): FitPlant on 10 s of 10 kHz data, target <= 10 s.
+add_executable(velbench_fit_bench fit_bench.cpp)
+target_link_libraries(velbench_fit_bench PRIVATE velbench_fit benchmark::benchmark velbench_warnings)
+set_target_properties(velbench_fit_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# NARX torque model (ch. 5.3): ns per evaluation step, training time on one hour of 100 Hz data.
+add_executable(velbench_narx_bench narx_bench.cpp)
+target_link_libraries(velbench_narx_bench PRIVATE velbench_narx benchmark::benchmark velbench_warnings)
+set_target_properties(velbench_narx_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -12,6 +12,6 @@ echo "== ASan + UBSan build: unit tests"
 if [[ ! -f build/asan/build.ninja ]]; then
   cmake --preset asan >build/asan-configure.log 2>&1 || { cat build/asan-configure.log; exit 1; }
 fi
-cmake --build --preset asan >build/asan-build.log 2>&1 || { cat build/asan-build.log; exit 1; }
+cmake --build --preset asan --target velbench_unit_tests >build/asan-build.log 2>&1 || { cat build/asan-build.log; exit 1; }
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset asan -j2

@@ -46,7 +46,7 @@ target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE
 
 # Replay of drive cycles on the VEL bench (model levels, ch. 5).
 add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
-target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can PRIVATE velbench_lcm velbench_warnings)
+target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can velbench_narx PRIVATE velbench_lcm velbench_warnings)
 
 # LCM telemetry (liblcm-dev 1.3.1, no CMake config: pkg-config). Types in lcmtypes/velbench/*.lcm
 # are generated at build time: C++ headers for velbench_lcmtypes, Python for tests/peer scripts.
@@ -105,3 +105,18 @@ target_link_libraries(velbench_canbus PUBLIC velbench_can Threads::Threads PRIVA
 # latency histograms) and the LCM publisher fed through a lock-free queue.
 add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher.cpp)
 target_link_libraries(velbench_rt PUBLIC velbench_core velbench_lcm Threads::Threads PRIVATE velbench_warnings)
+
+# NARX pedal-to-torque model of ch. 5.3 (issue 7 items 3-4): evaluator, model file, synthetic
+# control-unit data, training (Ceres LM).
+find_package(Ceres 2.1 REQUIRED)
+add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_data.cpp narx/narx_training.cpp)
+target_link_libraries(velbench_narx PUBLIC velbench_core PRIVATE Ceres::ceres velbench_warnings)
+
+# Offline identification with Ceres (issue 7 items 1-2): three-mass plant (multiple shooting),
+# 2-RC battery circuit, coast-down road load; their CSV logs and synthetic-log generators.
+if(NOT TARGET Ceres::ceres)
+  find_package(Ceres 2.1 REQUIRED)
+endif()
+add_library(velbench_fit fit/fit_log.cpp fit/fit_types.cpp fit/plant_fit.cpp fit/battery_fit.cpp
+            fit/coastdown_fit.cpp fit/synthetic_logs.cpp)
+target_link_libraries(velbench_fit PUBLIC velbench_core velbench_vehicle PRIVATE Ceres::ceres velbench_warnings)

@@ -111,3 +111,28 @@ add_test(NAME lcm_subscriber_example_py
                  --tool $<TARGET_FILE:lcm_publish_sample> --script ${PROJECT_SOURCE_DIR}/scripts/lcm_subscriber_example.py)
 set_tests_properties(lcm_subscriber_example_py PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
+
+# Offline identification (issue 7 items 1-2): synthetic recoveries, bad logs, ill-conditioning.
+add_executable(fit_test unit/fit_test.cpp)
+target_link_libraries(fit_test PRIVATE velbench_fit GTest::gtest_main velbench_warnings)
+target_compile_definitions(fit_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fit_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# NARX torque model (ch. 5.3, issue 7 items 3-4): exact math, files, no allocation per step
+# (unit); the identification on the synthetic control unit and the NumPy cross-check (integration).
+add_executable(narx_test unit/narx_test.cpp)
+target_link_libraries(narx_test PRIVATE velbench_narx GTest::gtest_main velbench_warnings)
+gtest_discover_tests(narx_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_executable(narx_training_test integration/narx_training_test.cpp)
+target_link_libraries(narx_training_test PRIVATE velbench_narx GTest::gtest_main velbench_warnings)
+gtest_discover_tests(narx_training_test PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+add_executable(narx_reference_tool integration/narx_reference_tool.cpp)
+target_link_libraries(narx_reference_tool PRIVATE velbench_narx velbench_warnings)
+add_test(NAME narx_numpy_reference
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/narx_numpy_reference.py
+                 --tool $<TARGET_FILE:narx_reference_tool> --dir ${CMAKE_CURRENT_BINARY_DIR}/narx_numpy)
+set_tests_properties(narx_numpy_reference PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+
+# Everything the unit label needs, so the sanitizer build compiles only that (scripts/test.sh).
+add_custom_target(velbench_unit_tests)
+add_dependencies(velbench_unit_tests bench_test can_io_test canbus_test control_test core_test daemon_core_test fit_test io_test lcm_test narx_test rt_test vehicle_test)

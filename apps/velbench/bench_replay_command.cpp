@@ -21,6 +21,7 @@
 #include "velbench/io/vehicle_config.hpp"
 #include "velbench/replay/bench_references.hpp"
 #include "velbench/replay/lcm_replay_recorder.hpp"
+#include "velbench/replay/narx_motor_model.hpp"
 #include "velbench/replay/vel_replay.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
@@ -37,12 +38,24 @@ namespace {
 
 // The dissertation's level-2 result on WLTP class 3 (ch. 5 §5.1.4, Figs 5.12/5.13, spec ch5 §8),
 // and the energy bound: shown next to the figures of a level-2 run on a class-3 cycle.
+// Level 3 (Fig. 5.30): drive moment rho 0.996, RMSE 1.882 N·m; its wheel speeds have no number
+// (Fig. 5.32: "same as level 2"), so level 2's apply (spec ch5 §11 C12).
 struct Targets {
   double speed_pearson_min = 0.99999, speed_rmse_max = 0.067;
   double moment_pearson_min = 0.9995, moment_rmse_max = 1.95;
   double energy_diff_pct_max = 0.5;
+  const char* source = "dissertation ch. 5 (Figs 5.12, 5.13): level 2, WLTP class 3";
 };
-bool HasTargets(const replay::VelReplayResult& r) { return r.level == 2 && r.name.rfind("wltc_class3", 0) == 0; }
+Targets ForLevel(int level) {
+  Targets t;
+  if (level == 3) {
+    t.moment_pearson_min = 0.996;
+    t.moment_rmse_max = 1.882;
+    t.source = "dissertation ch. 5 (Fig. 5.30; speeds: Figs 5.13/5.32): level 3, WLTP class 3";
+  }
+  return t;
+}
+bool HasTargets(const replay::VelReplayResult& r) { return r.level >= 2 && r.name.rfind("wltc_class3", 0) == 0; }
 
 nlohmann::json Json(const replay::VelReplayResult& r, const std::string& controller, double step_s) {
   auto metric = [](const replay::SignalMetrics& m) {
@@ -58,9 +71,9 @@ nlohmann::json Json(const replay::VelReplayResult& r, const std::string& control
                                   {"reference_chain_j", r.reference_chain_energy_j}}},
                       {"soc", {{"street_final", r.final_soc_street}, {"bench_final", r.final_soc_bench}}}};
   if (HasTargets(r)) {
-    const Targets t;
+    const Targets t = ForLevel(r.level);
     const nlohmann::json speed = {{"pearson_min", t.speed_pearson_min}, {"rmse_max", t.speed_rmse_max}};
-    j["targets"] = {{"source", "dissertation ch. 5 (Figs 5.12, 5.13): level 2, WLTP class 3"},
+    j["targets"] = {{"source", t.source},
                     {"wheel_speed_fl", speed}, {"wheel_speed_fr", speed},
                     {"drive_moment", {{"pearson_min", t.moment_pearson_min}, {"rmse_max", t.moment_rmse_max}}},
                     {"energy", {{"diff_pct_max", t.energy_diff_pct_max}}}};
@@ -72,9 +85,9 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
   std::printf("replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
               r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
   const bool targets = HasTargets(r);
-  const Targets t;
+  const Targets t = ForLevel(r.level);
   auto verdict = [&](bool ok) { return targets ? (ok ? "  met" : "  MISSED") : ""; };
-  const char* ref = r.level == 2 ? "street" : "maneuver";
+  const char* ref = r.level >= 2 ? "street" : "maneuver";
   std::printf("  %-16s %12s %14s%s\n", (std::string("bench vs ") + ref).c_str(), "Pearson", "RMSE",
               targets ? "          target (ch. 5 §5.1.4)" : "");
   auto speed_row = [&](const char* name, const replay::SignalMetrics& m) {
@@ -134,7 +147,8 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
 }  // namespace
 
 int RunBenchReplay(const ReplayOptions& o) {
-  if (o.level != 1 && o.level != 2) throw std::invalid_argument("replay --bench vel: --level must be 1 or 2");
+  if (o.level < 1 || o.level > 3) throw std::invalid_argument("replay --bench vel: --level must be 1, 2 or 3");
+  if ((o.level == 3) != !o.narx.empty()) throw std::invalid_argument("replay --bench vel: --narx FILE goes with --level 3 (and only there)");
   const double rate_hz = o.rate_hz == 0.0 ? 100.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
@@ -144,12 +158,14 @@ int RunBenchReplay(const ReplayOptions& o) {
   // References: level 2 from the street model on a cycle, level 1 from a maneuver file.
   replay::BenchReferences refs;
   std::optional<io::CandumpReadResult> pedal_log;
-  if (o.level == 2) {
+  std::optional<replay::NarxMotorModel> narx;
+  if (o.level == 3) narx.emplace(narx::LoadNarxModel(o.narx));
+  if (o.level >= 2) {
     if (!o.maneuver.empty() || !o.pedal_log.empty()) throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
     const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
     TerminalProgress street_progress("street model (references) for " + cycle.name, o.quiet);
     street_progress.set_simulated_duration_s(cycle.duration_s());
-    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop, nullptr, &street_progress);
+    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop, nullptr, &street_progress, narx ? &*narx : nullptr);
   } else {
     const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
     if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");

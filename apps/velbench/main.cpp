@@ -1,4 +1,4 @@
-// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim).
+// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, fit, narx).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -6,6 +6,8 @@
 
 #include "velbench/analyze_command.hpp"
 #include "velbench/ecu_sim_command.hpp"
+#include "velbench/narx_command.hpp"
+#include "velbench/fit_command.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/io/config_reader.hpp"
@@ -14,6 +16,7 @@
 #include "velbench/io/dbc.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
+#include "velbench/narx/narx_model.hpp"
 
 namespace {
 
@@ -47,6 +50,10 @@ int main(int argc, char** argv) {
   velbench::app::EcuSimOptions ecu_sim;
   ecu_sim.stop = &g_stop;
   velbench::app::AddEcuSimCommand(app, ecu_sim);
+  velbench::app::NarxCommandOptions narx;
+  velbench::app::AddNarxCommand(app, narx);
+  velbench::app::FitCommandOptions fit;
+  velbench::app::AddFitCommand(app, fit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +64,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("scenario")) return velbench::app::RunScenarioCommand(scenario);
     if (app.got_subcommand("replay")) return velbench::app::RunReplay(replay);
     if (app.got_subcommand("ecu-sim")) return velbench::app::RunEcuSim(ecu_sim);
+    if (app.got_subcommand("narx")) return velbench::app::RunNarxCommand(narx);
+    if (app.got_subcommand("fit")) return velbench::app::RunFitCommand(fit);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
     return 2;
@@ -68,6 +77,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const velbench::io::CandumpError& e) {
     std::fprintf(stderr, "velbench: candump log error: %s\n", e.what());
+    return 2;
+  } catch (const velbench::narx::NarxFileError& e) {
+    std::fprintf(stderr, "velbench: NARX model error: %s\n", e.what());
     return 2;
   } catch (const velbench::can::CanBusError& e) {
     std::fprintf(stderr, "velbench: CAN error: %s\n", e.what());

@@ -17,6 +17,7 @@ struct ReplayOptions {
   std::string pedal_signal = "VCU_Pedal.AccelPedal";
   std::string lcm_log;      ///< LCM log of the bench replay
   std::string report;       ///< HTML report of the bench replay
+  std::string narx;         ///< level 3: the NARX model file
   std::string config;       ///< bench configuration (default config/bench/default.yaml)
   std::string cycle;
   std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml

@@ -19,7 +19,7 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& v, s
 
 BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io::DriveCycle& cycle, double step_s,
                                  const core::StopFlag* stop, vehicle::StreetSummary* summary,
-                                 core::ProgressSink* progress) {
+                                 core::ProgressSink* progress, vehicle::MotorMomentModel* motor_model) {
   vehicle::ReferenceTrace trace;
   vehicle::StreetOptions so;
   so.mode = vehicle::StreetOptions::Mode::kForward;
@@ -28,11 +28,12 @@ BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io
   so.references = &trace;
   so.stop = stop;
   so.progress = progress;
+  so.motor_model = motor_model;
   const vehicle::StreetSummary street = vehicle::StreetModel(vehicle, so).Run(cycle);
   if (summary != nullptr) *summary = street;
   BenchReferences r;
   r.name = cycle.name;
-  r.level = 2;
+  r.level = motor_model != nullptr ? 3 : 2;
   r.step_s = trace.step_s;
   // Straight driving: both driven wheels share the street model's wheel speed.
   r.omega_fr_rad_s = trace.omega_driven_rad_s;

@@ -165,7 +165,10 @@ TEST(CliBenchReplay, BadManeuverFilesNameTheLine) {
     EXPECT_NE(r.out.find(path + c.expect), std::string::npos) << c.name << ": " << r.out;
     std::filesystem::remove(path);
   }
+  // Level 3 needs its NARX model, and the model only goes with level 3.
   EXPECT_EQ(RunCli("replay --bench vel --level 3 --cycle nedc --quiet").status, 1);
+  EXPECT_EQ(RunCli("replay --bench vel --level 4 --cycle nedc --quiet").status, 1);
+  EXPECT_EQ(RunCli("replay --bench vel --level 2 --narx " + Source("config/narx/virtual_vcu.narx") + " --cycle nedc --quiet").status, 1);
 }
 
 // --report: a self-contained HTML page with the plots (python3 + matplotlib, set up by

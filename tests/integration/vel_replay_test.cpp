@@ -14,6 +14,7 @@
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/vehicle_config.hpp"
+#include "velbench/replay/narx_motor_model.hpp"
 
 namespace velbench::replay {
 namespace {
@@ -74,6 +75,26 @@ TEST(VelReplay, Level2Wltc3bAgainstTheDissertation) {
   EXPECT_LT(r.energy_diff_pct, 0.6);
   // The street model's own energy and the same references through the bench's chain agree.
   EXPECT_NEAR(r.reference_chain_energy_j / r.street_energy_j, 1.0, 1e-3);
+}
+
+// Level 3 on WLTC class 3b (ch. 5 §5.4, Fig. 5.30: drive moment rho 0.996, RMSE 1.882 N·m; the
+// wheel speeds have no number, Fig. 5.32 "same as level 2", so Fig. 5.13's apply, spec ch5 §11
+// C12): the street model's pedal map replaced by the NARX model trained on the synthetic control
+// unit (config/narx/virtual_vcu.narx, docs/identification.md).
+TEST(VelReplay, Level3Wltc3bWithTheNarxPowertrain) {
+  const auto vehicle = DefaultVehicle();
+  NarxMotorModel narx(narx::LoadNarxModel(Source("config/narx/virtual_vcu.narx")));
+  const auto refs = StreetReferences(vehicle, io::LoadDriveCycle("wltc_class3b"), 1e-3, nullptr, nullptr, nullptr, &narx);
+  EXPECT_EQ(refs.level, 3);
+  const VelReplayResult r = RunVelReplay(DefaultSetup(), vehicle, refs, {});
+  EXPECT_FALSE(r.tripped) << r.trip_reason;
+  EXPECT_EQ(r.level, 3);
+  EXPECT_GE(r.drive_moment.pearson, 0.996);
+  EXPECT_LE(r.drive_moment.rmse, 1.882);
+  for (const SignalMetrics* m : {&r.wheel_speed_fl, &r.wheel_speed_fr}) {
+    EXPECT_GE(m->pearson, 0.99999);
+    EXPECT_LE(m->rmse, 0.067);
+  }
 }
 
 TEST(VelReplay, ComparePearsonAndRmse) {

@@ -12,20 +12,8 @@
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/vehicle_config.hpp"
 
-// Counting global allocator: the loop must not allocate once started.
-namespace {
-std::atomic<long long> g_allocations{0};
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+// Counting operator new (tests/unit/counting_new.hpp): the paths under test must not allocate.
+#include "counting_new.hpp"
 
 namespace velbench::daemon {
 namespace {
@@ -115,9 +103,9 @@ TEST(BenchCore, WatchdogArmsWithTheFirstPedalFrame) {
 TEST(BenchCore, StepDoesNotAllocate) {
   BenchCore core = MakeCore();
   core.Step(Fresh(20.0));  // first step outside the count (nothing is lazy, but be fair)
-  const long long before = g_allocations.load();
+  const long long before = velbench::testing::Allocations();
   for (int k = 0; k < 20000; ++k) core.Step(Fresh(k < 10000 ? 50.0 : 0.0));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(velbench::testing::Allocations() - before, 0);
 }
 
 }  // namespace

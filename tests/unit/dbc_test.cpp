@@ -14,26 +14,8 @@
 #include <string>
 #include <vector>
 
-// Counts every allocation of the test binary, so that a test can assert that a block of code
-// makes none. malloc/free underneath, as the default operator new.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-// GCC 12 inlines these into callers and then reports free() of memory from "operator new" as a
-// mismatch: it is this very operator new, which takes the memory from malloc.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+// Counting operator new (tests/unit/counting_new.hpp): the paths under test must not allocate.
+#include "counting_new.hpp"
 
 namespace velbench::io {
 namespace {
@@ -373,12 +355,12 @@ TEST(DbcTest, DecodeAndEncodeDoNotAllocate) {
   const DbcSignal* w = db.FindMessage("BENCH_Speed")->FindSignal("WheelSpeedFL");
   std::array<uint8_t, 8> d = {0xE8, 0x03, 0x77, 0x01, 0x00, 0x00, 0xA0, 0x00};
   double sum = 0.0;
-  const long before = g_allocations.load();
+  const long before = velbench::testing::Allocations();
   for (int i = 0; i < 10000; ++i) {
     sum += a->Decode(d.data(), d.size()) + w->Decode(d.data(), d.size());
     w->Encode(0.01 * i, d.data());
   }
-  const long after = g_allocations.load();
+  const long after = velbench::testing::Allocations();
   EXPECT_EQ(after, before);
   EXPECT_TRUE(std::isfinite(sum));
 }

@@ -29,21 +29,9 @@
 #include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/rt/rt_loop.hpp"
 
-// Counting global allocator, per thread: Post() and the loop thread must not allocate, while
-// other threads (the publisher's) may.
-namespace {
-thread_local long long t_allocations = 0;
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++t_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+// Counting operator new, per thread (tests/unit/counting_new.hpp): Post() and the loop thread
+// must not allocate, while other threads (the publisher's) may.
+#include "counting_new.hpp"
 
 namespace velbench::rt {
 namespace {
@@ -155,11 +143,11 @@ TEST(LatencyHistogram, MergeEqualsRecordingEverythingInOne) {
 
 TEST(LatencyHistogram, RecordAndResetDoNotAllocate) {
   LatencyHistogram h;
-  const long long before = t_allocations;
+  const long long before = velbench::testing::ThreadAllocations();
   for (int i = 0; i < 100000; ++i) h.Record(i * 131);
   (void)h.Summarize();
   h.Reset();
-  EXPECT_EQ(t_allocations, before);
+  EXPECT_EQ(velbench::testing::ThreadAllocations(), before);
 }
 
 // ---- RtLoop: simulated clock ------------------------------------------------------------------
@@ -274,14 +262,14 @@ TEST(RtLoop, InvalidOptionsAndDoubleStart) {
 }
 
 TEST(RtLoop, LoopThreadDoesNotAllocateAfterSetUp) {
-  // t_allocations is per thread: read inside the callback, it counts the loop thread only
+  // ThreadAllocations() is per thread: read inside the callback, it counts the loop thread only
   // (step bookkeeping, histogram recording and the periodic statistics publication).
   long long at_first = -1, at_last = -1;
   RtLoopOptions o = Simulated(20000);
   o.stats_interval_s = 1e-3;  // publish every 10 steps
   RtLoop loop(o, [&](const StepInfo& s) {
-    if (s.step == 0) at_first = t_allocations;
-    at_last = t_allocations;
+    if (s.step == 0) at_first = velbench::testing::ThreadAllocations();
+    at_last = velbench::testing::ThreadAllocations();
     return true;
   });
   loop.Start();
@@ -687,7 +675,7 @@ TEST(LcmPublisher, PostDoesNotAllocate) {
   status.message.Set("a message longer than the small-string buffer of std::string");
   RunSummary summary;
   summary.exit_reason.Set("finished");
-  const long long before = t_allocations;
+  const long long before = velbench::testing::ThreadAllocations();
   int accepted = 0;
   for (int i = 0; i < 3000; ++i) {
     s.step = i;
@@ -697,7 +685,7 @@ TEST(LcmPublisher, PostDoesNotAllocate) {
     accepted += pub.Post(MakeLoopStats(i, LoopStatistics{}, pub.dropped()));
     status.message.Set("step");
   }
-  const long long allocations = t_allocations - before;
+  const long long allocations = velbench::testing::ThreadAllocations() - before;
   EXPECT_EQ(allocations, 0);
   pub.Stop();
   const LcmPublisherStats st = pub.Stats();

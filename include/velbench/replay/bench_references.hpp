@@ -52,11 +52,13 @@ struct BenchReferences {
   std::size_t size() const { return omega_fl_rad_s.size(); }
 };
 
-/// Level 2: runs the street model forward on the cycle at `step_s`. `summary` (optional) gets its
+/// Level 2 (level 3 with `motor_model`, e.g. NarxMotorModel): runs the street model forward on the
+/// cycle at `step_s`. `summary` (optional) gets its
 /// summary. Polls `stop`.
 BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io::DriveCycle& cycle, double step_s,
                                  const core::StopFlag* stop, vehicle::StreetSummary* summary = nullptr,
-                                 core::ProgressSink* progress = nullptr);
+                                 core::ProgressSink* progress = nullptr,
+                                 vehicle::MotorMomentModel* motor_model = nullptr);
 
 /// Level 1: the maneuver resampled to `step_s` (linear interpolation between its rows; the brake
 /// moment and pedal likewise). Vehicle speed: the file's column, else the mean reference wheel

@@ -1,0 +1,147 @@
+#include "velbench/narx_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "velbench/io/csv_writer.hpp"
+#include "velbench/narx/narx_data.hpp"
+#include "velbench/narx/narx_model.hpp"
+#include "velbench/narx/narx_training.hpp"
+
+namespace velbench::app {
+namespace {
+
+void PrintMetrics(const char* label, const narx::NarxMetrics& m) {
+  std::printf("  %-28s fit %7.2f %%   rho %.6f   RMSE %.3f N*m\n", label, m.fit_pct, m.pearson, m.rmse_nm);
+}
+
+double MaxOf(const std::vector<double>& v) {
+  double m = -HUGE_VAL;
+  for (double x : v) m = std::max(m, x);
+  return m;
+}
+double MinOf(const std::vector<double>& v) {
+  double m = HUGE_VAL;
+  for (double x : v) m = std::min(m, x);
+  return m;
+}
+
+void PrintData(const char* label, const narx::NarxData& d) {
+  std::printf("  %-11s %zu samples (%.1f s at %g Hz), pedal %.1f..%.1f %%, Vx max %.1f km/h, M_e %.1f..%.1f N*m\n", label, d.size(),
+              static_cast<double>(d.size()) * d.sample_period_s, 1.0 / d.sample_period_s, MinOf(d.pedal_pct), MaxOf(d.pedal_pct), 3.6 * MaxOf(d.vx_m_s),
+              MinOf(d.me_nm), MaxOf(d.me_nm));
+}
+
+int Generate(const NarxCommandOptions& o) {
+  std::filesystem::create_directories(o.out);
+  const narx::NarxData train = narx::GenerateNarxData(narx::NarxDataOptions::Training(o.seed));
+  const narx::NarxData validation = narx::GenerateNarxData(narx::NarxDataOptions::Validation(o.seed));
+  const std::string train_path = (std::filesystem::path(o.out) / "train.csv").string();
+  const std::string validation_path = (std::filesystem::path(o.out) / "validation.csv").string();
+  narx::WriteNarxCsv(train, train_path);
+  narx::WriteNarxCsv(validation, validation_path);
+  std::printf("narx generate (seed %llu): synthetic control unit (210 N*m, 68 kW, ratio 10, lag 50 ms, latency 20 ms, regen)\n",
+              static_cast<unsigned long long>(o.seed));
+  PrintData("train", train);
+  PrintData("validation", validation);
+  std::printf("  wrote %s, %s\n", train_path.c_str(), validation_path.c_str());
+  return 0;
+}
+
+int Train(const NarxCommandOptions& o) {
+  const narx::NarxData train = narx::LoadNarxCsv(o.train);
+  const narx::NarxData validation = narx::LoadNarxCsv(o.validation);
+  if (std::abs(validation.sample_period_s - train.sample_period_s) > 1e-6 * train.sample_period_s)
+    throw narx::NarxDataError(o.validation, 0, "sample period differs from the training data's");
+  narx::NarxTrainingOptions to;
+  to.units = o.units;
+  to.seed = o.seed;
+  to.one_step_iterations = o.one_step_iterations;
+  to.free_run_iterations = o.free_run_iterations;
+  to.window_s = o.window_s;
+  to.verbose = o.verbose;
+  narx::NarxTrainingSummary s;
+  const narx::NarxModel m = narx::TrainNarx(train, to, &s);
+  narx::SaveNarxModel(m, o.out);
+  std::printf("narx train: %d sigmoid units, %d parameters, sample period %g s\n", m.units(), m.parameter_count(), m.sample_period_s);
+  PrintData("train", train);
+  PrintData("validation", validation);
+  std::fputs(s.Report().c_str(), stdout);
+  PrintMetrics("linear, validation", narx::EvaluateFreeRun(s.linear, validation));
+  PrintMetrics("NARX one-step, train", narx::EvaluateOneStep(m, train));
+  PrintMetrics("NARX free-run, train", narx::EvaluateFreeRun(m, train));
+  PrintMetrics("NARX one-step, validation", narx::EvaluateOneStep(m, validation));
+  PrintMetrics("NARX free-run, validation", narx::EvaluateFreeRun(m, validation));
+  std::printf("  (paper, ch. 5.3.3: linear 57 %%, NARX 98.25 %% training / 98.03 %% validation)\n");
+  std::printf("  wrote %s\n", o.out.c_str());
+  return 0;
+}
+
+int Eval(const NarxCommandOptions& o) {
+  const narx::NarxModel m = narx::LoadNarxModel(o.model);
+  const narx::NarxData d = narx::LoadNarxCsv(o.data);
+  if (std::abs(d.sample_period_s - m.sample_period_s) > 1e-6 * m.sample_period_s)
+    throw narx::NarxDataError(o.data, 0, "sample period " + std::to_string(d.sample_period_s) + " s differs from the model's " +
+                                             std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
+  const auto free_run = narx::SimulateFreeRun(m, d);
+  const auto one_step = narx::SimulateOneStep(m, d);
+  std::printf("narx eval: %s on %s (%zu samples)\n", o.model.c_str(), o.data.c_str(), d.size());
+  PrintMetrics("free run", narx::Metrics(d.me_nm, free_run));
+  PrintMetrics("one step", narx::Metrics(d.me_nm, one_step));
+  if (!o.out.empty()) {
+    io::CsvWriter csv(o.out, {"t_s", "me_nm", "me_free_run_nm", "me_one_step_nm"});
+    for (std::size_t k = 0; k < d.size(); ++k) csv.Row({d.t_s[k], d.me_nm[k], free_run[k], one_step[k]});
+    csv.Commit();
+    std::printf("  wrote %s\n", o.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("narx", "NARX pedal-to-torque model (ch. 5.3): generate data, train, evaluate");
+  cmd->require_subcommand(1);
+  CLI::App* gen = cmd->add_subcommand("generate", "write synthetic train.csv and validation.csv (virtual control unit)");
+  gen->add_option("--out", o.out, "output directory")->required();
+  gen->add_option("--seed", o.seed, "random seed (default 1)");
+  gen->callback([&o] { o.action = "generate"; });
+  CLI::App* train = cmd->add_subcommand("train", "identify the model (ARX, then NARX with Ceres LM) and save it");
+  train->add_option("--train", o.train, "training CSV (t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)")->required()->check(CLI::ExistingFile);
+  train->add_option("--validation", o.validation, "validation CSV")->required()->check(CLI::ExistingFile);
+  train->add_option("--out", o.out, "model file to write")->required();
+  train->add_option("--units", o.units, "sigmoid units (default 10)");
+  train->add_option("--seed", o.seed, "seed of the initial sigmoid weights (default 1)");
+  train->add_option("--one-step-iterations", o.one_step_iterations, "LM iterations on the one-step error (default 20)");
+  train->add_option("--free-run-iterations", o.free_run_iterations, "LM iterations on the free-run window error (default 100)");
+  train->add_option("--window", o.window_s, "free-run window length in s (default 5)");
+  train->add_flag("--verbose", o.verbose, "Ceres progress per iteration");
+  train->callback([&o] { o.action = "train"; });
+  CLI::App* eval = cmd->add_subcommand("eval", "fit (eq. 5.6), Pearson and RMSE of a model on a data file");
+  eval->add_option("--model", o.model, "model file")->required()->check(CLI::ExistingFile);
+  eval->add_option("--data", o.data, "data CSV")->required()->check(CLI::ExistingFile);
+  eval->add_option("--out", o.out, "write t_s, me_nm and the free-run and one-step predictions");
+  eval->callback([&o] { o.action = "eval"; });
+  return cmd;
+}
+
+int RunNarxCommand(const NarxCommandOptions& o) {
+  try {
+    if (o.action == "generate") return Generate(o);
+    if (o.action == "train") return Train(o);
+    if (o.action == "eval") return Eval(o);
+  } catch (const narx::NarxDataError& e) {
+    std::fprintf(stderr, "velbench: NARX data error: %s\n", e.what());
+    return 2;
+  } catch (const narx::NarxFileError& e) {
+    std::fprintf(stderr, "velbench: NARX model file error: %s\n", e.what());
+    return 2;
+  }
+  std::fprintf(stderr, "velbench narx: choose generate, train or eval\n");
+  return 1;
+}
+
+}  // namespace velbench::app

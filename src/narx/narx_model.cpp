@@ -1,0 +1,335 @@
+#include "velbench/narx/narx_model.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "velbench/io/text_fields.hpp"
+
+namespace velbench::narx {
+
+std::string RegressorName(int index) {
+  static const char* const kNames[] = {"vx_m_s", "pedal_pct", "omega_rad_s"};
+  if (index < 0 || index >= kRegressors) throw std::out_of_range("regressor index");
+  if (index < 3 * kInputLags)
+    return std::string(kNames[index / kInputLags]) + "[t-" + std::to_string(index % kInputLags) + "]";
+  return "me_nm[t-" + std::to_string(index - 3 * kInputLags + 1) + "]";
+}
+
+NarxModel NarxModel::Zero(int units) {
+  NarxModel m;
+  m.scale.fill(1.0);
+  m.dilation.assign(units, Regressors{});
+  m.translation.assign(units, 0.0);
+  m.output_weight.assign(units, 0.0);
+  return m;
+}
+
+void NarxModel::Validate() const {
+  auto finite = [](double x) { return std::isfinite(x); };
+  if (!(sample_period_s > 0.0) || !finite(sample_period_s)) throw std::invalid_argument("NARX model: sample period must be > 0");
+  if (dilation.size() != output_weight.size() || translation.size() != output_weight.size())
+    throw std::invalid_argument("NARX model: unit arrays of different sizes");
+  for (int j = 0; j < kRegressors; ++j) {
+    if (!finite(mean[j]) || !finite(linear[j])) throw std::invalid_argument("NARX model: non-finite parameter");
+    if (!(scale[j] > 0.0) || !finite(scale[j])) throw std::invalid_argument("NARX model: scale of " + RegressorName(j) + " must be > 0");
+  }
+  if (!finite(y0)) throw std::invalid_argument("NARX model: non-finite y0");
+  for (int i = 0; i < units(); ++i) {
+    if (!finite(translation[i]) || !finite(output_weight[i])) throw std::invalid_argument("NARX model: non-finite unit parameter");
+    for (double s : dilation[i])
+      if (!finite(s)) throw std::invalid_argument("NARX model: non-finite dilation");
+  }
+}
+
+double NarxModel::OutputNormalised(const Regressors& z) const {
+  double y = y0;
+  for (int j = 0; j < kRegressors; ++j) y += linear[j] * z[j];
+  const int n = units();
+  for (int i = 0; i < n; ++i) {
+    const Regressors& s = dilation[i];
+    double a = translation[i];
+    for (int j = 0; j < kRegressors; ++j) a += s[j] * z[j];
+    y += output_weight[i] * Logistic(a);
+  }
+  return y;
+}
+
+double NarxModel::Output(const Regressors& r) const {
+  Regressors z;
+  // Multiply by 1/scale as NarxEvaluator does, so both give the same bits.
+  for (int j = 0; j < kRegressors; ++j) z[j] = (r[j] - mean[j]) * (1.0 / scale[j]);
+  return OutputNormalised(z);
+}
+
+NarxFileError::NarxFileError(const std::string& file, int line, const std::string& message)
+    : std::runtime_error(io::ErrorText(file, line, message)), file_(file), line_(line) {}
+
+std::uint64_t Fnv1a64(const char* data, std::size_t size) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+namespace {
+
+constexpr std::string_view kMagic = "velbench-narx";
+constexpr int kVersion = 1;
+
+// The metadata lines are fixed strings: a model whose inputs are in other units (km/h, motor
+// speed) must not load silently (spec §12.12, §12.23).
+const char* const kInputVx = "vx m/s vehicle_speed";
+const char* const kInputPedal = "pedal % accelerator_pedal_0_100";
+const char* const kInputOmega = "omega rad/s mean_driven_wheel_speed";
+const char* const kOutput = "me N*m motor_moment";
+const char* const kInitial = "first_sample_hold";
+
+void AppendNumbers(std::string& out, const double* v, int n) {
+  for (int i = 0; i < n; ++i) {
+    out += ' ';
+    out += io::FormatShortest(v[i]);
+  }
+}
+
+std::string RegressorList() {
+  std::string s = std::to_string(kRegressors);
+  for (int j = 0; j < kRegressors; ++j) {
+    s += ' ';
+    s += RegressorName(j);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string FormatNarxModel(const NarxModel& m) {
+  m.Validate();
+  std::string out;
+  out += std::string(kMagic) + " " + std::to_string(kVersion) + "\n";
+  out += "sample_period_s " + io::FormatShortest(m.sample_period_s) + "\n";
+  out += std::string("input ") + kInputVx + "\n";
+  out += std::string("input ") + kInputPedal + "\n";
+  out += std::string("input ") + kInputOmega + "\n";
+  out += std::string("output ") + kOutput + "\n";
+  out += std::string("initial_history ") + kInitial + "\n";
+  out += "regressors " + RegressorList() + "\n";
+  std::string desc = m.description;
+  for (char& c : desc)
+    if (c == '\n' || c == '\r') c = ' ';
+  out += "description " + desc + "\n";
+  out += "mean";
+  AppendNumbers(out, m.mean.data(), kRegressors);
+  out += "\nscale";
+  AppendNumbers(out, m.scale.data(), kRegressors);
+  out += "\ny0 " + io::FormatShortest(m.y0) + "\nlinear";
+  AppendNumbers(out, m.linear.data(), kRegressors);
+  out += "\nunits " + std::to_string(m.units()) + "\n";
+  for (int i = 0; i < m.units(); ++i) {
+    out += "unit " + std::to_string(i) + " " + io::FormatShortest(m.translation[i]) + " " + io::FormatShortest(m.output_weight[i]);
+    AppendNumbers(out, m.dilation[i].data(), kRegressors);
+    out += "\n";
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a64(out.data(), out.size())));
+  out += std::string("checksum fnv1a64 ") + hex + "\n";
+  return out;
+}
+
+namespace {
+
+struct Line {
+  int number;
+  std::string_view text;
+  std::size_t begin;  // offset of the line in the file
+};
+
+std::vector<std::string_view> Words(std::string_view s) {
+  std::vector<std::string_view> w;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    std::size_t j = i;
+    while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+    if (j > i) w.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return w;
+}
+
+}  // namespace
+
+NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
+  // Split into lines, remembering offsets for the checksum (all bytes before the checksum line).
+  std::vector<Line> lines;
+  {
+    std::size_t pos = 0;
+    int number = 0;
+    while (pos < text.size()) {
+      std::size_t end = text.find('\n', pos);
+      const bool terminated = end != std::string::npos;
+      if (!terminated) end = text.size();
+      std::string_view t(text.data() + pos, end - pos);
+      if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
+      lines.push_back({++number, t, pos});
+      if (!terminated) {
+        // A last line without newline: the file was cut (the writer always ends with '\n').
+        throw NarxFileError(file, number, "truncated file (last line has no end of line)");
+      }
+      pos = end + 1;
+    }
+  }
+  if (lines.empty()) throw NarxFileError(file, 0, "empty file (expected '" + std::string(kMagic) + " 1')");
+  {
+    const auto w = Words(lines[0].text);
+    if (w.size() != 2 || w[0] != kMagic)
+      throw NarxFileError(file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
+    if (w[1] != std::to_string(kVersion))
+      throw NarxFileError(file, 1, "version mismatch: file is version " + std::string(w[1]) + ", this build reads version " + std::to_string(kVersion));
+  }
+
+  NarxModel m;
+  bool have_period = false, have_mean = false, have_scale = false, have_y0 = false, have_linear = false;
+  bool have_regressors = false, have_initial = false, have_output = false;
+  int inputs_seen = 0;
+  int declared_units = -1;
+  bool have_checksum = false;
+
+  auto numbers = [&](const Line& l, const std::vector<std::string_view>& w, std::size_t first, std::size_t count, double* out) {
+    if (w.size() - first != count)
+      throw NarxFileError(file, l.number, "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " + std::to_string(w.size() - first));
+    for (std::size_t k = 0; k < count; ++k) {
+      double v;
+      if (!io::ParseNumber(w[first + k], v)) throw NarxFileError(file, l.number, "bad number '" + std::string(w[first + k]) + "'");
+      if (!std::isfinite(v)) throw NarxFileError(file, l.number, "number is not finite: '" + std::string(w[first + k]) + "'");
+      out[k] = v;
+    }
+  };
+  auto rest = [](const Line& l, std::string_view key) { return io::Trim(l.text.substr(key.size())); };
+
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const Line& l = lines[k];
+    if (have_checksum) throw NarxFileError(file, l.number, "content after the checksum line");
+    const auto w = Words(l.text);
+    if (w.empty()) throw NarxFileError(file, l.number, "empty line");
+    const std::string_view key = w[0];
+    if (key == "sample_period_s") {
+      numbers(l, w, 1, 1, &m.sample_period_s);
+      if (!(m.sample_period_s > 0.0)) throw NarxFileError(file, l.number, "sample_period_s must be > 0");
+      have_period = true;
+    } else if (key == "input") {
+      const std::string_view r = rest(l, key);
+      const char* const expected[] = {kInputVx, kInputPedal, kInputOmega};
+      if (inputs_seen >= 3) throw NarxFileError(file, l.number, "more than 3 'input' lines");
+      if (r != expected[inputs_seen])
+        throw NarxFileError(file, l.number, "input " + std::to_string(inputs_seen + 1) + " is '" + std::string(r) + "', this build needs '" +
+                                                expected[inputs_seen] + "' (units and the wheel-speed definition must match)");
+      ++inputs_seen;
+    } else if (key == "output") {
+      if (rest(l, key) != kOutput) throw NarxFileError(file, l.number, "output must be '" + std::string(kOutput) + "'");
+      have_output = true;
+    } else if (key == "initial_history") {
+      if (rest(l, key) != kInitial) throw NarxFileError(file, l.number, "initial_history must be '" + std::string(kInitial) + "'");
+      have_initial = true;
+    } else if (key == "regressors") {
+      if (rest(l, key) != RegressorList())
+        throw NarxFileError(file, l.number, "regressor list differs from this build's 19 regressors (" + RegressorList() + ")");
+      have_regressors = true;
+    } else if (key == "description") {
+      m.description = std::string(rest(l, key));
+    } else if (key == "mean") {
+      numbers(l, w, 1, kRegressors, m.mean.data());
+      have_mean = true;
+    } else if (key == "scale") {
+      numbers(l, w, 1, kRegressors, m.scale.data());
+      for (double s : m.scale)
+        if (!(s > 0.0)) throw NarxFileError(file, l.number, "scale values must be > 0");
+      have_scale = true;
+    } else if (key == "y0") {
+      numbers(l, w, 1, 1, &m.y0);
+      have_y0 = true;
+    } else if (key == "linear") {
+      numbers(l, w, 1, kRegressors, m.linear.data());
+      have_linear = true;
+    } else if (key == "units") {
+      double n;
+      numbers(l, w, 1, 1, &n);
+      if (n < 0 || n > 10000 || n != std::floor(n)) throw NarxFileError(file, l.number, "units must be a whole number 0..10000");
+      declared_units = static_cast<int>(n);
+      m.dilation.reserve(declared_units);
+    } else if (key == "unit") {
+      if (declared_units < 0) throw NarxFileError(file, l.number, "'unit' before 'units'");
+      const int i = m.units();
+      if (i >= declared_units) throw NarxFileError(file, l.number, "more 'unit' lines than units " + std::to_string(declared_units));
+      double values[2 + kRegressors + 1];
+      numbers(l, w, 1, 3 + kRegressors, values);
+      if (values[0] != i) throw NarxFileError(file, l.number, "unit lines out of order: expected unit " + std::to_string(i));
+      m.translation.push_back(values[1]);
+      m.output_weight.push_back(values[2]);
+      Regressors s;
+      for (int j = 0; j < kRegressors; ++j) s[j] = values[3 + j];
+      m.dilation.push_back(s);
+    } else if (key == "checksum") {
+      if (w.size() != 3 || w[1] != "fnv1a64" || w[2].size() != 16)
+        throw NarxFileError(file, l.number, "checksum line must be 'checksum fnv1a64 <16 hex digits>'");
+      std::uint64_t stored = 0;
+      const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
+      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size()) throw NarxFileError(file, l.number, "bad checksum '" + std::string(w[2]) + "'");
+      const std::uint64_t actual = Fnv1a64(text.data(), l.begin);
+      if (actual != stored) {
+        char hex[17];
+        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(actual));
+        throw NarxFileError(file, l.number, "checksum mismatch (file says " + std::string(w[2]) + ", content hashes to " + hex + "): the file was changed or corrupted");
+      }
+      have_checksum = true;
+    } else {
+      throw NarxFileError(file, l.number, "unknown key '" + std::string(key) + "'");
+    }
+  }
+  const int last = lines.back().number;
+  auto require = [&](bool ok, const char* what) {
+    if (!ok) throw NarxFileError(file, last, std::string("truncated file: missing ") + what);
+  };
+  require(have_period, "'sample_period_s'");
+  require(inputs_seen == 3, "'input' lines (3)");
+  require(have_output, "'output'");
+  require(have_initial, "'initial_history'");
+  require(have_regressors, "'regressors'");
+  require(have_mean, "'mean'");
+  require(have_scale, "'scale'");
+  require(have_y0, "'y0'");
+  require(have_linear, "'linear'");
+  require(declared_units >= 0, "'units'");
+  if (m.units() != declared_units)
+    throw NarxFileError(file, last, "truncated file: " + std::to_string(m.units()) + " 'unit' lines, 'units' says " + std::to_string(declared_units));
+  require(have_checksum, "the final 'checksum' line");
+  return m;
+}
+
+void SaveNarxModel(const NarxModel& model, const std::string& path) {
+  const std::string text = FormatNarxModel(model);
+  // Write-then-rename: a crash never leaves a half-written model under the final name.
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + partial);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) throw std::runtime_error("write error on " + partial);
+  }
+  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + partial + " to " + path);
+}
+
+NarxModel LoadNarxModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw NarxFileError(path, 0, "cannot open");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseNarxModel(ss.str(), path);
+}
+
+}  // namespace velbench::narx
