@@ -6,6 +6,7 @@ add_executable(velbench
   velbench/replay_command.cpp
   velbench/bench_replay_command.cpp
   velbench/ecu_sim_command.cpp
+  velbench/roller_replay_command.cpp
   velbench/terminal_progress.cpp
   velbench/narx_command.cpp
   velbench/fit_command.cpp
@@ -13,7 +14,7 @@ add_executable(velbench
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(velbench PRIVATE velbench_narx)
 target_link_libraries(velbench PRIVATE velbench_fit)
-target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_can velbench_canbus nlohmann_json::nlohmann_json velbench_warnings)
+target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_roller velbench_can velbench_canbus nlohmann_json::nlohmann_json velbench_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(velbench PRIVATE CLI11::CLI11)
 endif()

@@ -28,3 +28,8 @@ set_target_properties(velbench_fit_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${P
 add_executable(velbench_narx_bench narx_bench.cpp)
 target_link_libraries(velbench_narx_bench PRIVATE velbench_narx benchmark::benchmark velbench_warnings)
 set_target_properties(velbench_narx_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Roller dynamometer (ch. 3, issue 8): NEDC on the roller at 1 ms, target <= 200 ms wall.
+add_executable(velbench_roller_bench roller_bench.cpp)
+target_link_libraries(velbench_roller_bench PRIVATE velbench_roller benchmark::benchmark velbench_warnings)
+set_target_properties(velbench_roller_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

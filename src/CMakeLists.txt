@@ -120,3 +120,8 @@ endif()
 add_library(velbench_fit fit/fit_log.cpp fit/fit_types.cpp fit/plant_fit.cpp fit/battery_fit.cpp
             fit/coastdown_fit.cpp fit/synthetic_logs.cpp)
 target_link_libraries(velbench_fit PUBLIC velbench_core velbench_vehicle PRIVATE Ceres::ceres velbench_warnings)
+
+# Chassis roller dynamometer of ch. 3 (issue 8): roller-adapted LuGre tire friction, roller
+# rolling-resistance and patch corrections, restraint load transfer, the roller-dyno cycle run.
+add_library(velbench_roller roller/lugre.cpp roller/roller_dyno.cpp)
+target_link_libraries(velbench_roller PUBLIC velbench_vehicle PRIVATE velbench_warnings)

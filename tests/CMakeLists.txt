@@ -136,3 +136,10 @@ set_tests_properties(narx_numpy_reference PROPERTIES LABELS integration SKIP_RET
 # Everything the unit label needs, so the sanitizer build compiles only that (scripts/test.sh).
 add_custom_target(velbench_unit_tests)
 add_dependencies(velbench_unit_tests bench_test can_io_test canbus_test control_test core_test daemon_core_test fit_test io_test lcm_test narx_test rt_test vehicle_test)
+
+# Roller dynamometer (ch. 3, issue 8): LuGre closed form vs distributed, spec §9 values, roller
+# corrections, restraint traction limit, roller-dyno runs on NEDC and WLTC class 2 (3 phases).
+add_executable(roller_test unit/roller_test.cpp)
+target_link_libraries(roller_test PRIVATE velbench_roller GTest::gtest_main velbench_warnings)
+gtest_discover_tests(roller_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests roller_test)

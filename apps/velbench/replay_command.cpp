@@ -85,7 +85,8 @@ void PrintStreet(const vehicle::StreetSummary& s) {
 int RunReplay(const ReplayOptions& o) {
   if (o.cycle.empty() && o.maneuver.empty()) throw std::invalid_argument("replay: --cycle NAME|FILE is required");
   if (o.bench == "vel") return RunBenchReplay(o);
-  if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel");
+  if (o.bench == "roller") return RunRollerReplay(o);
+  if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel or roller");
   if (o.model != "street") throw std::invalid_argument("replay: --model must be street (or use --bench vel)");
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
   const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
@@ -122,12 +123,13 @@ int RunReplay(const ReplayOptions& o) {
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   CLI::App* cmd = app.add_subcommand("replay", "Replay a drive cycle through a model (street: ch. 2)");
   cmd->add_option("--model", o.model, "street (default)");
-  cmd->add_option("--bench", o.bench, "vel: replay on the simulated VEL bench (docs/replay.md)");
+  cmd->add_option("--bench", o.bench, "vel: the simulated VEL bench (docs/replay.md); roller: the roller dynamometer (docs/roller.md)");
   cmd->add_option("--level", o.level, "VEL model level: 2 (street model makes the references, default), 1 (maneuver file), 3 (street model with a NARX powertrain, --narx)");
   cmd->add_option("--maneuver", o.maneuver, "level 1: maneuver CSV (docs/replay.md); --cycle FILE does the same")->check(CLI::ExistingFile);
   cmd->add_option("--pedal-log", o.pedal_log, "level 1: candump log whose pedal signal replaces the file's pedal")->check(CLI::ExistingFile);
   cmd->add_option("--dbc", o.dbc, "DBC for --pedal-log (default config/can/velbench.dbc)")->check(CLI::ExistingFile);
   cmd->add_option("--pedal-signal", o.pedal_signal, "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
+  cmd->add_option("--friction", o.friction, "roller: tire-roller friction lugre (default) or none");
   cmd->add_option("--narx", o.narx, "level 3: NARX pedal-to-moment model (velbench narx train)")->check(CLI::ExistingFile);
   cmd->add_option("--lcm-log", o.lcm_log, "bench: write an LCM log (lcm-logplayer, lcm-spy; lcmtypes/velbench)");
   cmd->add_option("--report", o.report, "bench: write an HTML report with plots (python3 + matplotlib)");

@@ -18,6 +18,7 @@ struct ReplayOptions {
   std::string lcm_log;      ///< LCM log of the bench replay
   std::string report;       ///< HTML report of the bench replay
   std::string narx;         ///< level 3: the NARX model file
+  std::string friction = "lugre";  ///< roller: lugre | none
   std::string config;       ///< bench configuration (default config/bench/default.yaml)
   std::string cycle;
   std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml
@@ -35,6 +36,8 @@ struct ReplayOptions {
 int RunReplay(const ReplayOptions& options);
 /// `velbench replay --bench vel`: the VEL bench follows level-1 or level-2 references.
 int RunBenchReplay(const ReplayOptions& options);
+/// `velbench replay --bench roller`: the chassis roller dynamometer (ch. 3).
+int RunRollerReplay(const ReplayOptions& options);
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& options);
 
 }  // namespace velbench::app

@@ -120,3 +120,23 @@ TEST(CliReplay, VelBenchJsonHasMetricKeys) {
 }
 
 }  // namespace
+
+namespace {
+
+// `velbench replay --bench roller` (ch. 3, docs/roller.md): the documented keys, both frictions.
+TEST(CliReplay, RollerJsonHasDocumentedKeys) {
+  for (const char* friction : {"lugre", "none"}) {
+    const auto r = velbench::testing::RunCli(std::string("replay --bench roller --cycle nedc --json --friction ") + friction);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["friction"], friction);
+    for (const char* k : {"battery_energy_j", "mean_battery_power_w", "roller", "road_load", "slip", "street"}) {
+      EXPECT_TRUE(j.contains(k)) << k;
+    }
+    EXPECT_NEAR(j["roller"]["rr_factor"].get<double>(), 1.15, 0.01);  // ch. 3 §3.1: ~15 % on a 0.5 m roller
+    EXPECT_TRUE(j["street"]["compared"].get<bool>());
+  }
+  EXPECT_NE(velbench::testing::RunCli("replay --bench roller --cycle nedc --friction coulomb").status, 0);
+}
+
+}  // namespace
