@@ -46,7 +46,7 @@ target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE
 
 # Replay of drive cycles on the VEL bench (model levels, ch. 5).
 add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
-target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can velbench_narx PRIVATE velbench_lcm velbench_warnings)
+target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can velbench_narx PRIVATE velbench_lcm velbench_rt velbench_warnings)
 
 # LCM telemetry (liblcm-dev 1.3.1, no CMake config: pkg-config). Types in lcmtypes/velbench/*.lcm
 # are generated at build time: C++ headers for velbench_lcmtypes, Python for tests/peer scripts.

@@ -6,6 +6,7 @@
 #include "velbench/bench_status_t.hpp"
 #include "velbench/energy_state_t.hpp"
 #include "velbench/io/lcm_log_writer.hpp"
+#include "velbench/rt/lcm_publisher.hpp"
 
 namespace velbench::replay {
 namespace {
@@ -14,11 +15,12 @@ std::int64_t Microseconds(double t_s) { return std::llround(t_s * 1e6); }
 
 void WriteStatus(io::LcmLogWriter& log, std::int64_t utime, long long& seq, std::int8_t state,
                  const std::string& message) {
-  velbench::bench_status_t s{};
-  s.utime = utime;
+  rt::BenchStatus st;
+  st.utime = utime;
+  st.state = state;
+  st.message.Set(message);
+  velbench::bench_status_t s = rt::ToLcm(st);
   s.seq = seq++;
-  s.state = state;
-  s.message = message;
   log.Write(io::kStatusChannel, utime, s);
 }
 
@@ -33,27 +35,27 @@ LcmReplayRecorder::~LcmReplayRecorder() = default;
 long long LcmReplayRecorder::events() const { return log_->events(); }
 
 void LcmReplayRecorder::Record(const ReplaySample& x) {
+  // The daemon's message structs and their one conversion to the lcm types (rt::ToLcm), so a
+  // replay's log and the daemon's carry the same fields.
   const std::int64_t utime = Microseconds(x.t_s);
-  velbench::bench_state_t s{};
-  s.utime = utime;
+  rt::BenchState b;
+  b.utime = utime;
+  b.step = x.step;
+  b.omega_ref_rad_s = x.omega_ref_rad_s;
+  b.omega_hub_rad_s = x.omega_hub_rad_s;
+  b.omega_machine_rad_s = x.omega_machine_rad_s;
+  b.machine_moment_nm = x.machine_moment_nm;
+  b.hub_moment_nm = x.hub_moment_nm;
+  b.drive_moment_ref_nm = x.drive_moment_ref_nm;
+  b.drive_moment_nm = x.drive_moment_bench_nm;
+  b.brake_moment_nm = x.brake_moment_nm;
+  b.vehicle_speed_m_s = x.speed_m_s;
+  b.pedal = x.pedal;
+  velbench::bench_state_t s = rt::ToLcm(b);
   s.seq = state_seq_++;
-  s.step = x.step;
-  for (int i = 0; i < 2; ++i) {
-    s.omega_ref_rad_s[i] = x.omega_ref_rad_s[i];
-    s.omega_hub_rad_s[i] = x.omega_hub_rad_s[i];
-    s.omega_machine_rad_s[i] = x.omega_machine_rad_s[i];
-    s.machine_moment_nm[i] = x.machine_moment_nm[i];
-    s.hub_moment_nm[i] = x.hub_moment_nm[i];
-  }
-  s.drive_moment_ref_nm = x.drive_moment_ref_nm;
-  s.drive_moment_nm = x.drive_moment_bench_nm;
-  s.brake_moment_nm = x.brake_moment_nm;
-  s.vehicle_speed_m_s = x.speed_m_s;
-  s.pedal = x.pedal;
   log_->Write(io::kStateChannel, utime, s);
-  velbench::energy_state_t e{};
+  rt::EnergyState e;
   e.utime = utime;
-  e.seq = energy_seq_++;
   e.soc = x.soc_bench;
   e.battery_voltage_v = x.battery_voltage_v;
   e.battery_current_a = x.battery_current_a;
@@ -61,7 +63,9 @@ void LcmReplayRecorder::Record(const ReplaySample& x) {
   e.energy_j = x.bench_energy_j;
   e.mech_power_w = x.power_bench_w;
   e.distance_m = x.distance_m;
-  log_->Write(io::kEnergyChannel, utime, e);
+  velbench::energy_state_t m = rt::ToLcm(e);
+  m.seq = energy_seq_++;
+  log_->Write(io::kEnergyChannel, utime, m);
   last_utime_us_ = utime;
   if (utime - last_flush_us_ >= 1000000) {
     log_->Flush();
