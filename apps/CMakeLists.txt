@@ -9,6 +9,7 @@ add_executable(velbench
   velbench/roller_replay_command.cpp
   velbench/terminal_progress.cpp
   velbench/narx_command.cpp
+  velbench/narx_coverage_report.cpp
   velbench/fit_command.cpp
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -85,6 +85,34 @@ target_link_libraries(velbench_lcmtypes INTERFACE PkgConfig::LCM)
 add_dependencies(velbench_lcmtypes velbench_lcmtypes_gen)
 set_target_properties(velbench_lcmtypes PROPERTIES VELBENCH_PYTHON_DIR "${_velbench_lcm_out}/python")
 
+# Java types in a jar, for lcm-spy and other Java tools (liblcm-java's lcm.jar and a JDK; optional:
+# without them the jar is not built and the Java cross-check test is not registered).
+find_package(Java 11 COMPONENTS Development)
+find_file(LCM_JAVA_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java NO_DEFAULT_PATH)
+# lcm.jar's spy classes need jchart2d (libjchart2d-java); without it lcm-spy's class scan complains.
+find_file(JCHART2D_JAVA_JAR jchart2d.jar PATHS /usr/share/java /usr/local/share/java NO_DEFAULT_PATH)
+if(Java_FOUND AND LCM_JAVA_JAR)
+  set(VELBENCH_LCMTYPES_JAR "${_velbench_lcm_out}/velbench_lcmtypes.jar")
+  set(_velbench_lcm_java)
+  foreach(t IN LISTS VELBENCH_LCM_TYPES)
+    list(APPEND _velbench_lcm_java "${_velbench_lcm_out}/java/velbench/${t}.java")
+  endforeach()
+  add_custom_command(
+    OUTPUT "${VELBENCH_LCMTYPES_JAR}"
+    COMMAND ${CMAKE_COMMAND} -E rm -rf "${_velbench_lcm_out}/java" "${_velbench_lcm_out}/java_classes"
+    COMMAND ${LCM_GEN} --java --jpath "${_velbench_lcm_out}/java" ${_velbench_lcm_inputs}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -encoding UTF-8 -cp "${LCM_JAVA_JAR}"
+            -d "${_velbench_lcm_out}/java_classes" ${_velbench_lcm_java}
+    COMMAND ${Java_JAR_EXECUTABLE} cf "${VELBENCH_LCMTYPES_JAR}" -C "${_velbench_lcm_out}/java_classes" .
+    DEPENDS ${_velbench_lcm_inputs}
+    COMMENT "lcm-gen + javac: velbench LCM types (Java jar for lcm-spy)"
+    VERBATIM)
+  add_custom_target(velbench_lcmtypes_jar ALL DEPENDS "${VELBENCH_LCMTYPES_JAR}")
+  set(VELBENCH_LCMTYPES_JAR "${VELBENCH_LCMTYPES_JAR}" PARENT_SCOPE)
+else()
+  message(STATUS "velbench: no JDK or no /usr/share/java/lcm.jar (liblcm-java): LCM Java types not built")
+endif()
+
 add_library(velbench_lcm io/lcm_log_writer.cpp)
 target_link_libraries(velbench_lcm PUBLIC velbench_core velbench_lcmtypes PkgConfig::LCM PRIVATE velbench_warnings)
 
@@ -109,7 +137,7 @@ target_link_libraries(velbench_rt PUBLIC velbench_core velbench_lcm Threads::Thr
 # NARX pedal-to-torque model of ch. 5.3 (issue 7 items 3-4): evaluator, model file, synthetic
 # control-unit data, training (Ceres LM).
 find_package(Ceres 2.1 REQUIRED)
-add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_data.cpp narx/narx_training.cpp)
+add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_data.cpp narx/narx_training.cpp narx/narx_coverage.cpp)
 target_link_libraries(velbench_narx PUBLIC velbench_core PRIVATE Ceres::ceres velbench_warnings)
 
 # Offline identification with Ceres (issue 7 items 1-2): three-mass plant (multiple shooting),

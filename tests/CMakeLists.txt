@@ -143,3 +143,28 @@ add_executable(roller_test unit/roller_test.cpp)
 target_link_libraries(roller_test PRIVATE velbench_roller GTest::gtest_main velbench_warnings)
 gtest_discover_tests(roller_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_dependencies(velbench_unit_tests roller_test)
+
+# lcm-spy's side of the LCM log: Java (lcm.jar + velbench_lcmtypes.jar, types resolved by
+# lcm.spy.LCMTypeDatabase) and Python decode a replay log to the same values.
+if(VELBENCH_LCMTYPES_JAR)
+  add_test(NAME lcm_log_java_crosscheck
+           COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/lcm_log_java_crosscheck.py
+                   --cli $<TARGET_FILE:velbench> --java ${Java_JAVA_EXECUTABLE}
+                   --classpath "${LCM_JAVA_JAR}:${VELBENCH_LCMTYPES_JAR}$<$<BOOL:${JCHART2D_JAVA_JAR}>::${JCHART2D_JAVA_JAR}>"
+                   --maneuver ${PROJECT_SOURCE_DIR}/config/maneuvers/example_launch.csv
+                   --log ${CMAKE_CURRENT_BINARY_DIR}/lcm_log_java_crosscheck.lcmlog)
+  set_tests_properties(lcm_log_java_crosscheck PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 120
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
+endif()
+
+# NARX coverage report (spec ch5 §11 B4): percentiles, histograms, range warnings (unit), and
+# `velbench narx coverage|train|eval --json` as a process on generated data (quick options only).
+add_executable(narx_coverage_test unit/narx_coverage_test.cpp)
+target_link_libraries(narx_coverage_test PRIVATE velbench_narx GTest::gtest_main velbench_warnings)
+gtest_discover_tests(narx_coverage_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests narx_coverage_test)
+add_executable(cli_narx_test integration/cli_narx_test.cpp)
+target_link_libraries(cli_narx_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings)
+target_compile_definitions(cli_narx_test PRIVATE VELBENCH_CLI="$<TARGET_FILE:velbench>")
+add_dependencies(cli_narx_test velbench)
+gtest_discover_tests(cli_narx_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

@@ -5,11 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "velbench/io/csv_writer.hpp"
+#include "velbench/json_format.hpp"
+#include "velbench/narx/narx_coverage.hpp"
 #include "velbench/narx/narx_data.hpp"
 #include "velbench/narx/narx_model.hpp"
 #include "velbench/narx/narx_training.hpp"
+#include "velbench/narx_coverage_report.hpp"
 
 namespace velbench::app {
 namespace {
@@ -35,6 +40,19 @@ void PrintData(const char* label, const narx::NarxData& d) {
               MinOf(d.me_nm), MaxOf(d.me_nm));
 }
 
+nlohmann::json MetricsJson(const narx::NarxMetrics& m) {
+  return {{"fit_pct", FiniteOrNull(m.fit_pct)}, {"pearson", FiniteOrNull(m.pearson)}, {"rmse_nm", FiniteOrNull(m.rmse_nm)}};
+}
+
+nlohmann::json StageJson(const narx::NarxStageSummary& s) {
+  return {{"iterations", s.iterations}, {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}, {"seconds", s.seconds},
+          {"termination", s.termination}};
+}
+
+nlohmann::json DataJson(const narx::NarxData& d) {
+  return {{"file", d.name}, {"samples", d.size()}, {"duration_s", static_cast<double>(d.size()) * d.sample_period_s}};
+}
+
 int Generate(const NarxCommandOptions& o) {
   std::filesystem::create_directories(o.out);
   const narx::NarxData train = narx::GenerateNarxData(narx::NarxDataOptions::Training(o.seed));
@@ -51,11 +69,26 @@ int Generate(const NarxCommandOptions& o) {
   return 0;
 }
 
+// The training-record coverage and its comparison with the validation record (spec §6.5 step 2).
+void PrintTrainingCoverage(const narx::NarxCoverage& train, const narx::NarxCoverage& validation,
+                           const narx::NarxCoverageComparison& comparison) {
+  std::printf("coverage (spec ch5 §6.5 step 2; full report: velbench narx coverage)\n  training\n");
+  PrintCoverageRanges(stdout, train);
+  std::printf("  validation\n");
+  PrintCoverageRanges(stdout, validation);
+  PrintCoverageComparison(stdout, comparison);
+  std::fflush(stdout);  // before the long training, also when stdout is a pipe
+}
+
 int Train(const NarxCommandOptions& o) {
   const narx::NarxData train = narx::LoadNarxCsv(o.train);
   const narx::NarxData validation = narx::LoadNarxCsv(o.validation);
   if (std::abs(validation.sample_period_s - train.sample_period_s) > 1e-6 * train.sample_period_s)
     throw narx::NarxDataError(o.validation, 0, "sample period differs from the training data's");
+  const narx::NarxCoverage train_coverage = narx::ComputeCoverage(train);
+  const narx::NarxCoverageComparison coverage = narx::CompareCoverage(train_coverage, validation);
+  if (!o.json) PrintTrainingCoverage(train_coverage, narx::ComputeCoverage(validation), coverage);
+  WarnCoverage(coverage);
   narx::NarxTrainingOptions to;
   to.units = o.units;
   to.seed = o.seed;
@@ -66,15 +99,45 @@ int Train(const NarxCommandOptions& o) {
   narx::NarxTrainingSummary s;
   const narx::NarxModel m = narx::TrainNarx(train, to, &s);
   narx::SaveNarxModel(m, o.out);
+  const narx::NarxMetrics linear_validation = narx::EvaluateFreeRun(s.linear, validation);
+  const narx::NarxMetrics train_one_step = narx::EvaluateOneStep(m, train), train_free_run = narx::EvaluateFreeRun(m, train);
+  const narx::NarxMetrics validation_one_step = narx::EvaluateOneStep(m, validation);
+  const narx::NarxMetrics validation_free_run = narx::EvaluateFreeRun(m, validation);
+  if (o.json) {
+    nlohmann::json one_step = StageJson(s.one_step), free_run = StageJson(s.free_run);
+    one_step["rows"] = s.one_step_rows;
+    free_run["windows"] = s.windows;
+    free_run["residual_stride"] = s.free_run_stride;
+    const nlohmann::json j = {
+        {"model_file", o.out},
+        {"units", m.units()},
+        {"parameters", m.parameter_count()},
+        {"sample_period_s", m.sample_period_s},
+        {"seed", o.seed},
+        {"train", DataJson(train)},
+        {"validation", DataJson(validation)},
+        {"linear",
+         {{"free_run_fit_pct", FiniteOrNull(s.linear_free_run_fit_pct)}, {"one_step_fit_pct", FiniteOrNull(s.linear_one_step_fit_pct)},
+          {"validation_fit_pct", FiniteOrNull(linear_validation.fit_pct)}}},
+        {"narx",
+         {{"train", MetricsJson(train_free_run)}, {"train_one_step", MetricsJson(train_one_step)},
+          {"validation", MetricsJson(validation_free_run)}, {"validation_one_step", MetricsJson(validation_one_step)}}},
+        {"stages", {{"one_step", one_step}, {"free_run", free_run}}},
+        {"training_s", s.seconds},
+        {"coverage", CoverageComparisonJson(coverage)},
+        {"paper", {{"linear_fit_pct", 57.0}, {"train_fit_pct", 98.25}, {"validation_fit_pct", 98.03}}}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
   std::printf("narx train: %d sigmoid units, %d parameters, sample period %g s\n", m.units(), m.parameter_count(), m.sample_period_s);
   PrintData("train", train);
   PrintData("validation", validation);
   std::fputs(s.Report().c_str(), stdout);
-  PrintMetrics("linear, validation", narx::EvaluateFreeRun(s.linear, validation));
-  PrintMetrics("NARX one-step, train", narx::EvaluateOneStep(m, train));
-  PrintMetrics("NARX free-run, train", narx::EvaluateFreeRun(m, train));
-  PrintMetrics("NARX one-step, validation", narx::EvaluateOneStep(m, validation));
-  PrintMetrics("NARX free-run, validation", narx::EvaluateFreeRun(m, validation));
+  PrintMetrics("linear, validation", linear_validation);
+  PrintMetrics("NARX one-step, train", train_one_step);
+  PrintMetrics("NARX free-run, train", train_free_run);
+  PrintMetrics("NARX one-step, validation", validation_one_step);
+  PrintMetrics("NARX free-run, validation", validation_free_run);
   std::printf("  (paper, ch. 5.3.3: linear 57 %%, NARX 98.25 %% training / 98.03 %% validation)\n");
   std::printf("  wrote %s\n", o.out.c_str());
   return 0;
@@ -88,22 +151,52 @@ int Eval(const NarxCommandOptions& o) {
                                              std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
   const auto free_run = narx::SimulateFreeRun(m, d);
   const auto one_step = narx::SimulateOneStep(m, d);
-  std::printf("narx eval: %s on %s (%zu samples)\n", o.model.c_str(), o.data.c_str(), d.size());
-  PrintMetrics("free run", narx::Metrics(d.me_nm, free_run));
-  PrintMetrics("one step", narx::Metrics(d.me_nm, one_step));
   if (!o.out.empty()) {
     io::CsvWriter csv(o.out, {"t_s", "me_nm", "me_free_run_nm", "me_one_step_nm"});
     for (std::size_t k = 0; k < d.size(); ++k) csv.Row({d.t_s[k], d.me_nm[k], free_run[k], one_step[k]});
     csv.Commit();
-    std::printf("  wrote %s\n", o.out.c_str());
   }
+  const narx::NarxMetrics free_run_metrics = narx::Metrics(d.me_nm, free_run), one_step_metrics = narx::Metrics(d.me_nm, one_step);
+  if (o.json) {
+    nlohmann::json j = {{"model_file", o.model}, {"data", DataJson(d)}, {"free_run", MetricsJson(free_run_metrics)},
+                        {"one_step", MetricsJson(one_step_metrics)}};
+    if (!o.out.empty()) j["predictions_file"] = o.out;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("narx eval: %s on %s (%zu samples)\n", o.model.c_str(), o.data.c_str(), d.size());
+  PrintMetrics("free run", free_run_metrics);
+  PrintMetrics("one step", one_step_metrics);
+  if (!o.out.empty()) std::printf("  wrote %s\n", o.out.c_str());
+  return 0;
+}
+
+// Full coverage report of a record, and with --validation its comparison with the training record.
+int Coverage(const NarxCommandOptions& o) {
+  const narx::NarxData train = narx::LoadNarxCsv(o.train);
+  const narx::NarxCoverage train_coverage = narx::ComputeCoverage(train);
+  nlohmann::json j = {{"train", CoverageJson(train_coverage)}};
+  if (!o.json) PrintCoverageReport(stdout, train_coverage);
+  if (!o.validation.empty()) {
+    const narx::NarxData validation = narx::LoadNarxCsv(o.validation);
+    const narx::NarxCoverage validation_coverage = narx::ComputeCoverage(validation);
+    const narx::NarxCoverageComparison comparison = narx::CompareCoverage(train_coverage, validation);
+    j["validation"] = CoverageJson(validation_coverage);
+    j["comparison"] = CoverageComparisonJson(comparison);
+    if (!o.json) {
+      PrintCoverageReport(stdout, validation_coverage, &train_coverage);
+      PrintCoverageComparison(stdout, comparison);
+    }
+    WarnCoverage(comparison);
+  }
+  if (o.json) std::cout << j.dump(2) << "\n";
   return 0;
 }
 
 }  // namespace
 
 CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
-  CLI::App* cmd = app.add_subcommand("narx", "NARX pedal-to-torque model (ch. 5.3): generate data, train, evaluate");
+  CLI::App* cmd = app.add_subcommand("narx", "NARX pedal-to-torque model (ch. 5.3): generate data, check coverage, train, evaluate");
   cmd->require_subcommand(1);
   CLI::App* gen = cmd->add_subcommand("generate", "write synthetic train.csv and validation.csv (virtual control unit)");
   gen->add_option("--out", o.out, "output directory")->required();
@@ -118,13 +211,20 @@ CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
   train->add_option("--one-step-iterations", o.one_step_iterations, "LM iterations on the one-step error (default 20)");
   train->add_option("--free-run-iterations", o.free_run_iterations, "LM iterations on the free-run window error (default 100)");
   train->add_option("--window", o.window_s, "free-run window length in s (default 5)");
-  train->add_flag("--verbose", o.verbose, "Ceres progress per iteration");
+  CLI::Option* verbose = train->add_flag("--verbose", o.verbose, "Ceres progress per iteration (on stdout)");
+  train->add_flag("--json", o.json, "print the results as one JSON object on stdout (no text)")->excludes(verbose);
   train->callback([&o] { o.action = "train"; });
   CLI::App* eval = cmd->add_subcommand("eval", "fit (eq. 5.6), Pearson and RMSE of a model on a data file");
   eval->add_option("--model", o.model, "model file")->required()->check(CLI::ExistingFile);
   eval->add_option("--data", o.data, "data CSV")->required()->check(CLI::ExistingFile);
   eval->add_option("--out", o.out, "write t_s, me_nm and the free-run and one-step predictions");
+  eval->add_flag("--json", o.json, "print the metrics as JSON");
   eval->callback([&o] { o.action = "eval"; });
+  CLI::App* coverage = cmd->add_subcommand("coverage", "ranges, percentiles, histograms and SD-vs-M_e grid of the data (Fig. 5.21)");
+  coverage->add_option("--train", o.train, "training CSV")->required()->check(CLI::ExistingFile);
+  coverage->add_option("--validation", o.validation, "validation CSV: compared with the training range")->check(CLI::ExistingFile);
+  coverage->add_flag("--json", o.json, "print the report as JSON");
+  coverage->callback([&o] { o.action = "coverage"; });
   return cmd;
 }
 
@@ -133,6 +233,7 @@ int RunNarxCommand(const NarxCommandOptions& o) {
     if (o.action == "generate") return Generate(o);
     if (o.action == "train") return Train(o);
     if (o.action == "eval") return Eval(o);
+    if (o.action == "coverage") return Coverage(o);
   } catch (const narx::NarxDataError& e) {
     std::fprintf(stderr, "velbench: NARX data error: %s\n", e.what());
     return 2;
@@ -140,7 +241,7 @@ int RunNarxCommand(const NarxCommandOptions& o) {
     std::fprintf(stderr, "velbench: NARX model file error: %s\n", e.what());
     return 2;
   }
-  std::fprintf(stderr, "velbench narx: choose generate, train or eval\n");
+  std::fprintf(stderr, "velbench narx: choose generate, train, eval or coverage\n");
   return 1;
 }
 

@@ -4,8 +4,13 @@
 //
 //   velbench narx generate --out DIR [--seed N]           train.csv (route, 20 min, 0-100 % pedal)
 //                                                          and validation.csv (motorway, pedal <= 77 %)
-//   velbench narx train --train FILE --validation FILE --out MODEL [--units 10] [--seed N]
-//   velbench narx eval --model MODEL --data FILE [--out PRED.csv]
+//   velbench narx coverage --train FILE [--validation FILE] [--json]
+//                                                          ranges, histograms, SD-vs-M_e grid (Fig. 5.21);
+//                                                          warnings (also on stderr) where the
+//                                                          validation leaves the training range
+//   velbench narx train --train FILE --validation FILE --out MODEL [--units 10] [--seed N] [--json]
+//   velbench narx eval --model MODEL --data FILE [--out PRED.csv] [--json]
+// --json: one JSON object on stdout and nothing else there (keys: docs/identification.md).
 // Exit codes: 0 ok, 2 bad input file (message "file:line: problem"), 1 other errors.
 #include <cstdint>
 #include <string>
@@ -15,7 +20,7 @@ namespace CLI { class App; }
 namespace velbench::app {
 
 struct NarxCommandOptions {
-  std::string action;       ///< "generate", "train" or "eval" (set by the parser)
+  std::string action;       ///< "generate", "train", "eval" or "coverage" (set by the parser)
   std::string out;          ///< generate: directory; train: model file; eval: predictions CSV
   std::uint64_t seed = 1;   ///< generate: data seed; train: initial-weight seed
   std::string train, validation, model, data;
@@ -23,6 +28,7 @@ struct NarxCommandOptions {
   int one_step_iterations = 20, free_run_iterations = 100;
   double window_s = 5.0;
   bool verbose = false;
+  bool json = false;
 };
 
 CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& options);

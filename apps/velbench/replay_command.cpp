@@ -84,8 +84,11 @@ void PrintStreet(const vehicle::StreetSummary& s) {
 
 int RunReplay(const ReplayOptions& o) {
   if (o.cycle.empty() && o.maneuver.empty()) throw std::invalid_argument("replay: --cycle NAME|FILE is required");
-  if (o.bench == "vel") return RunBenchReplay(o);
   if (o.bench == "roller") return RunRollerReplay(o);
+  if (const char* flag = GivenRollerOnlyFlag(o)) {
+    throw std::invalid_argument(std::string("replay: ") + flag + " is for --bench roller only");
+  }
+  if (o.bench == "vel") return RunBenchReplay(o);
   if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel or roller");
   if (o.model != "street") throw std::invalid_argument("replay: --model must be street (or use --bench vel)");
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
@@ -130,6 +133,7 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   cmd->add_option("--dbc", o.dbc, "DBC for --pedal-log (default config/can/velbench.dbc)")->check(CLI::ExistingFile);
   cmd->add_option("--pedal-signal", o.pedal_signal, "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
   cmd->add_option("--friction", o.friction, "roller: tire-roller friction lugre (default) or none");
+  AddRollerReplayOptions(*cmd, o);
   cmd->add_option("--narx", o.narx, "level 3: NARX pedal-to-moment model (velbench narx train)")->check(CLI::ExistingFile);
   cmd->add_option("--lcm-log", o.lcm_log, "bench: write an LCM log (lcm-logplayer, lcm-spy; lcmtypes/velbench)");
   cmd->add_option("--report", o.report, "bench: write an HTML report with plots (python3 + matplotlib)");

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <string>
 
 #include "velbench/core/stop_token.hpp"
@@ -19,6 +20,11 @@ struct ReplayOptions {
   std::string report;       ///< HTML report of the bench replay
   std::string narx;         ///< level 3: the NARX model file
   std::string friction = "lugre";  ///< roller: lugre | none
+  // Roller bench only (--bench roller); unset: the RollerOptions defaults (docs/roller.md).
+  std::optional<double> roller_radius_m;     ///< --roller-radius: RollerGeometry::roller_radius_m
+  std::optional<double> restraint_height_m;  ///< --restraint-height: RollerOptions::restraint_height_m
+  std::string road_load;                     ///< --road-load: street-fit | dyno-set | F0,F1,F2 (empty: street-fit)
+  bool no_street = false;                    ///< --no-street: RollerOptions::compare_street = false
   std::string config;       ///< bench configuration (default config/bench/default.yaml)
   std::string cycle;
   std::string vehicle;      ///< empty: config/vehicles/a_class_research_ev.yaml
@@ -39,5 +45,9 @@ int RunBenchReplay(const ReplayOptions& options);
 /// `velbench replay --bench roller`: the chassis roller dynamometer (ch. 3).
 int RunRollerReplay(const ReplayOptions& options);
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& options);
+/// The roller-only flags (--roller-radius, --restraint-height, --road-load, --no-street) on `cmd`.
+void AddRollerReplayOptions(CLI::App& cmd, ReplayOptions& options);
+/// The first roller-only flag set in `options`, or nullptr: the other benches reject them.
+const char* GivenRollerOnlyFlag(const ReplayOptions& options);
 
 }  // namespace velbench::app

@@ -1,12 +1,18 @@
 // `velbench replay --bench roller`: a drive cycle on the chassis roller dynamometer (ch. 3), with
 // the LuGre tire-roller friction or without, against the street model (docs/roller.md).
+#include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/drive_cycle.hpp"
+#include "velbench/io/text_fields.hpp"
 #include "velbench/io/vehicle_config.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/roller/roller_dyno.hpp"
@@ -14,14 +20,89 @@
 #include "velbench/terminal_progress.hpp"
 
 namespace velbench::app {
+namespace {
+
+constexpr const char* kRollerRadiusFlag = "--roller-radius";
+constexpr const char* kRestraintHeightFlag = "--restraint-height";
+constexpr const char* kRoadLoadFlag = "--road-load";
+constexpr const char* kNoStreetFlag = "--no-street";
+
+// --road-load onto `opt`: "street-fit" (or empty), "dyno-set", or "F0,F1,F2" (N, N/(m/s),
+// N/(m/s)^2, any finite values) as the given coefficients. Returns why `text` is malformed, or "".
+std::string ApplyRoadLoad(const std::string& text, roller::RollerOptions& opt) {
+  using Source = roller::RollerOptions::RoadLoadSource;
+  if (text.empty() || text == "street-fit") {
+    opt.road_load_source = Source::kStreetFit;
+    return {};
+  }
+  if (text == "dyno-set") {
+    opt.road_load_source = Source::kDynoSet;
+    return {};
+  }
+  const std::string expected = "expected street-fit, dyno-set or F0,F1,F2 (three numbers: N, N/(m/s), N/(m/s)^2)";
+  const std::vector<std::string_view> cells = io::SplitCells(text);
+  if (cells.size() != 3) return expected + ", got '" + text + "'";
+  double f[3] = {};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!io::ParseNumber(cells[i], f[i]) || !std::isfinite(f[i])) {
+      return "'" + std::string(cells[i]) + "' is not a finite number; " + expected;
+    }
+  }
+  opt.road_load = roller::RoadLoadCoefficients{f[0], f[1], f[2]};
+  return {};
+}
+
+// A finite number > 0 (or >= 0 with `zero_ok`); CLI11 prefixes the message with the flag.
+CLI::Validator FiniteLength(bool zero_ok) {
+  const std::string bound = zero_ok ? ">= 0" : "> 0";
+  return CLI::Validator(
+      [zero_ok, bound](std::string& text) -> std::string {
+        double x = 0.0;
+        if (io::ParseNumber(text, x) && std::isfinite(x) && (zero_ok ? x >= 0.0 : x > 0.0)) return {};
+        return "expected a finite length in m " + bound + ", got '" + text + "'";
+      },
+      "M " + bound);
+}
+
+}  // namespace
+
+void AddRollerReplayOptions(CLI::App& cmd, ReplayOptions& o) {
+  cmd.add_option(kRollerRadiusFlag, o.roller_radius_m, "roller: roller radius R_r in m (default 0.5; eq. 3.2, 3.11)")
+      ->check(FiniteLength(false));
+  cmd.add_option(kRestraintHeightFlag, o.restraint_height_m, "roller: restraint height h_rest in m (default 0.3; eq. 3.3)")
+      ->check(FiniteLength(true));
+  cmd.add_option(kRoadLoadFlag, o.road_load,
+                 "roller: bench road load street-fit (default), dyno-set, or F0,F1,F2 in N, N/(m/s), N/(m/s)^2")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            roller::RollerOptions scratch;
+            return ApplyRoadLoad(text, scratch);
+          },
+          "street-fit|dyno-set|F0,F1,F2"));
+  cmd.add_flag(kNoStreetFlag, o.no_street, "roller: skip the street-model comparison");
+}
+
+const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
+  if (o.roller_radius_m) return kRollerRadiusFlag;
+  if (o.restraint_height_m) return kRestraintHeightFlag;
+  if (!o.road_load.empty()) return kRoadLoadFlag;
+  if (o.no_street) return kNoStreetFlag;
+  return nullptr;
+}
 
 int RunRollerReplay(const ReplayOptions& o) {
   if (o.friction != "lugre" && o.friction != "none") throw std::invalid_argument("--friction must be lugre or none");
-  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
   roller::RollerOptions opt;
   opt.friction = o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
+  if (o.roller_radius_m) opt.geometry.roller_radius_m = *o.roller_radius_m;
+  if (o.restraint_height_m) opt.restraint_height_m = *o.restraint_height_m;
+  if (const std::string error = ApplyRoadLoad(o.road_load, opt); !error.empty()) {
+    throw std::invalid_argument(std::string(kRoadLoadFlag) + ": " + error);
+  }
+  opt.compare_street = !o.no_street;
   opt.stop = o.stop;
+  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
+  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
   const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   opt.record_interval_s = 1.0 / rate_hz;
@@ -43,7 +124,7 @@ int RunRollerReplay(const ReplayOptions& o) {
                     {"rr_factor", s.roller_rr_factor}, {"rr_roller_j", s.rr_roller_j}, {"rr_flat_j", s.rr_flat_j},
                     {"restraint_height_m", opt.restraint_height_m}, {"max_restraint_force_n", s.max_restraint_force_n},
                     {"min_front_axle_load_n", s.min_front_axle_load_n}, {"traction_limit_steps", s.traction_limit_steps}}},
-        {"road_load", {{"source", "street-fit"}, {"f0_n", s.road_load.f0_n}, {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
+        {"road_load", {{"source", s.road_load_source}, {"f0_n", s.road_load.f0_n}, {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
                        {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
         {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
         {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
@@ -59,12 +140,14 @@ int RunRollerReplay(const ReplayOptions& o) {
                 s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);
     std::printf("  battery energy          %.4f kWh, mean power %.0f W, %.1f Wh/km\n", s.battery_j / 3.6e6,
                 s.mean_battery_power_w, s.consumption_wh_per_km);
-    std::printf("  roller                  radius %.2f m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f m\n",
+    std::printf("  roller                  radius %g m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f m\n",
                 opt.geometry.roller_radius_m, s.roller_rr_factor, s.rr_roller_j / 1e3, s.rr_flat_j / 1e3, s.roller_patch_length_m);
+    std::printf("  restraint               height %g m: max force %.0f N, min front axle load %.0f N\n", opt.restraint_height_m,
+                s.max_restraint_force_n, s.min_front_axle_load_n);
     std::printf("  slip                    max %.4f, min %.4f, rms %.5f; traction limit exceeded in %lld steps\n", s.max_slip,
                 s.min_slip, s.rms_slip, s.traction_limit_steps);
-    std::printf("  road-load simulation    F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n", s.road_load.f0_n,
-                s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
+    std::printf("  road-load simulation    %s: F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n", s.road_load_source.c_str(),
+                s.road_load.f0_n, s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
     if (s.street_compared) {
       std::printf("  vs street model         energy %+.2f %% (street %.4f kWh), battery power RMSE %.0f W, rho %.5f\n",
                   s.deviation.energy_diff_pct, s.street_battery_j / 3.6e6, s.deviation.rmse_w, s.deviation.pearson);

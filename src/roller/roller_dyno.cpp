@@ -164,8 +164,12 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   }
   if (o.road_load) {
     s.road_load = *o.road_load;
+    s.road_load_source = "given";
   } else if (!fitted) {
-    s.road_load = DynoSetRoadLoad(v);
+    s.road_load = DynoSetRoadLoad(v);  // also when the street run for the fit was interrupted
+    s.road_load_source = "dyno-set";
+  } else {
+    s.road_load_source = "street-fit";
   }
   s.roller_patch_length_m = RollerPatchLength(o.lugre.patch_length_flat_m, o.geometry);
   s.roller_rr_factor = o.roller_rolling_resistance ? RollerRollingResistanceFactor(o.geometry) : 1.0;

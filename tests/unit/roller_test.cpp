@@ -173,7 +173,10 @@ CycleResult RunBoth(const std::string& name, RollerOptions::RoadLoadSource sourc
   r.none = RunRollerDyno(v, c, o);
   o.friction = RollerOptions::Friction::kLugre;
   r.lugre = RunRollerDyno(v, c, o, lugre_series);
-  std::printf("road load %s:\n", source == RollerOptions::RoadLoadSource::kStreetFit ? "street-fit" : "dyno-set");
+  const char* source_name = source == RollerOptions::RoadLoadSource::kStreetFit ? "street-fit" : "dyno-set";
+  EXPECT_EQ(r.none.road_load_source, source_name);
+  EXPECT_EQ(r.lugre.road_load_source, source_name);
+  std::printf("road load %s:\n", source_name);
   for (const RollerSummary* s : {&r.none, &r.lugre}) {
     std::printf("%-20s %-5s E_bat %.1f Wh (street %.1f Wh, %+.2f %%), P_mean %.0f W, P RMSE %.0f W, rho %.4f, "
                 "speed RMSE %.2f km/h, slip [%.4f, %.4f] rms %.5f, RLS %.1f + %.3f v + %.4f v2, wall %.3f s\n",

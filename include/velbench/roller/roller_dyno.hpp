@@ -107,6 +107,7 @@ struct RollerSummary {
   double final_soc = 0.0;
   // Roller-specific.
   RoadLoadCoefficients road_load;
+  std::string road_load_source;         ///< what was used: "street-fit", "dyno-set" or "given"
   double roller_patch_length_m = 0.0;   ///< L_LT (eq. 3.11)
   double roller_rr_factor = 0.0;        ///< eq. 3.2
   double rr_roller_j = 0.0;             ///< driven tires' rolling-resistance work on the roller
