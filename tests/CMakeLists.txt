@@ -63,6 +63,9 @@ set_tests_properties(dbc_crosscheck_cantools PROPERTIES LABELS integration SKIP_
 # The HTML report of a bench replay (scripts/replay_report.py, matplotlib) on synthetic runs.
 add_test(NAME replay_report_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/replay_report_test.py)
 set_tests_properties(replay_report_py PROPERTIES LABELS integration)
+# The ideal-bench bound of the moment loop (scripts/moment_loop_bound.py): eq. 4.30 vs closed form.
+add_test(NAME moment_loop_bound_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/moment_loop_bound_test.py)
+set_tests_properties(moment_loop_bound_py PROPERTIES LABELS integration)
 
 # The bench daemon's core: tracking, watchdog, no allocation per step (counting operator new).
 add_executable(daemon_core_test unit/bench_core_test.cpp)
