@@ -55,7 +55,9 @@ nlohmann::json DataJson(const narx::NarxData& d) {
 
 int Generate(const NarxCommandOptions& o) {
   std::filesystem::create_directories(o.out);
-  const narx::NarxData train = narx::GenerateNarxData(narx::NarxDataOptions::Training(o.seed));
+  narx::NarxDataOptions train_options = narx::NarxDataOptions::Training(o.seed);
+  train_options.duration_s = o.train_duration_s;
+  const narx::NarxData train = narx::GenerateNarxData(train_options);
   const narx::NarxData validation = narx::GenerateNarxData(narx::NarxDataOptions::Validation(o.seed));
   const std::string train_path = (std::filesystem::path(o.out) / "train.csv").string();
   const std::string validation_path = (std::filesystem::path(o.out) / "validation.csv").string();
@@ -201,6 +203,8 @@ CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
   CLI::App* gen = cmd->add_subcommand("generate", "write synthetic train.csv and validation.csv (virtual control unit)");
   gen->add_option("--out", o.out, "output directory")->required();
   gen->add_option("--seed", o.seed, "random seed (default 1)");
+  gen->add_option("--train-duration", o.train_duration_s, "length of the training route in s (default 1200)")
+      ->check(CLI::Range(60.0, 36000.0));
   gen->callback([&o] { o.action = "generate"; });
   CLI::App* train = cmd->add_subcommand("train", "identify the model (ARX, then NARX with Ceres LM) and save it");
   train->add_option("--train", o.train, "training CSV (t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)")->required()->check(CLI::ExistingFile);

@@ -2,7 +2,8 @@
 // `velbench narx`: the NARX pedal-to-torque model of ch. 5.3 (docs in the header of
 // include/velbench/narx/narx_training.hpp).
 //
-//   velbench narx generate --out DIR [--seed N]           train.csv (route, 20 min, 0-100 % pedal)
+//   velbench narx generate --out DIR [--seed N] [--train-duration S]
+//                                                          train.csv (route, default 20 min, 0-100 % pedal)
 //                                                          and validation.csv (motorway, pedal <= 77 %)
 //   velbench narx coverage --train FILE [--validation FILE] [--json]
 //                                                          ranges, histograms, SD-vs-M_e grid (Fig. 5.21);
@@ -27,6 +28,7 @@ struct NarxCommandOptions {
   int units = 10;
   int one_step_iterations = 20, free_run_iterations = 100;
   double window_s = 5.0;
+  double train_duration_s = 1200.0;  ///< generate: length of the training route
   bool verbose = false;
   bool json = false;
 };

@@ -109,3 +109,21 @@ TEST_F(CliNarx, TrainVerboseExcludesJson) {
 }
 
 }  // namespace
+
+TEST(CliNarxGenerate, TrainDurationSetsTheRouteLengthAndIsRangeChecked) {
+  const fs::path dir = fs::temp_directory_path() / ("velbench_cli_narx_gen_" + std::to_string(::getpid()));
+  const auto r = RunCli("narx generate --train-duration 120 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("train       12001 samples (120.0 s at 100 Hz)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("validation  106801 samples"), std::string::npos) << r.out;  // validation unchanged
+  std::ifstream in(dir / "train.csv");
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, 12001 + 1);  // header + samples
+  fs::remove_all(dir);
+
+  const auto bad = RunCli("narx generate --train-duration 10 --out " + dir.string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("--train-duration"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir / "train.csv"));
+}
