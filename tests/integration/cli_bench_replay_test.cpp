@@ -186,4 +186,18 @@ TEST(CliBenchReplay, ReportIsWritten) {
   std::filesystem::remove(html);
 }
 
+// --report with --json: the report script's messages go to stderr, stdout stays one JSON object.
+TEST(CliBenchReplay, ReportWithJsonKeepsStdoutJson) {
+  const std::string html = Temp("report_json.html"), err = Temp("report_json.err");
+  const auto r = velbench::testing::RunCliStdout("replay --bench vel --level 1 --maneuver " +
+                                                     Source("config/maneuvers/example_launch.csv") + " --quiet --json --report " + html,
+                                                 err);
+  ASSERT_EQ(r.status, 0) << r.out << Slurp(err);
+  const auto j = nlohmann::json::parse(r.out);  // throws (fails the test) on anything but JSON
+  EXPECT_TRUE(j.contains("metrics"));
+  EXPECT_NE(Slurp(err).find("replay_report:"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(html));
+  for (const auto& p : {html, err}) std::filesystem::remove(p);
+}
+
 }  // namespace
