@@ -132,7 +132,8 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   cmd->add_option("--pedal-log", o.pedal_log, "level 1: candump log whose pedal signal replaces the file's pedal")->check(CLI::ExistingFile);
   cmd->add_option("--dbc", o.dbc, "DBC for --pedal-log (default config/can/velbench.dbc)")->check(CLI::ExistingFile);
   cmd->add_option("--pedal-signal", o.pedal_signal, "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
-  cmd->add_option("--friction", o.friction, "roller: tire-roller friction lugre (default) or none");
+  cmd->add_option("--friction", o.friction, "roller: tire-roller friction lugre (default) or none")
+      ->check(CLI::IsMember({"lugre", "none"}));
   AddRollerReplayOptions(*cmd, o);
   cmd->add_option("--narx", o.narx, "level 3: NARX pedal-to-moment model (velbench narx train)")->check(CLI::ExistingFile);
   cmd->add_option("--lcm-log", o.lcm_log, "bench: write an LCM log (lcm-logplayer, lcm-spy; lcmtypes/velbench)");

@@ -19,7 +19,7 @@ struct ReplayOptions {
   std::string lcm_log;      ///< LCM log of the bench replay
   std::string report;       ///< HTML report of the bench replay
   std::string narx;         ///< level 3: the NARX model file
-  std::string friction = "lugre";  ///< roller: lugre | none
+  std::string friction;     ///< roller: lugre | none (empty: lugre)
   // Roller bench only (--bench roller); unset: the RollerOptions defaults (docs/roller.md).
   std::optional<double> roller_radius_m;     ///< --roller-radius: RollerGeometry::roller_radius_m
   std::optional<double> restraint_height_m;  ///< --restraint-height: RollerOptions::restraint_height_m

@@ -83,6 +83,7 @@ void AddRollerReplayOptions(CLI::App& cmd, ReplayOptions& o) {
 }
 
 const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
+  if (!o.friction.empty()) return "--friction";
   if (o.roller_radius_m) return kRollerRadiusFlag;
   if (o.restraint_height_m) return kRestraintHeightFlag;
   if (!o.road_load.empty()) return kRoadLoadFlag;
@@ -91,7 +92,7 @@ const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
 }
 
 int RunRollerReplay(const ReplayOptions& o) {
-  if (o.friction != "lugre" && o.friction != "none") throw std::invalid_argument("--friction must be lugre or none");
+  if (!o.friction.empty() && o.friction != "lugre" && o.friction != "none") throw std::invalid_argument("--friction must be lugre or none");
   roller::RollerOptions opt;
   opt.friction = o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
   if (o.roller_radius_m) opt.geometry.roller_radius_m = *o.roller_radius_m;

@@ -190,13 +190,13 @@ TEST(CliReplay, RollerFlagsRejectBadValuesAndOtherBenches) {
   for (const Case c : {Case{"--roller-radius -1", "--roller-radius"}, Case{"--roller-radius 0", "--roller-radius"},
                        Case{"--roller-radius inf", "--roller-radius"}, Case{"--restraint-height -0.1", "--restraint-height"},
                        Case{"--road-load 1,2", "--road-load"}, Case{"--road-load foo", "--road-load"},
-                       Case{"--road-load 1,2,nan", "--road-load"}}) {
+                       Case{"--road-load 1,2,nan", "--road-load"}, Case{"--friction coulomb", "--friction"}}) {
     const auto r = velbench::testing::RunCli(std::string("replay --bench roller --cycle nedc ") + c.args);
     EXPECT_EQ(r.status, kCliValidationError) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.flag), std::string::npos) << c.args << ": " << r.out;
   }
   for (const char* bench : {"--bench vel", "--model street"}) {
-    for (const char* flag : {"--roller-radius 0.25", "--restraint-height 0.2", "--road-load dyno-set", "--no-street"}) {
+    for (const char* flag : {"--roller-radius 0.25", "--restraint-height 0.2", "--road-load dyno-set", "--no-street", "--friction none"}) {
       const auto r = velbench::testing::RunCli(std::string("replay --cycle nedc --quiet ") + bench + " " + flag);
       EXPECT_EQ(r.status, 1) << bench << " " << flag << ": " << r.out;
       const std::string name = std::string(flag).substr(0, std::string(flag).find(' '));
