@@ -17,21 +17,17 @@ replay's summary reports the drive moment at motor level. Pearson does not depen
 """
 import argparse
 import csv
-import math
 import sys
+
+import numpy as np
 
 
 def pearson(x, y):
-    n = len(x)
-    mx, my = sum(x) / n, sum(y) / n
-    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
-    sxx = sum((a - mx) ** 2 for a in x)
-    syy = sum((b - my) ** 2 for b in y)
-    return sxy / math.sqrt(sxx * syy)
+    return float(np.corrcoef(x, y)[0, 1])
 
 
 def rmse(x, y):
-    return math.sqrt(sum((a - b) ** 2 for a, b in zip(x, y)) / len(x))
+    return float(np.sqrt(np.mean((np.asarray(x) - np.asarray(y)) ** 2)))
 
 
 def work_kj(t, moment, omega):
@@ -82,8 +78,7 @@ def main() -> int:
     if len(ref) < 2:
         print(f"{args.csv}: fewer than two samples", file=sys.stderr)
         return 2
-    mean = sum(ref) / len(ref)
-    sigma = math.sqrt(sum((r - mean) ** 2 for r in ref) / len(ref)) / args.ratio
+    sigma = float(np.std(ref)) / args.ratio
     print(f"{args.csv}: {len(ref)} samples, reference sigma {sigma:.2f} N*m (motor level)")
     traction0, braking0 = work_kj(t, ref, omega)
     print(f"  {'case':<34} {'pearson':>9} {'RMSE N*m':>9} {'traction work':>14} {'braking work':>13}")

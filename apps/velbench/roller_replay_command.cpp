@@ -92,7 +92,6 @@ const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
 }
 
 int RunRollerReplay(const ReplayOptions& o) {
-  if (!o.friction.empty() && o.friction != "lugre" && o.friction != "none") throw std::invalid_argument("--friction must be lugre or none");
   roller::RollerOptions opt;
   opt.friction = o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
   if (o.roller_radius_m) opt.geometry.roller_radius_m = *o.roller_radius_m;

@@ -57,8 +57,6 @@ def same(a, b):
         return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
     if isinstance(a, float) or isinstance(b, float):
         return float(a) == float(b) or (a != a and b != b)
-    if isinstance(a, bytes):
-        a = a.decode()
     return a == b
 
 
