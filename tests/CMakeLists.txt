@@ -10,7 +10,7 @@ function(velbench_unit_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 
-velbench_unit_test(core_test unit/dead_time_test.cpp unit/arkode_integrator_test.cpp)
+velbench_unit_test(core_test unit/dead_time_test.cpp unit/arkode_integrator_test.cpp unit/flush_denormals_test.cpp)
 velbench_unit_test(bench_test unit/three_mass_plant_test.cpp unit/encoder_test.cpp
                    unit/driven_wheel_arkode_test.cpp unit/two_wheel_blocks_test.cpp)
 velbench_unit_test(control_test unit/design_test.cpp unit/design_crosscheck_test.cpp

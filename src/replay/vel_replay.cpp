@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "velbench/core/flush_denormals.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
 
 namespace velbench::replay {
@@ -64,6 +65,7 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
 VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
                              const BenchReferences& ref, const VelReplayOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const core::ScopedFlushDenormals flush_denormals;  // a braked stop decays to subnormals
   VelReplayResult r;
   r.name = ref.name;
   r.vehicle = vehicle.name;
@@ -111,9 +113,7 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
     const std::array<double, 2> w_ref{At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
     const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
     const double m_ref = At(ref.drive_moment_nm, ref.step_s, t);
-    const double m_brake = At(ref.brake_moment_nm, ref.step_s, t) *
-                           vehicle::FrictionBrakeDirection(0.5 * (bench.side(bench::kLeft).wheel().omega_hub_rad_s() +
-                                                                  bench.side(bench::kRight).wheel().omega_hub_rad_s()));
+    const double m_brake = At(ref.brake_moment_nm, ref.step_s, t) * vehicle::FrictionBrakeDirection(bench.side_shaft_speed_rad_s());
     const double speed = At(ref.speed_m_s, ref.step_s, t);
     const double dw_ref = 0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
     const double m_hub_ref = m_ref - j_behind_hubs * dw_ref;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "velbench/core/flush_denormals.hpp"
 #include "velbench/vehicle/cycle_trace.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
 #include "velbench/vehicle/magic_formula_table.hpp"
@@ -118,6 +119,7 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   if (!(o.step_s > 0.0) || o.step_s > 0.1) throw std::invalid_argument("roller dyno: step must be in (0, 0.1] s");
   if (o.record_interval_s < 0.0) throw std::invalid_argument("roller dyno: record interval must be >= 0");
   if (cycle.time_s.size() < 2) throw std::invalid_argument("roller dyno: the cycle needs two samples");
+  const core::ScopedFlushDenormals flush_denormals;  // a braked stop decays to subnormals
   const double h = o.step_s;
   const auto& body = v.body;
   const auto& dl = v.driveline;

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "velbench/core/flush_denormals.hpp"
+
 namespace velbench::rt {
 namespace {
 
@@ -156,6 +158,7 @@ void RtLoop::SetUpThread() {
 }
 
 void RtLoop::ThreadMain(std::latch* set_up) {
+  const core::ScopedFlushDenormals flush_denormals;  // subnormal assists are latency (~100 cycles each)
   try {
     SetUpThread();
   } catch (...) {  // only std::bad_alloc from the warning strings; the loop still runs

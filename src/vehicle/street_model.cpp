@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "velbench/core/arkode_integrator.hpp"
+#include "velbench/core/flush_denormals.hpp"
 #include "velbench/vehicle/battery.hpp"
 #include "velbench/vehicle/cycle_trace.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
@@ -192,6 +193,7 @@ StreetModel::StreetModel(const VehicleParams& vehicle, const StreetOptions& opti
 
 StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* series) const {
   const auto wall_start = std::chrono::steady_clock::now();
+  const core::ScopedFlushDenormals flush_denormals;  // a braked stop decays to subnormals
   const bool forward = o_.mode == StreetOptions::Mode::kForward;
   const double h = o_.step_s;
   const auto& body = v_.body;

@@ -77,7 +77,13 @@ TEST(CliBenchReplay, SigintKeepsLcmLogAndCsvComplete) {
           "--lcm-log", lcm_log.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  usleep(1500 * 1000);  // street model ~0.3 s, then ~2-3 s of bench
+  // Interrupt once the bench is running: the LCM log grows from the first bench step on (a whole
+  // run writes ~60 MB in 1.5 s), so 1 MB is a few per cent in, whatever this machine's speed.
+  for (int waited_ms = 0; waited_ms < 30000; waited_ms += 5) {
+    std::error_code ec;
+    if (std::filesystem::file_size(lcm_log, ec) >= (1u << 20) && !ec) break;
+    usleep(5 * 1000);
+  }
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -65,7 +66,7 @@ TEST(VelReplay, Level2Wltc3bAgainstTheDissertation) {
   EXPECT_LE(r.drive_moment.rmse, 1.95);
   // The peak is 93 N·m here, not the printed 104 (docs/replay.md).
   EXPECT_GT(r.drive_moment_peak_nm, 80.0);
-  // Fig. 5.12's rho = 0.999561 is not reached (0.99918 here) although the RMSE is lower: the
+  // Fig. 5.12's rho = 0.999561 is not reached (0.99911 here) although the RMSE is lower: the
   // error is the moment loop's own lag (eq. 4.30, (1 - k_FF) / k_I,M = 0.1 s) and rho also
   // depends on the reference's spread (docs/replay.md). Guard against regressions only.
   EXPECT_GE(r.drive_moment.pearson, 0.999);
@@ -95,6 +96,35 @@ TEST(VelReplay, Level3Wltc3bWithTheNarxPowertrain) {
     EXPECT_GE(m->pearson, 0.99999);
     EXPECT_LE(m->rmse, 0.067);
   }
+}
+
+// The friction brakes load the side shafts, so their direction must follow the side-shaft speed.
+// Taken from the hubs (across the axle compliance) the brake was non-collocated: at standstill,
+// braked, with no measurement dead time the loop and the brake's sign formed a 24 Hz limit cycle
+// (hub +-0.16 rad/s, brake +-471 N*m, drive moment +-29 N*m) that the battery booked as +0.38 %.
+TEST(VelReplay, BrakedStandstillStaysAtRestWithoutDeadTimes) {
+  const auto vehicle = DefaultVehicle();
+  scenario::BenchSetup setup = DefaultSetup();
+  for (auto* side : {&setup.bench.left, &setup.bench.right}) side->T_m_s = side->T_d_s = 0.0;
+  const auto cycle = io::LoadDriveCycle("wltc_class3b").Truncated(120.0, "wltc3b_120s");
+  const VelReplayResult r = RunVelReplay(setup, vehicle, StreetReferences(vehicle, cycle, 1e-3, nullptr), {});
+  const auto& c = r.series.columns;
+  auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin()); };
+  const std::size_t t = column("t_s"), v = column("speed_m_s"), w = column("w_hub_fl_rad_s"),
+                    drive = column("M_drive_bench_nm");
+  ASSERT_LT(drive, c.size());
+  int braked_rows = 0;
+  double w_max = 0.0, drive_max = 0.0;
+  for (std::size_t row = 0; row * c.size() < r.series.values.size(); ++row) {
+    const double* x = &r.series.values[row * c.size()];
+    if (x[t] < 102.0 || x[v] != 0.0) continue;  // the stop at 99.1..120 s of WLTC 3b, once settled
+    ++braked_rows;
+    w_max = std::max(w_max, std::abs(x[w]));
+    drive_max = std::max(drive_max, std::abs(x[drive]));
+  }
+  EXPECT_GT(braked_rows, 1500);
+  EXPECT_LT(w_max, 0.01);
+  EXPECT_LT(drive_max, 1.0);
 }
 
 TEST(VelReplay, ComparePearsonAndRmse) {

@@ -41,6 +41,14 @@ class TwoWheelBench {
     sides_[kRight].Step(moment_ref_nm[kRight], side_moment, -friction_nm_);
   }
 
+  /// Mean side-shaft speed: the friction brakes load the side shafts (Step), so their direction
+  /// follows this speed. Taken from the hubs instead, across the axle compliance, the brake is
+  /// non-collocated and at standstill can pump the axle mode (a 24 Hz limit cycle of +-470 N*m
+  /// was seen on WLTC 3b with T_m = 0).
+  double side_shaft_speed_rad_s() const {
+    return 0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() + sides_[kRight].wheel().omega_side_shaft_rad_s());
+  }
+
   const SimulatedWheel& side(Side s) const { return sides_[s]; }
   /// M_sum: the sum of the measured hub moments (drive sign), input of the moment loop (eq. 4.30).
   double hub_moment_sum_nm() const {

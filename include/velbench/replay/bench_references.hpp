@@ -38,7 +38,7 @@ struct BenchReferences {
   std::vector<double> omega_fl_rad_s, omega_fr_rad_s;  ///< driven-wheel reference speeds
   std::vector<double> drive_moment_nm;   ///< M_drive,ref: powertrain moment at the wheels, total
   std::vector<double> brake_moment_nm;   ///< friction brakes on the driven wheels, total magnitude (>= 0);
-                                         ///< the bench applies it against the hubs' rotation
+                                         ///< the bench applies it to the side shafts, against their rotation
   std::vector<double> speed_m_s;         ///< vehicle speed (energy model: regeneration window)
   std::vector<double> pedal;             ///< accelerator pedal 0..1
   std::vector<double> soc;               ///< the street car's SOC; empty: computed from the references
