@@ -81,7 +81,8 @@ TEST(CliBenchReplay, SigintKeepsLcmLogAndCsvComplete) {
   // run writes ~60 MB in 1.5 s), so 1 MB is a few per cent in, whatever this machine's speed.
   for (int waited_ms = 0; waited_ms < 30000; waited_ms += 5) {
     std::error_code ec;
-    if (std::filesystem::file_size(lcm_log, ec) >= (1u << 20) && !ec) break;
+    const auto bytes = std::filesystem::file_size(lcm_log, ec);
+    if (!ec && bytes >= (1u << 20)) break;
     usleep(5 * 1000);
   }
   kill(pid, SIGINT);

@@ -112,7 +112,7 @@ TEST(VelReplay, BrakedStandstillStaysAtRestWithoutDeadTimes) {
   auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin()); };
   const std::size_t t = column("t_s"), v = column("speed_m_s"), w = column("w_hub_fl_rad_s"),
                     drive = column("M_drive_bench_nm");
-  ASSERT_LT(drive, c.size());
+  for (const std::size_t i : {t, v, w, drive}) ASSERT_LT(i, c.size()) << "series column missing";
   int braked_rows = 0;
   double w_max = 0.0, drive_max = 0.0;
   for (std::size_t row = 0; row * c.size() < r.series.values.size(); ++row) {

@@ -19,7 +19,10 @@
 #include <cstdint>
 
 #if defined(__x86_64__) || defined(__SSE2__)
-#include <xmmintrin.h>
+#define VELBENCH_FLUSH_MXCSR 1
+#include <pmmintrin.h>  // _MM_DENORMALS_ZERO_ON (and, via xmmintrin.h, _MM_FLUSH_ZERO_ON)
+#elif defined(__aarch64__)
+#define VELBENCH_FLUSH_FPCR 1
 #endif
 
 namespace velbench::core {
@@ -27,10 +30,10 @@ namespace velbench::core {
 class ScopedFlushDenormals {
  public:
   ScopedFlushDenormals() {
-#if defined(__x86_64__) || defined(__SSE2__)
+#if defined(VELBENCH_FLUSH_MXCSR)
     saved_ = _mm_getcsr();
-    _mm_setcsr(static_cast<unsigned>(saved_) | kFlushToZero | kDenormalsAreZero);
-#elif defined(__aarch64__)
+    _mm_setcsr(static_cast<unsigned>(saved_) | _MM_FLUSH_ZERO_ON | _MM_DENORMALS_ZERO_ON);
+#elif defined(VELBENCH_FLUSH_FPCR)
     std::uint64_t fpcr;
     __asm__ __volatile__("mrs %0, fpcr" : "=r"(fpcr));
     saved_ = fpcr;
@@ -39,9 +42,9 @@ class ScopedFlushDenormals {
 #endif
   }
   ~ScopedFlushDenormals() {
-#if defined(__x86_64__) || defined(__SSE2__)
+#if defined(VELBENCH_FLUSH_MXCSR)
     _mm_setcsr(static_cast<unsigned>(saved_));
-#elif defined(__aarch64__)
+#elif defined(VELBENCH_FLUSH_FPCR)
     const std::uint64_t fpcr = saved_;
     __asm__ __volatile__("msr fpcr, %0" : : "r"(fpcr));
 #endif
@@ -50,16 +53,13 @@ class ScopedFlushDenormals {
   ScopedFlushDenormals& operator=(const ScopedFlushDenormals&) = delete;
 
   /// Whether this build can flush (false: the guard does nothing on this architecture).
-  static constexpr bool kSupported =
-#if defined(__x86_64__) || defined(__SSE2__) || defined(__aarch64__)
-      true;
+#if defined(VELBENCH_FLUSH_MXCSR) || defined(VELBENCH_FLUSH_FPCR)
+  static constexpr bool kSupported = true;
 #else
-      false;
+  static constexpr bool kSupported = false;
 #endif
 
  private:
-  static constexpr std::uint64_t kFlushToZero = 0x8000;        // MXCSR.FTZ: subnormal results -> 0
-  static constexpr std::uint64_t kDenormalsAreZero = 0x0040;   // MXCSR.DAZ: subnormal inputs -> 0
   static constexpr std::uint64_t kFlushToZeroAArch64 = 1u << 24;  // FPCR.FZ
   std::uint64_t saved_ = 0;
 };
