@@ -496,8 +496,12 @@ TEST(LcmPublisher, TenThousandMessagesArriveWithConsecutiveSeq) {
   const std::string url = UniqueUrl(0);
   const std::string prefix = "RTTEST" + std::to_string(::getpid()) + "_";
   const std::string log_path = TempLog("publisher");
-  // The subscriber asks for a large kernel receive buffer (capped by net.core.rmem_max): the
-  // publisher sends the burst as fast as LCM can, faster than any real telemetry rate.
+  // The subscriber asks for a large kernel receive buffer, but the kernel caps it at
+  // net.core.rmem_max (212992 bytes by default: some 100 datagrams on loopback). UDP multicast
+  // drops what overflows that buffer while the receiver thread is descheduled (a CI run lost
+  // 1737 of an unpaced 10,000 burst), so the test keeps at most kInFlight messages ahead of the
+  // receiver: it checks the publisher's seq and completeness, not the kernel's buffer size.
+  constexpr long long kInFlight = 50;
   lcm_t* sub = lcm_create((url + "&recv_buf_size=4194304").c_str());
   ASSERT_NE(sub, nullptr);
   StateCounter counter;
@@ -518,7 +522,11 @@ TEST(LcmPublisher, TenThousandMessagesArriveWithConsecutiveSeq) {
   o.log_path = log_path;
   LcmPublisher pub(o);
   EXPECT_EQ(pub.channel(Channel::kState), prefix + "VELBENCH_STATE");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   for (int i = 0; i < kMessages; ++i) {
+    while (i - counter.received() >= kInFlight && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     BenchState s;
     s.utime = 100 * i;
     s.step = i;
@@ -530,7 +538,6 @@ TEST(LcmPublisher, TenThousandMessagesArriveWithConsecutiveSeq) {
   status.message.Set("finished");
   ASSERT_TRUE(pub.Post(status));
 
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (counter.received() < kMessages && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -37,7 +37,11 @@
 //     to a closed port returns a valid lcm_t (it retries the connection when publishing).
 //   - subscribers: LCM queues at most 30 received messages per subscription by default and
 //     silently drops the rest while the handler lags; a subscriber of the 10 kHz state channel
-//     should raise it (lcm_subscription_set_queue_capacity, Python set_queue_capacity).
+//     should raise it (lcm_subscription_set_queue_capacity, Python set_queue_capacity);
+//     below that, the kernel drops datagrams that overflow the socket's receive buffer while the
+//     subscriber is descheduled. `?recv_buf_size=N` asks for more, capped at net.core.rmem_max
+//     (212992 bytes by default, about 100 datagrams on loopback): raise it with
+//     `sysctl -w net.core.rmem_max=4194304` on a host that subscribes to every 10 kHz state.
 // This constructor rejects all of the above for udpm (ttl 0..255, recv_buf_size > 0) and, for
 // udpm, also checks that the kernel has a route to the group (a UDP connect, nothing is sent):
 // without one every publish would fail with ENETUNREACH.
