@@ -76,11 +76,14 @@ TEST(CliReplay, SigintWritesCompleteCsvAndPartialSummary) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
-    execl(VELBENCH_CLI, VELBENCH_CLI, "replay", "--cycle", "wltc_class3b", "--step", "1e-4", "--csv", csv.c_str(),
+    execl(VELBENCH_CLI, VELBENCH_CLI, "replay", "--cycle", "wltc_class3b", "--step", "1e-5", "--csv", csv.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  usleep(400 * 1000);  // the whole run takes ~2 s at this step
+  // At 10 us the whole run takes ~7 s here (180 M steps), so the signal lands mid-run on any
+  // machine up to ~20x faster; the run writes its CSV only at the end, so there is no file to
+  // wait for instead.
+  usleep(400 * 1000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
