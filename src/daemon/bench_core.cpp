@@ -53,7 +53,7 @@ void BenchCore::Step(const CarInputs& in) {
 
   const double w_ref = car_.wheel_speed_rad_s();
   s_.drive_moment_ref_nm = car_.drive_moment_nm();
-  const double m_brake = car_.brake_moment_nm() * vehicle::FrictionBrakeDirection(bench_.side_shaft_speed_rad_s());
+  const double m_brake = bench_.brake_moment_nm(car_.brake_moment_nm());
   const control::AxleReferences refs{{w_ref, w_ref}, s_.drive_moment_ref_nm - j_behind_hubs_ * domega_ref_};
   const std::array<double, 2> y{bench_.side(bench::kLeft).measured_speed_rad_s(), bench_.side(bench::kRight).measured_speed_rad_s()};
   const double m_hub = bench_.hub_moment_sum_nm();

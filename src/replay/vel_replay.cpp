@@ -113,7 +113,7 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
     const std::array<double, 2> w_ref{At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
     const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
     const double m_ref = At(ref.drive_moment_nm, ref.step_s, t);
-    const double m_brake = At(ref.brake_moment_nm, ref.step_s, t) * vehicle::FrictionBrakeDirection(bench.side_shaft_speed_rad_s());
+    const double m_brake = bench.brake_moment_nm(At(ref.brake_moment_nm, ref.step_s, t));
     const double speed = At(ref.speed_m_s, ref.step_s, t);
     const double dw_ref = 0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
     const double m_hub_ref = m_ref - j_behind_hubs * dw_ref;

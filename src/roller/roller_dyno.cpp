@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "velbench/core/flush_denormals.hpp"
+#include "velbench/core/friction_brake.hpp"
 #include "velbench/vehicle/cycle_trace.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
 #include "velbench/vehicle/magic_formula_table.hpp"
@@ -272,7 +273,7 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
       brake_wheel = brake_pressure * brake_per_pa;
     }
     // Per driven wheel: powertrain, friction brake and the tire's rolling resistance on the roller.
-    const double m_wheel = 0.5 * m_powertrain - (brake_wheel > 0.0 ? brake_wheel * vehicle::FrictionBrakeDirection(w) : 0.0) -
+    const double m_wheel = 0.5 * m_powertrain - (brake_wheel > 0.0 ? brake_wheel * core::FrictionBrakeDirection(w) : 0.0) -
                            0.5 * f_rr * r * rr_direction;
     const double f_rls = rls.Force(V);
     const double p_wheel = m_powertrain * w;  // eq. 2.80, both wheels

@@ -10,6 +10,7 @@
 
 #include "velbench/core/arkode_integrator.hpp"
 #include "velbench/core/flush_denormals.hpp"
+#include "velbench/core/friction_brake.hpp"
 #include "velbench/vehicle/battery.hpp"
 #include "velbench/vehicle/cycle_trace.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
@@ -269,7 +270,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
   double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;
   double motor_w = 0.0, m_drive_front = 0.0, m_drive_rear = 0.0, p_wheel = 0.0;
-  const auto oppose = FrictionBrakeDirection;
+  const auto oppose = core::FrictionBrakeDirection;
 
   // Countdowns instead of k % n: a 64-bit division per check costs more than the tire step.
   long long load_phase = 0, record_phase = 0, check_phase = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "velbench/core/friction_brake.hpp"
 #include "velbench/vehicle/powertrain.hpp"
 
 namespace velbench::vehicle {
@@ -25,7 +26,7 @@ void VirtualVehicle::Step(const VirtualVehicleInputs& in, double dt) {
   const double t_max = MaxMotorTorque(pt, ratio_ * v_ / r_);
   const double motor = std::clamp(in.motor_torque_nm, -t_max, t_max);
   drive_moment_nm_ = motor >= 0.0 ? motor * ratio_ * pt.gear_efficiency : motor * ratio_ / pt.gear_efficiency;
-  const double direction = FrictionBrakeDirection(v_ / r_);
+  const double direction = core::FrictionBrakeDirection(v_ / r_);
   const double pressure = std::max(0.0, in.brake_pressure_pa);
   const double front = 2.0 * pressure * p_.brake.front_torque_per_pa_nm;
   const double rear = 2.0 * pressure * p_.brake.rear_torque_per_pa_nm;

@@ -15,6 +15,7 @@
 
 #include "velbench/bench/differential.hpp"
 #include "velbench/bench/simulated_wheel.hpp"
+#include "velbench/core/friction_brake.hpp"
 
 namespace velbench::bench {
 
@@ -30,8 +31,9 @@ class TwoWheelBench {
   explicit TwoWheelBench(const TwoWheelParams& params)
       : differential_(params.differential), sides_{SimulatedWheel(params.left), SimulatedWheel(params.right)} {}
 
-  /// `brake_moment_nm`: the car's friction brakes on the driven hubs (total, signed like the
-  /// drive moment it subtracts from); it loads the sides like a negative drive moment.
+  /// `brake_moment_nm`: the car's friction brakes (total, signed like the drive moment it
+  /// subtracts from; brake_moment_nm(magnitude) gives it); it loads the side shafts like a
+  /// negative drive moment.
   void Step(const std::array<double, 2>& moment_ref_nm, double drive_moment_nm, double brake_moment_nm = 0.0) {
     const double dw = sides_[kLeft].wheel().omega_side_shaft_rad_s() -
                       sides_[kRight].wheel().omega_side_shaft_rad_s();
@@ -41,12 +43,15 @@ class TwoWheelBench {
     sides_[kRight].Step(moment_ref_nm[kRight], side_moment, -friction_nm_);
   }
 
-  /// Mean side-shaft speed: the friction brakes load the side shafts (Step), so their direction
-  /// follows this speed. Taken from the hubs instead, across the axle compliance, the brake is
-  /// non-collocated and at standstill can pump the axle mode (a 24 Hz limit cycle of +-470 N*m
+  /// The car's friction brakes as the signed `brake_moment_nm` of Step: `magnitude_nm` (total,
+  /// >= 0) against the rotation of the side shafts that Step loads with it. The direction comes
+  /// from those shafts, not from the hubs: across the axle compliance the brake would be
+  /// non-collocated and at standstill could pump the axle mode (a 24 Hz limit cycle of +-470 N*m
   /// was seen on WLTC 3b with T_m = 0).
-  double side_shaft_speed_rad_s() const {
-    return 0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() + sides_[kRight].wheel().omega_side_shaft_rad_s());
+  double brake_moment_nm(double magnitude_nm) const {
+    const double omega_side_shafts = 0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() +
+                                            sides_[kRight].wheel().omega_side_shaft_rad_s());
+    return magnitude_nm * core::FrictionBrakeDirection(omega_side_shafts);
   }
 
   const SimulatedWheel& side(Side s) const { return sides_[s]; }

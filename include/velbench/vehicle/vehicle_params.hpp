@@ -1,5 +1,4 @@
 #pragma once
-#include <cmath>
 // Parameters of the street vehicle model (dissertation ch. 2, spec ch2 §12), SI units.
 // Defaults are the dissertation's test vehicle (front-driven battery-electric Mercedes A-Class
 // research vehicle, Table 2.8); values the text lacks are marked and come from
@@ -96,10 +95,6 @@ struct BrakeParams {
   double rear_torque_per_pa_nm = 0.5e-4;
   double pressure_time_constant_s = 0.08;   ///< booster + lines
 };
-
-/// Direction factor of a friction brake's moment: it opposes the rotation, and fades out within
-/// +-0.2 rad/s so that a held wheel at standstill is not pushed backwards (smooth for the solver).
-inline double FrictionBrakeDirection(double omega_rad_s) { return std::tanh(omega_rad_s / 0.2); }
 
 /// Driver model of the forward mode: PI speed follower with feed-forward.
 struct DriverParams {
