@@ -62,7 +62,7 @@ std::string JoinQuoted(const std::vector<std::string_view>& cells) {
   std::string out;
   for (const auto& c : cells) {
     if (!out.empty()) out += ", ";
-    out += "'" + std::string(c) + "'";
+    out += Quote(c);
   }
   return out;
 }
@@ -225,24 +225,24 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       const std::string column(header[i]);
       double x = 0.0;
       if (!ParseNumber(cells[i], x)) {
-        throw error(column + ": '" + std::string(cells[i]) + "' is not a number");
+        throw error(column + ": " + Quote(cells[i]) + " is not a number");
       }
       if (!std::isfinite(x)) {
-        throw error(column + ": '" + std::string(cells[i]) + "' is not finite");
+        throw error(column + ": " + Quote(cells[i]) + " is not finite");
       }
       const ColumnKind& kind = *kinds[i];
       if (static_cast<int>(i) == time_col) {
         time = x * kind.to_si;
       } else if (static_cast<int>(i) == speed_col) {
         if (x < 0.0) {
-          throw error(column + ": " + std::string(cells[i]) + " is negative; speed must be >= 0");
+          throw error(column + ": " + Shorten(cells[i]) + " is negative; speed must be >= 0");
         }
         speed = x * kind.to_si;
       } else if (kind.road == Road::kSlopePct) {
         road_value = std::atan(x / 100.0);
       } else if (kind.road == Road::kSlopeRad) {
         if (!(std::abs(x) < std::numbers::pi / 2)) {
-          throw error(column + ": " + std::string(cells[i]) + " is not an angle within (-pi/2, pi/2)");
+          throw error(column + ": " + Shorten(cells[i]) + " is not an angle within (-pi/2, pi/2)");
         }
         road_value = x;
       } else {
@@ -250,7 +250,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       }
     }
     // Compared in seconds, the unit every later division by dt uses.
-    const std::string time_text(cells[static_cast<std::size_t>(time_col)]);
+    const std::string time_text = Shorten(cells[static_cast<std::size_t>(time_col)]);
     if (!t.empty() && !(time > t.back())) {
       throw error("time " + time_text + " is not after the previous row's " + prev_time_text + " (line " +
                   std::to_string(prev_line) + "); time must increase strictly");

@@ -45,10 +45,56 @@ std::string Lower(std::string_view s) {
   return out;
 }
 
+std::string Shorten(std::string_view s, std::size_t max_chars) {
+  if (s.size() <= max_chars) return std::string(s);
+  std::size_t cut = max_chars;
+  // Not inside a UTF-8 character: continuation bytes are 10xxxxxx.
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0u) == 0x80u) --cut;
+  return std::string(s.substr(0, cut)).append("...");
+}
+
+// Built with append: GCC 12 reports a false -Wrestrict on "'" + std::string.
+std::string Quote(std::string_view s, std::size_t max_chars) {
+  return std::string("'").append(Shorten(s, max_chars)).append("'");
+}
+
+bool ReadLine(std::istream& in, std::string& line) {
+  line.clear();
+  const std::istream::sentry ok(in, true);  // keeps blanks; sets eof/fail on an empty stream
+  if (!ok) return false;
+  using Traits = std::istream::traits_type;
+  std::streambuf& buf = *in.rdbuf();
+  for (;;) {
+    const Traits::int_type c = buf.sbumpc();
+    if (Traits::eq_int_type(c, Traits::eof())) {
+      in.setstate(line.empty() ? std::ios::eofbit | std::ios::failbit : std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    if (c == '\r') {
+      if (Traits::eq_int_type(buf.sgetc(), Traits::to_int_type('\n'))) buf.sbumpc();
+      return true;
+    }
+    line.push_back(Traits::to_char_type(c));
+  }
+}
+
+bool NextLine(std::string_view text, std::size_t& pos, std::string_view& line, bool* ended) {
+  if (pos >= text.size()) return false;
+  const std::size_t end = text.find_first_of("\r\n", pos);
+  line = text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+  if (ended != nullptr) *ended = end != std::string_view::npos;
+  if (end == std::string_view::npos) {
+    pos = text.size();
+  } else {
+    pos = end + (text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n' ? 2 : 1);
+  }
+  return true;
+}
+
 bool SignificantLines::Next(std::string_view& text) {
-  while (std::getline(in_, buffer_)) {
+  while (ReadLine(in_, buffer_)) {
     ++line_;
-    if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
     if (line_ == 1 && buffer_.rfind("\xEF\xBB\xBF", 0) == 0) buffer_.erase(0, 3);
     text = Trim(buffer_);
     if (!text.empty() && text.front() != '#') return true;

@@ -1,10 +1,15 @@
 #pragma once
 // The small text pieces every line-oriented reader here shares (drive cycles, maneuver files,
-// candump logs, DBC files): one error format, trimming, CSV cells, strict numbers.
+// candump logs, DBC files, fit logs, NARX files): one error format, one way to split lines (\n,
+// \r\n and a lone \r, old Mac files), one way to echo an offending cell (shortened), trimming,
+// CSV cells, strict numbers.
 //
 // Usage:
 //   throw MyError(ErrorText(path, line, "unsorted time"));       // "path:12: unsorted time"
 //   for (std::string_view cell : SplitCells(line)) { double x; if (!ParseNumber(cell, x)) ... }
+//   throw MyError(ErrorText(path, line, Quote(cell) + " is not a number"));   // at most 40 chars
+//   while (ReadLine(in, buffer)) { ... }                          // a stream, any line ending
+//   for (std::size_t pos = 0; NextLine(text, pos, line);) { ... }  // text in memory, likewise
 
 #include <istream>
 #include <string>
@@ -28,8 +33,29 @@ bool ParseNumber(std::string_view cell, double& out);
 
 std::string Lower(std::string_view s);
 
-/// The significant lines of a text stream: CRLF (spreadsheets) and a UTF-8 BOM removed, each line
-/// trimmed, blank lines and '#' comments skipped. line() is the 1-based number of the last one.
+/// How many characters of an offending cell a message echoes (a 1 MB cell must not give 1 MB of
+/// stderr).
+inline constexpr std::size_t kEchoMaxChars = 40;
+
+/// `s` cut to `max_chars` (backed off to a whole UTF-8 character) with "..." appended when cut:
+/// how every reader echoes text from its input in a message.
+std::string Shorten(std::string_view s, std::size_t max_chars = kEchoMaxChars);
+
+/// Shorten(s, max_chars) in single quotes: "'abc'", "'abcdef...'".
+std::string Quote(std::string_view s, std::size_t max_chars = kEchoMaxChars);
+
+/// Reads the next line of `in` into `line` without its ending: "\n", "\r\n" or a lone "\r".
+/// False, like std::getline, when the stream is at its end before any character.
+bool ReadLine(std::istream& in, std::string& line);
+
+/// The line of `text` that starts at `pos`, without its ending (as ReadLine); `pos` moves to the
+/// start of the next line. False when `pos` is at the end of `text`. `ended` (optional) tells
+/// whether the line had an ending (a file's last line may not).
+bool NextLine(std::string_view text, std::size_t& pos, std::string_view& line, bool* ended = nullptr);
+
+/// The significant lines of a text stream (split by ReadLine: \n, CRLF from spreadsheets, a lone
+/// CR), a UTF-8 BOM removed, each line trimmed, blank lines and '#' comments skipped. line() is
+/// the 1-based number of the last one.
 class SignificantLines {
  public:
   explicit SignificantLines(std::istream& in) : in_(in) {}
