@@ -1,6 +1,7 @@
 #include "velbench/io/bench_config.hpp"
 
 #include <cstdlib>
+#include <sstream>
 
 #include "velbench/io/config_reader.hpp"
 
@@ -11,48 +12,47 @@
 namespace velbench::io {
 namespace {
 
+// The physical ranges a bench engineer would accept (docs/configuration.md lists them): generous,
+// but they keep 1e308 or 1e-300 out of the design and the simulation.
+struct PlantKey {
+  const char* key;
+  double bench::ThreeMassParams::*field;
+  Range range;
+};
+constexpr PlantKey kPlantKeys[] = {
+    {"J_M_kgm2", &bench::ThreeMassParams::J_M_kgm2, {1e-3, 100.0}},
+    {"J_S_kgm2", &bench::ThreeMassParams::J_S_kgm2, {0.0, 10.0}},
+    {"J_W_kgm2", &bench::ThreeMassParams::J_W_kgm2, {1e-3, 100.0}},
+    {"J_Ax_kgm2", &bench::ThreeMassParams::J_Ax_kgm2, {0.0, 10.0}},
+    {"J_D_kgm2", &bench::ThreeMassParams::J_D_kgm2, {0.0, 10.0}},
+    {"J_E_kgm2", &bench::ThreeMassParams::J_E_kgm2, {0.0, 10.0}},
+    {"J_g_kgm2", &bench::ThreeMassParams::J_g_kgm2, {0.0, 10.0}},
+    {"i_g", &bench::ThreeMassParams::i_g, {0.1, 50.0}},
+    {"i_D", &bench::ThreeMassParams::i_D, {0.1, 50.0}},
+    {"K_S_nm_per_rad", &bench::ThreeMassParams::K_S_nm_per_rad, {10.0, 1e8}},
+    {"D_S_nms_per_rad", &bench::ThreeMassParams::D_S_nms_per_rad, {0.0, 1e5}},
+    {"K_Ax_nm_per_rad", &bench::ThreeMassParams::K_Ax_nm_per_rad, {10.0, 1e8}},
+    {"D_Ax_nms_per_rad", &bench::ThreeMassParams::D_Ax_nms_per_rad, {0.0, 1e5}},
+};
+constexpr Range kDeadTimeS{0.0, 0.1};
+constexpr Range kWeight{1e-9, 1e15};     // LQ/LQI Q and R
+constexpr Range kFixedGain{-1e9, 1e9};   // K, L, F of `gains: fixed`
+
 // Reads the plant map. With `base`, every key is optional and defaults to base's value (used
 // for control.design_plant, the model the fixed gains were designed on).
 bench::ThreeMassParams ReadPlant(const ConfigNode& n, const bench::ThreeMassParams* base) {
   bench::ThreeMassParams p = base != nullptr ? *base : bench::ThreeMassParams{};
-  auto read = [&](const char* key, double& field, bool positive) {
-    if (base != nullptr && !n.Has(key)) {
-      (void)n.NumberOr(key, field);  // marks the key as known
-      return;
-    }
-    field = positive ? n.Positive(key) : n.NonNegative(key);
-  };
-  read("J_M_kgm2", p.J_M_kgm2, true);
-  read("J_S_kgm2", p.J_S_kgm2, false);
-  read("J_W_kgm2", p.J_W_kgm2, true);
-  read("J_Ax_kgm2", p.J_Ax_kgm2, false);
-  read("J_D_kgm2", p.J_D_kgm2, false);
-  read("J_E_kgm2", p.J_E_kgm2, false);
-  read("J_g_kgm2", p.J_g_kgm2, false);
-  read("i_g", p.i_g, true);
-  read("i_D", p.i_D, true);
-  read("K_S_nm_per_rad", p.K_S_nm_per_rad, true);
-  read("D_S_nms_per_rad", p.D_S_nms_per_rad, false);
-  read("K_Ax_nm_per_rad", p.K_Ax_nm_per_rad, true);
-  read("D_Ax_nms_per_rad", p.D_Ax_nms_per_rad, false);
+  for (const PlantKey& k : kPlantKeys) {
+    p.*k.field = base != nullptr ? n.InRangeOr(k.key, p.*k.field, k.range) : n.InRange(k.key, k.range);
+  }
   n.RejectUnknownKeys();
   return p;
 }
 
 template <int N>
-Eigen::Matrix<double, N, 1> ReadPositiveVector(const ConfigNode& n, const std::string& key) {
-  const auto v = n.Numbers(key, N);
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) {
-    if (!(v[static_cast<std::size_t>(i)] > 0.0)) n.Fail(key, "weights must be > 0");
-    out(i) = v[static_cast<std::size_t>(i)];
-  }
-  return out;
-}
-
-Eigen::Matrix<double, 5, 1> ReadVector5(const ConfigNode& n, const std::string& key) {
-  const auto v = n.Numbers(key, 5);
-  return Eigen::Map<const Eigen::Matrix<double, 5, 1>>(v.data());
+Eigen::Matrix<double, N, 1> ReadVector(const ConfigNode& n, const std::string& key, Range range) {
+  const auto v = n.Numbers(key, N, range);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
 }
 
 control::ControlConfig ReadControl(const ConfigNode& n, const bench::ThreeMassParams& plant,
@@ -67,27 +67,27 @@ control::ControlConfig ReadControl(const ConfigNode& n, const bench::ThreeMassPa
   c.source = n.Text("gains", {"design", "fixed"}) == "design" ? control::GainSource::kDesign
                                                               : control::GainSource::kFixed;
   const ConfigNode lq = n.Child("lq");
-  c.lq_weights.Q_diag = ReadPositiveVector<5>(lq, "Q_diag");
-  c.lq_weights.R = lq.Positive("R");
+  c.lq_weights.Q_diag = ReadVector<5>(lq, "Q_diag", kWeight);
+  c.lq_weights.R = lq.InRange("R", kWeight);
   lq.RejectUnknownKeys();
   const ConfigNode lqi = n.Child("lqi");
-  c.lqi_weights.Q_diag = ReadPositiveVector<6>(lqi, "Q_diag");
-  c.lqi_weights.R = lqi.Positive("R");
+  c.lqi_weights.Q_diag = ReadVector<6>(lqi, "Q_diag", kWeight);
+  c.lqi_weights.R = lqi.InRange("R", kWeight);
   lqi.RejectUnknownKeys();
   const ConfigNode pi = n.Child("pi");
-  c.pi.kp = pi.Positive("kp");
-  c.pi.ki = pi.NonNegative("ki");
+  c.pi.kp = pi.InRange("kp", {1e-3, 1e5});
+  c.pi.ki = pi.InRange("ki", {0.0, 1e7});
   pi.RejectUnknownKeys();
   if (n.Has("fixed")) {
     const ConfigNode f = n.Child("fixed");
-    c.fixed_lq.K = ReadVector5(f, "K_LQ").transpose();
-    c.fixed_lq.L = ReadVector5(f, "L_LQ");
-    c.fixed_lq.F = f.Number("F_LQ");
-    const auto k = f.Numbers("K_LQI", 6);
-    for (int i = 0; i < 5; ++i) c.fixed_lqi.K_x(i) = k[static_cast<std::size_t>(i)];
-    c.fixed_lqi.K_xi = k[5];
-    c.fixed_lqi.L = ReadVector5(f, "L_LQI");
-    c.fixed_lqi.F = f.Number("F_LQI");
+    c.fixed_lq.K = ReadVector<5>(f, "K_LQ", kFixedGain).transpose();
+    c.fixed_lq.L = ReadVector<5>(f, "L_LQ", kFixedGain);
+    c.fixed_lq.F = f.InRange("F_LQ", kFixedGain);
+    const auto k = ReadVector<6>(f, "K_LQI", kFixedGain);
+    c.fixed_lqi.K_x = k.head<5>().transpose();
+    c.fixed_lqi.K_xi = k(5);
+    c.fixed_lqi.L = ReadVector<5>(f, "L_LQI", kFixedGain);
+    c.fixed_lqi.F = f.InRange("F_LQI", kFixedGain);
     f.RejectUnknownKeys();
   } else if (c.source == control::GainSource::kFixed) {
     n.Fail("fixed", "missing key 'fixed' (required with gains: fixed)");
@@ -96,7 +96,62 @@ control::ControlConfig ReadControl(const ConfigNode& n, const bench::ThreeMassPa
   return c;
 }
 
+void ReadOptionalSections(const ConfigNode& root, BenchConfig& cfg) {
+  if (const auto d = root.OptionalChild("differential")) {
+    auto& p = cfg.differential;
+    p.M_F0_nm = d->InRangeOr("M_F0_nm", p.M_F0_nm, {0.0, 1000.0});
+    p.k_M = d->InRangeOr("k_M", p.k_M, {0.0, 1.0});
+    p.k_dw_nms_per_rad = d->InRangeOr("k_dw_nms_per_rad", p.k_dw_nms_per_rad, {0.0, 1000.0});
+    p.sign_smoothing_rad_s = d->InRangeOr("sign_smoothing_rad_s", p.sign_smoothing_rad_s, {1e-6, 10.0});
+    d->RejectUnknownKeys();
+  }
+  if (const auto l = root.OptionalChild("limits")) {
+    cfg.limits.machine_moment_nm = l->InRangeOr("machine_moment_nm", cfg.limits.machine_moment_nm, {1.0, 1e6});
+    cfg.limits.drive_moment_nm = l->InRangeOr("drive_moment_nm", cfg.limits.drive_moment_nm, {1.0, 1e6});
+    l->RejectUnknownKeys();
+  }
+  if (const auto m = root.OptionalChild("moment_control")) {
+    cfg.moment.k_FF = m->InRangeOr("k_FF", cfg.moment.k_FF, {0.0, 10.0});
+    cfg.moment.k_I_per_s = m->InRangeOr("k_I_per_s", cfg.moment.k_I_per_s, {0.0, 1e4});
+    m->RejectUnknownKeys();
+  }
+  cfg.safety.machine_moment_limit_nm = cfg.limits.machine_moment_nm;
+  if (const auto s = root.OptionalChild("safety")) {
+    auto& p = cfg.safety;
+    p.max_speed_rad_s = s->InRangeOr("max_speed_rad_s", p.max_speed_rad_s, {1.0, 1e4});
+    p.max_tracking_error_rad_s = s->InRangeOr("max_tracking_error_rad_s", p.max_tracking_error_rad_s, {0.01, 1e4});
+    p.max_saturation_s = s->InRangeOr("max_saturation_s", p.max_saturation_s, {1e-3, 60.0});
+    p.ramp_nm_per_s = s->InRangeOr("ramp_nm_per_s", p.ramp_nm_per_s, {1.0, 1e8});
+    s->RejectUnknownKeys();
+  }
+}
+
+std::string Describe(const bench::ThreeMassParams& p) {
+  std::ostringstream os;
+  for (const PlantKey& k : kPlantKeys) os << (&k == kPlantKeys ? "" : ", ") << k.key << " " << p.*k.field;
+  return os.str();
+}
+
+template <class Weights>
+std::string Describe(const Weights& w) {
+  std::ostringstream os;
+  const Eigen::IOFormat flat(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ");
+  os << "Q_diag [" << w.Q_diag.transpose().format(flat) << "], R " << w.R;
+  return os.str();
+}
+
 }  // namespace
+
+control::BenchControllers BenchConfig::Controllers() const {
+  try {
+    return control::ResolveControllers(DesignModel(), control);
+  } catch (const control::DesignError& e) {
+    const bool lq = e.step() == "LQ design";
+    throw ConfigError(source_file, gains_line, "control.gains",
+                      std::string(e.what()) + " (design plant: " + Describe(design_plant) + "; control." +
+                          (lq ? "lq: " + Describe(control.lq_weights) : "lqi: " + Describe(control.lqi_weights)) + ")");
+  }
+}
 
 control::PlantModel BenchConfig::PlantModel() const {
   return control::PlantModel::FromPlant(bench::ThreeMassPlant<double>::FromTable(loop.plant));
@@ -112,43 +167,21 @@ BenchConfig LoadBenchConfig(const std::string& path) {
   BenchConfig cfg;
   cfg.source_file = path;
   cfg.name = root.TextOr("name", "unnamed bench", {});
-  cfg.loop.step_s = root.Positive("step_s");
+  cfg.loop.step_s = root.InRange("step_s", {1e-6, 1e-2});
   cfg.loop.plant = ReadPlant(root.Child("plant"), nullptr);
   const ConfigNode drive = root.Child("drive");
-  cfg.loop.drive.alpha_t_rad_s = drive.Positive("alpha_t_rad_s");
-  cfg.loop.T_d_s = drive.NonNegative("T_d_s");
+  cfg.loop.drive.alpha_t_rad_s = drive.InRange("alpha_t_rad_s", {1.0, 1e5});
+  cfg.loop.T_d_s = drive.InRange("T_d_s", kDeadTimeS);
   drive.RejectUnknownKeys();
   const ConfigNode sensor = root.Child("sensor");
-  cfg.loop.T_m_s = sensor.NonNegative("T_m_s");
-  cfg.loop.encoder.counts_per_rev = sensor.IntegerOr("encoder_counts_per_rev", 0, 0);
+  cfg.loop.T_m_s = sensor.InRange("T_m_s", kDeadTimeS);
+  cfg.loop.encoder.counts_per_rev = sensor.IntegerOr("encoder_counts_per_rev", 0, 0, 1LL << 30);
   sensor.RejectUnknownKeys();
-  cfg.control = ReadControl(root.Child("control"), cfg.loop.plant, &cfg.design_plant);
+  const ConfigNode control = root.Child("control");
+  cfg.control = ReadControl(control, cfg.loop.plant, &cfg.design_plant);
+  cfg.gains_line = control.LineOf("gains");
   cfg.differential.i_D = cfg.loop.plant.i_D;
-  if (const auto d = root.OptionalChild("differential")) {
-    cfg.differential.M_F0_nm = d->NonNegativeOr("M_F0_nm", cfg.differential.M_F0_nm);
-    cfg.differential.k_M = d->NonNegativeOr("k_M", cfg.differential.k_M);
-    cfg.differential.k_dw_nms_per_rad = d->NonNegativeOr("k_dw_nms_per_rad", cfg.differential.k_dw_nms_per_rad);
-    cfg.differential.sign_smoothing_rad_s = d->PositiveOr("sign_smoothing_rad_s", cfg.differential.sign_smoothing_rad_s);
-    d->RejectUnknownKeys();
-  }
-  if (const auto l = root.OptionalChild("limits")) {
-    cfg.limits.machine_moment_nm = l->PositiveOr("machine_moment_nm", cfg.limits.machine_moment_nm);
-    cfg.limits.drive_moment_nm = l->PositiveOr("drive_moment_nm", cfg.limits.drive_moment_nm);
-    l->RejectUnknownKeys();
-  }
-  if (const auto m = root.OptionalChild("moment_control")) {
-    cfg.moment.k_FF = m->NonNegativeOr("k_FF", cfg.moment.k_FF);
-    cfg.moment.k_I_per_s = m->NonNegativeOr("k_I_per_s", cfg.moment.k_I_per_s);
-    m->RejectUnknownKeys();
-  }
-  cfg.safety.machine_moment_limit_nm = cfg.limits.machine_moment_nm;
-  if (const auto s = root.OptionalChild("safety")) {
-    cfg.safety.max_speed_rad_s = s->PositiveOr("max_speed_rad_s", cfg.safety.max_speed_rad_s);
-    cfg.safety.max_tracking_error_rad_s = s->PositiveOr("max_tracking_error_rad_s", cfg.safety.max_tracking_error_rad_s);
-    cfg.safety.max_saturation_s = s->PositiveOr("max_saturation_s", cfg.safety.max_saturation_s);
-    cfg.safety.ramp_nm_per_s = s->PositiveOr("ramp_nm_per_s", cfg.safety.ramp_nm_per_s);
-    s->RejectUnknownKeys();
-  }
+  ReadOptionalSections(root, cfg);
   root.RejectUnknownKeys();
   return cfg;
 }

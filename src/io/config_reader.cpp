@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 
 namespace velbench::io {
@@ -11,6 +13,48 @@ std::string Format(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
+}
+
+// CR-LF and CR-only line endings as LF: yaml-cpp reads a CR-only file as one line.
+std::string NormaliseLineEndings(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\r') {
+      out += text[i];
+    } else if (i + 1 == text.size() || text[i + 1] != '\n') {
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+// yaml-cpp keeps the first of two equal keys silently and accepts keys that are lists or maps
+// (`? [a, b]`), which ConfigNode cannot name: both are errors here, with their lines.
+void CheckKeys(const YAML::Node& node, const std::string& path, const std::string& file, int depth) {
+  const std::string where = path.empty() ? "(top level)" : path;
+  if (depth > 64) throw ConfigError(file, node.Mark().line + 1, where, "nested deeper than 64 levels");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      CheckKeys(node[i], path + "[" + std::to_string(i) + "]", file, depth + 1);
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    const int line = (kv.first.Mark().line >= 0 ? kv.first.Mark() : node.Mark()).line + 1;
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file, line, where, "a key must be a plain name, not a list, a mapping or empty");
+    }
+    const std::string key = kv.first.Scalar();
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const auto [it, inserted] = first_line.emplace(key, line);
+    if (!inserted) {
+      throw ConfigError(file, line, key_path, "duplicate key (first given on line " + std::to_string(it->second) + ")");
+    }
+    CheckKeys(kv.second, key_path, file, depth + 1);
+  }
 }
 
 }  // namespace
@@ -79,22 +123,6 @@ std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) cons
   return Child(key);
 }
 
-double ConfigNode::PositiveOr(const std::string& key, double fallback) const {
-  if (!Has(key)) {
-    read_->insert(key);
-    return fallback;
-  }
-  return Positive(key);
-}
-
-double ConfigNode::NonNegativeOr(const std::string& key, double fallback) const {
-  if (!Has(key)) {
-    read_->insert(key);
-    return fallback;
-  }
-  return NonNegative(key);
-}
-
 double ConfigNode::Number(const std::string& key) const {
   const YAML::Node v = Get(key);
   double out = 0.0;
@@ -112,34 +140,45 @@ double ConfigNode::NumberOr(const std::string& key, double fallback) const {
   return Number(key);
 }
 
-double ConfigNode::Positive(const std::string& key) const {
+double ConfigNode::InRange(const std::string& key, Range range) const {
   const double v = Number(key);
-  if (!(v > 0.0)) Fail(key, "must be > 0 (got " + Format(v) + ")");
-  return v;
+  if (v >= range.min && v <= range.max) return v;
+  const std::string interval = "[" + Format(range.min) + ", " + Format(range.max) + "]";
+  std::string sign;
+  if (range.min > 0.0 && v <= 0.0) sign = "must be > 0, ";
+  if (range.min == 0.0 && v < 0.0) sign = "must be >= 0, ";
+  Fail(key, (sign.empty() ? "must be in " : sign + "in ") + interval + " (got " + Format(v) + ")");
 }
 
-double ConfigNode::NonNegative(const std::string& key) const {
-  const double v = Number(key);
-  if (!(v >= 0.0)) Fail(key, "must be >= 0 (got " + Format(v) + ")");
-  return v;
-}
-
-long long ConfigNode::Integer(const std::string& key, long long min_value) const {
-  const YAML::Node v = Get(key);
-  long long out = 0;
-  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, out)) {
-    Fail(key, "expected an integer, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
-  }
-  if (out < min_value) Fail(key, "must be >= " + std::to_string(min_value) + " (got " + std::to_string(out) + ")");
-  return out;
-}
-
-long long ConfigNode::IntegerOr(const std::string& key, long long fallback, long long min_value) const {
+double ConfigNode::InRangeOr(const std::string& key, double fallback, Range range) const {
   if (!Has(key)) {
     read_->insert(key);
     return fallback;
   }
-  return Integer(key, min_value);
+  return InRange(key, range);
+}
+
+long long ConfigNode::Integer(const std::string& key, long long min_value, long long max_value) const {
+  const YAML::Node v = Get(key);
+  long long out = 0;
+  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, out)) {
+    Fail(key, "expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) +
+                  "], got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+  }
+  if (out < min_value || out > max_value) {
+    Fail(key, "must be in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "] (got " +
+                  std::to_string(out) + ")");
+  }
+  return out;
+}
+
+long long ConfigNode::IntegerOr(const std::string& key, long long fallback, long long min_value,
+                                long long max_value) const {
+  if (!Has(key)) {
+    read_->insert(key);
+    return fallback;
+  }
+  return Integer(key, min_value, max_value);
 }
 
 bool ConfigNode::BoolOr(const std::string& key, bool fallback) const {
@@ -155,7 +194,7 @@ bool ConfigNode::BoolOr(const std::string& key, bool fallback) const {
   return out;
 }
 
-std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size) const {
+std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size, Range range) const {
   const YAML::Node v = Get(key);
   if (!v.IsSequence() || v.size() != size) {
     Fail(key, "expected a list of " + std::to_string(size) + " numbers");
@@ -166,6 +205,10 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size
     if (!item.IsScalar() || !YAML::convert<double>::decode(item, x) || !std::isfinite(x)) {
       Fail(key, "list entry '" + (item.IsScalar() ? item.Scalar() : std::string("<not a scalar>")) +
                     "' is not a finite number");
+    }
+    if (x < range.min || x > range.max) {
+      Fail(key, "list entry " + std::to_string(out.size() + 1) + " must be in [" + Format(range.min) + ", " +
+                    Format(range.max) + "] (got " + Format(x) + ")");
     }
     out.push_back(x);
   }
@@ -212,11 +255,13 @@ void ConfigNode::RejectUnknownKeys() const {
 
 ConfigFile::ConfigFile(const std::string& path)
     : path_(path), root_(YAML::Node(), "", std::make_shared<const std::string>(path)) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "", "cannot open file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    YAML::Node node = YAML::Load(in);
+    YAML::Node node = YAML::Load(NormaliseLineEndings(text));
     if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
+    CheckKeys(node, "", path, 0);
     root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);

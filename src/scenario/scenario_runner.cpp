@@ -33,7 +33,7 @@ const std::vector<std::string> kColumns = {
 BenchSetup BenchSetup::FromConfig(const io::BenchConfig& cfg) {
   BenchSetup s;
   s.bench = cfg.TwoWheel();
-  s.gains = control::ResolveControllers(cfg.DesignModel(), cfg.control);
+  s.gains = cfg.Controllers();
   s.limits = cfg.limits;
   s.moment = cfg.moment;
   s.safety = cfg.safety;

@@ -8,6 +8,9 @@
 //   BenchControllers c = ResolveControllers(plant_model, control_config);
 //   LqiSpeedController lqi(c.model, c.lqi, step_s);
 
+#include <stdexcept>
+#include <string>
+
 #include "velbench/control/design.hpp"
 #include "velbench/control/loop_analysis.hpp"
 
@@ -33,7 +36,19 @@ struct BenchControllers {
   LoopController Loop(ControllerKind kind) const;
 };
 
-/// `design_model`: the plant the gains belong to (the observer's model).
+/// A design step that failed: "LQ design" or "LQI design", and the solver's reason
+/// (what() reads "LQ design: SolveCare: Hamiltonian has eigenvalues on the imaginary axis ...").
+class DesignError : public std::runtime_error {
+ public:
+  DesignError(const std::string& step, const std::string& reason)
+      : std::runtime_error(step + ": " + reason), step_(step) {}
+  const std::string& step() const { return step_; }
+
+ private:
+  std::string step_;
+};
+
+/// `design_model`: the plant the gains belong to (the observer's model). Throws DesignError.
 BenchControllers ResolveControllers(const PlantModel& design_model, const ControlConfig& config);
 
 }  // namespace velbench::control

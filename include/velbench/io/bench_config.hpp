@@ -3,8 +3,12 @@
 // Keys and units are documented in docs/configuration.md; every key is required unless the
 // documentation gives a default, and unknown keys are errors.
 //
+// Every number has a physical range (docs/configuration.md); a value outside it is a ConfigError
+// naming file, line and key.
+//
 // Usage:
 //   BenchConfig cfg = LoadBenchConfig(DefaultBenchConfigPath());   // throws ConfigError
+//   control::BenchControllers gains = cfg.Controllers();           // a failed design: ConfigError
 
 #include <string>
 
@@ -25,10 +29,14 @@ struct BenchConfig {
   control::AxleLimits limits;                 ///< optional section `limits`
   control::MomentControllerParams moment;     ///< optional section `moment_control`
   bench::SafetyParams safety;                 ///< optional section `safety`
+  int gains_line = 0;                         ///< line of `control.gains`, for design errors
   /// Both driven sides with this configuration (mirrored design, ch4a §2.1).
   bench::TwoWheelParams TwoWheel() const;
   control::PlantModel PlantModel() const;   ///< the true plant
   control::PlantModel DesignModel() const;  ///< the controllers' design/observer model
+  /// control::ResolveControllers on DesignModel(); a design step that fails is a ConfigError at
+  /// `control.gains` naming the step, the solver's reason, the design plant and the weights.
+  control::BenchControllers Controllers() const;
 };
 
 BenchConfig LoadBenchConfig(const std::string& path);

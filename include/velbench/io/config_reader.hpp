@@ -1,17 +1,21 @@
 #pragma once
 // Location-aware YAML reading: every error names the file, the line and the full key path, and
 // keys nobody asked for are reported as unknown (a misspelt key must not be silently ignored).
+// A key given twice in one mapping and a key that is not a plain name (`? [a, b]`) are errors at
+// load; CR-LF and CR-only line endings read as LF. Numbers are read against their physical range.
 //
 // Usage:
 //   ConfigFile file("config/bench/default.yaml");          // throws ConfigError on bad YAML
 //   ConfigNode plant = file.root().Child("plant");
-//   double j_w = plant.Positive("J_W_kgm2");
+//   double j_w = plant.InRange("J_W_kgm2", {1e-3, 100.0});
+//   int cells = static_cast<int>(plant.Integer("cells_series", 1, 10000));  // in [1, 10000]
 //   plant.RejectUnknownKeys();                            // after reading every key of the map
 //
-// ConfigError::what() reads "config/x.yaml:12: plant.J_W_kgm2: must be > 0 (got -0.1)".
+// ConfigError::what() reads "config/x.yaml:12: plant.J_W_kgm2: must be in [0.001, 100] (got 1e+308)".
 
 #include <yaml-cpp/yaml.h>
 
+#include <climits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -34,6 +38,12 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
+/// A closed interval [min, max] a value must lie in.
+struct Range {
+  double min;
+  double max;
+};
+
 class ConfigNode {
  public:
   ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const std::string> file);
@@ -41,15 +51,17 @@ class ConfigNode {
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;  ///< must exist and be a map
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;  ///< a map, or absent
-  double Number(const std::string& key) const;
+  double Number(const std::string& key) const;  ///< any finite number
   double NumberOr(const std::string& key, double fallback) const;
-  double Positive(const std::string& key) const;      ///< > 0
-  double NonNegative(const std::string& key) const;   ///< >= 0
-  double PositiveOr(const std::string& key, double fallback) const;
-  double NonNegativeOr(const std::string& key, double fallback) const;
-  long long Integer(const std::string& key, long long min_value) const;
-  long long IntegerOr(const std::string& key, long long fallback, long long min_value) const;
-  std::vector<double> Numbers(const std::string& key, std::size_t size) const;
+  /// A number in `range`; out of it: "must be in [min, max] (got x)" (a wrong sign says so first).
+  double InRange(const std::string& key, Range range) const;
+  double InRangeOr(const std::string& key, double fallback, Range range) const;
+  /// An integer in [min_value, max_value]; the default max keeps a cast to int exact.
+  long long Integer(const std::string& key, long long min_value, long long max_value = INT_MAX) const;
+  long long IntegerOr(const std::string& key, long long fallback, long long min_value,
+                      long long max_value = INT_MAX) const;
+  /// A list of `size` numbers, each in `range`.
+  std::vector<double> Numbers(const std::string& key, std::size_t size, Range range) const;
   bool BoolOr(const std::string& key, bool fallback) const;
   std::string Text(const std::string& key, const std::vector<std::string>& allowed) const;
   std::string TextOr(const std::string& key, const std::string& fallback,
@@ -59,12 +71,13 @@ class ConfigNode {
   void RejectUnknownKeys() const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
   int line() const;
+  int LineOf(const std::string& key) const;  ///< the key's line, else this map's
+  std::string KeyPath(const std::string& key) const;  ///< "plant.J_W_kgm2"
   const std::string& path() const { return path_; }
+  const std::string& file() const { return *file_; }
 
  private:
   YAML::Node Get(const std::string& key) const;  // marks the key as read
-  std::string KeyPath(const std::string& key) const;
-  int LineOf(const std::string& key) const;
   YAML::Node node_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
