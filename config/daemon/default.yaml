@@ -1,5 +1,5 @@
-# velbenchd: the bench daemon (docs/daemon.md). Paths are relative to the config directory.
-bench: bench/default.yaml          # plant, drive, dead times, gains, limits, safety
+# velbenchd: the bench daemon (docs/daemon.md). Paths are relative to this file's folder.
+bench: ../bench/default.yaml       # plant, drive, dead times, gains, limits, safety
 vehicle: a_class_research_ev       # the virtual vehicle around the bench
 controller: LQI*
 vehicle_step_s: 1.0e-3             # virtual vehicle and reference update
@@ -14,7 +14,7 @@ realtime:
 
 can:
   url: udp:listen=127.0.0.1:5001,peer=127.0.0.1:5002   # socketcan:IFACE | udp:... | log:FILE
-  dbc: can/vehicle.dbc
+  dbc: ../can/vehicle.dbc
   input_timeout_s: 0.05            # pedal/torque frames older than this: safe state
   torque_command_rate_hz: 100      # BENCH_TorqueCmd
 

@@ -1,6 +1,6 @@
 #include "velbench/daemon/daemon_config.hpp"
 
-#include <cmath>
+#include <filesystem>
 
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/config_reader.hpp"
@@ -8,14 +8,65 @@
 namespace velbench::daemon {
 namespace {
 
-std::string Resolve(const std::string& path) { return !path.empty() && path.front() == '/' ? path : io::ConfigPath(path); }
+namespace fs = std::filesystem;
+
+// A path the configuration file gives: absolute, or relative to the file's own folder.
+fs::path Resolve(const io::ConfigNode& n, const fs::path& given) {
+  return given.is_absolute() ? given : (fs::absolute(n.file()).parent_path() / given).lexically_normal();
+}
+
+// A file the configuration names (`what`: "file", "CAN log"...); one that does not exist is an
+// error at the key that names it.
+std::string ExistingFile(const io::ConfigNode& n, const std::string& key, const fs::path& given, const std::string& what) {
+  const fs::path path = Resolve(n, given);
+  if (!fs::is_regular_file(path)) {
+    n.Fail(key, "no such " + what + " '" + path.string() + "'" +
+                    (given.is_absolute() ? "" : " ('" + given.string() + "' relative to this file's folder)"));
+  }
+  return path.string();
+}
+
+// Absent: the shipped file (config/`shipped`).
+std::string FilePath(const io::ConfigNode& n, const std::string& key, const std::string& shipped) {
+  if (!n.Has(key)) {
+    (void)n.TextOr(key, "", {});  // marks the key as known
+    return io::ConfigPath(shipped);
+  }
+  return ExistingFile(n, key, n.Text(key, {}), "file");
+}
+
+// `vehicle`: a shipped vehicle's name (io::LoadVehicle), else a vehicle file.
+std::string VehiclePath(const io::ConfigNode& n) {
+  const std::string name = n.TextOr("vehicle", "a_class_research_ev", {});
+  const bool shipped = name.find('/') == std::string::npos && fs::exists(io::ConfigPath("vehicles/" + name + ".yaml"));
+  return shipped ? name : ExistingFile(n, "vehicle", name, "shipped vehicle and no file");
+}
+
+// `log:FILE[?options]`: FILE like every path in this file.
+std::string CanUrl(const io::ConfigNode& n, const std::string& fallback) {
+  const std::string url = n.TextOr("url", fallback, {});
+  if (url.rfind("log:", 0) != 0) return url;
+  const std::size_t query = url.find('?');
+  const std::string options = query == std::string::npos ? "" : url.substr(query);
+  return "log:" + ExistingFile(n, "url", url.substr(4, url.size() - 4 - options.size()), "CAN log") + options;
+}
 
 // A rate that must divide into whole loop periods (the publishing schedule is a step count).
 double Rate(const io::ConfigNode& n, const std::string& key, double fallback, double period_s) {
-  const double hz = n.PositiveOr(key, fallback);
+  const double hz = n.InRangeOr(key, fallback, {0.01, 1e6});
   const double steps = 1.0 / (hz * period_s);
   if (steps < 1.0 - 1e-9) n.Fail(key, "faster than the loop (" + std::to_string(1.0 / period_s) + " Hz)");
   return hz;
+}
+
+void ReadRealtime(const io::ConfigNode& rt, DaemonConfig::Realtime& r) {
+  r.period_s = rt.InRangeOr("period_s", r.period_s, {1e-6, 1e-2});
+  r.priority = static_cast<int>(rt.IntegerOr("priority", r.priority, 0, 99));  // SCHED_FIFO 1..99, 0: normal
+  r.cpu = static_cast<int>(rt.IntegerOr("cpu", r.cpu, -1, 1023));
+  r.lock_memory = rt.BoolOr("lock_memory", r.lock_memory);
+  r.catch_up = rt.TextOr("overrun", "skip", {"skip", "catch_up"}) == "catch_up";
+  r.max_catch_up = static_cast<int>(rt.IntegerOr("max_catch_up", r.max_catch_up, 0, 10000));
+  rt.RejectUnknownKeys();
 }
 
 }  // namespace
@@ -25,28 +76,19 @@ DaemonConfig LoadDaemonConfig(const std::string& path) {
   const io::ConfigNode& root = file.root();
   DaemonConfig c;
   c.source_file = path;
-  c.bench_config = Resolve(root.TextOr("bench", "bench/default.yaml", {}));
-  c.vehicle = root.TextOr("vehicle", "a_class_research_ev", {});
+  c.bench_config = FilePath(root, "bench", "bench/default.yaml");
+  c.vehicle = VehiclePath(root);
   c.controller = control::ParseAxleControllerKind(root.TextOr("controller", "LQI*", {"PI", "LQ", "LQI", "LQI*"}));
-  c.vehicle_step_s = root.PositiveOr("vehicle_step_s", c.vehicle_step_s);
-  if (const auto rt = root.OptionalChild("realtime")) {
-    c.realtime.period_s = rt->PositiveOr("period_s", c.realtime.period_s);
-    c.realtime.priority = static_cast<int>(rt->IntegerOr("priority", c.realtime.priority, 0));
-    if (c.realtime.priority > 99) rt->Fail("priority", "SCHED_FIFO priorities are 1..99 (0: normal scheduling)");
-    c.realtime.cpu = static_cast<int>(rt->IntegerOr("cpu", c.realtime.cpu, -1));
-    c.realtime.lock_memory = rt->BoolOr("lock_memory", c.realtime.lock_memory);
-    c.realtime.catch_up = rt->TextOr("overrun", "skip", {"skip", "catch_up"}) == "catch_up";
-    c.realtime.max_catch_up = static_cast<int>(rt->IntegerOr("max_catch_up", c.realtime.max_catch_up, 0));
-    rt->RejectUnknownKeys();
-  }
+  c.vehicle_step_s = root.InRangeOr("vehicle_step_s", c.vehicle_step_s, {1e-5, 0.1});
+  if (const auto rt = root.OptionalChild("realtime")) ReadRealtime(*rt, c.realtime);
   if (const auto can = root.OptionalChild("can")) {
-    c.can_url = can->TextOr("url", c.can_url, {});
-    c.dbc = Resolve(can->TextOr("dbc", "can/vehicle.dbc", {}));
-    c.input_timeout_s = can->PositiveOr("input_timeout_s", c.input_timeout_s);
+    c.can_url = CanUrl(*can, c.can_url);
+    c.dbc = FilePath(*can, "dbc", "can/vehicle.dbc");
+    c.input_timeout_s = can->InRangeOr("input_timeout_s", c.input_timeout_s, {1e-4, 10.0});
     c.torque_command_rate_hz = Rate(*can, "torque_command_rate_hz", c.torque_command_rate_hz, c.realtime.period_s);
     can->RejectUnknownKeys();
   } else {
-    c.dbc = Resolve("can/vehicle.dbc");
+    c.dbc = io::ConfigPath("can/vehicle.dbc");
   }
   if (const auto lcm = root.OptionalChild("lcm")) {
     c.lcm_url = lcm->TextOr("url", c.lcm_url, {});

@@ -1,7 +1,9 @@
 #pragma once
-// The bench daemon's configuration file (config/daemon/default.yaml; keys in
-// docs/daemon.md). Paths in it are relative to the configuration directory
-// ($VELBENCH_CONFIG_DIR or the source tree's config/), or absolute.
+// The bench daemon's configuration file (config/daemon/default.yaml; keys and ranges in
+// docs/daemon.md). A relative path in it (bench, vehicle file, can.dbc, a log: URL's file)
+// resolves against the folder of this file; a key left out means the shipped file
+// ($VELBENCH_CONFIG_DIR or the source tree's config/). A file that does not exist is a
+// ConfigError naming this file, the line and the key.
 //
 // Usage:
 //   DaemonConfig c = LoadDaemonConfig(ConfigPath("daemon/default.yaml"));  // throws ConfigError
@@ -16,7 +18,7 @@ namespace velbench::daemon {
 struct DaemonConfig {
   std::string source_file;
   std::string bench_config;  ///< resolved path of the bench YAML
-  std::string vehicle;       ///< name or path (io::LoadVehicle)
+  std::string vehicle;       ///< a shipped vehicle's name or a resolved path (io::LoadVehicle)
   control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
   // CAN
   std::string can_url = "udp:listen=127.0.0.1:5001,peer=127.0.0.1:5002";
