@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -70,6 +71,33 @@ class LogBus final : public CanBus {
   std::atomic<long long> sent_dropped_{0};
 };
 
+// Why `log` cannot be replayed ("" if it can): no frame to replay, or times that go backwards
+// (a bus delivers frames in time order; a reversed log would replay its tail at once).
+std::string Unreplayable(const std::string& path, const io::CandumpReadResult& log, const std::string& iface) {
+  if (log.frames.empty()) {
+    std::string why = "no frame to replay";
+    if (!iface.empty() && log.other_interface_frames > 0) {
+      why = "no frame of interface '" + iface + "'";
+      for (std::size_t i = 0; i < log.interfaces.size(); ++i) why += (i == 0 ? " (the log has: " : ", ") + log.interfaces[i];
+      why += ")";
+    }
+    if (log.fd_frames > 0) why += "; " + std::to_string(log.fd_frames) + " CAN FD frames, which a classic bus cannot replay";
+    if (log.malformed_lines > 0) {
+      why += "; " + std::to_string(log.malformed_lines) + " malformed lines, the first " +
+             io::ErrorText(path, log.malformed.front().line, log.malformed.front().reason);
+    } else if (log.fd_frames == 0 && log.other_interface_frames == 0) {
+      why = "empty log: " + why;
+    }
+    return io::ErrorText(path, 0, why);
+  }
+  const io::CandumpTimeReversal& r = log.time_reversal;
+  if (r.line == 0) return {};
+  char text[160];
+  std::snprintf(text, sizeof text, "time %.6f s goes back from %.6f s (line %d): a log bus replays frames in time order; "
+                "sort the log by its timestamps", r.time_s, r.previous_time_s, r.previous_line);
+  return io::ErrorText(path, r.line, text);
+}
+
 }  // namespace
 
 std::unique_ptr<CanBus> OpenLogBus(const std::string& url, std::string_view rest) {
@@ -106,6 +134,7 @@ std::unique_ptr<CanBus> OpenLogBus(const std::string& url, std::string_view rest
   } catch (const io::CandumpError& e) {
     throw CanBusError(url, std::string("log: ") + e.what());
   }
+  if (const std::string why = Unreplayable(path, log, iface); !why.empty()) throw CanBusError(url, "log: " + why);
   return std::make_unique<LogBus>(url, log, fast ? std::numeric_limits<double>::infinity() : speed);
 }
 

@@ -35,11 +35,6 @@ int HexValue(char c) {
   return -1;
 }
 
-// 'text', shortened. Built with append: GCC 12 reports a false -Wrestrict on "'" + std::string.
-std::string Quote(std::string_view s) {
-  return std::string("'").append(s.substr(0, 40)).append(s.size() > 40 ? "...'" : "'");
-}
-
 std::string NotHex(char c, std::string_view hex) {
   return std::string("'").append(1, c).append("' in the data ").append(Quote(hex)).append(" is not a hex digit");
 }
@@ -189,9 +184,9 @@ CandumpReadResult ReadCandumpLog(const std::string& path, std::string_view only_
   out.source = path;
   std::string line;
   int line_no = 0;
-  while (std::getline(in, line)) {
+  int previous_frame_line = 0;
+  while (ReadLine(in, line)) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string_view text = Trim(line);
     if (text.empty()) continue;
 
@@ -212,7 +207,11 @@ CandumpReadResult ReadCandumpLog(const std::string& path, std::string_view only_
     } else if (kind == LineKind::kFd) {
       ++out.fd_frames;
     } else {
+      if (!out.frames.empty() && f.time_s < out.frames.back().time_s && out.time_reversal.line == 0) {
+        out.time_reversal = {line_no, f.time_s, previous_frame_line, out.frames.back().time_s};
+      }
       out.frames.push_back(f);
+      previous_frame_line = line_no;
     }
   }
   // A read error mid-file is not a malformed line: the rest of the file was never seen.

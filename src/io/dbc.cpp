@@ -107,7 +107,7 @@ class Cursor {
   std::string Got() {
     const std::string_view r = Rest();
     if (r.empty()) return "the end of the line";
-    return "'" + std::string(r.substr(0, 24)) + (r.size() > 24 ? "...'" : "'");
+    return Quote(r, 24);
   }
 
  private:
@@ -214,7 +214,6 @@ class Parser {
 
   void Line(std::string_view raw_line) {
     ++line_no_;
-    if (!raw_line.empty() && raw_line.back() == '\r') raw_line.remove_suffix(1);  // CRLF files
     if (line_no_ == 1 && raw_line.substr(0, 3) == "\xEF\xBB\xBF") raw_line.remove_prefix(3);  // BOM
     if (in_string_) {
       in_string_ = EndsInsideString(raw_line, true);
@@ -471,6 +470,12 @@ void DbcSignal::Encode(double value, uint8_t* data) const {
   }
 }
 
+std::string DbcSignal::Definition() const {
+  return std::to_string(start_bit) + "|" + std::to_string(length) + "@" + (byte_order == ByteOrder::kIntel ? "1" : "0") +
+         (is_signed ? "-" : "+") + " (" + FormatShortest(factor) + "," + FormatShortest(offset) + ") [" +
+         FormatShortest(minimum) + "|" + FormatShortest(maximum) + "] \"" + unit + "\"";
+}
+
 const DbcSignal* DbcMessage::FindSignal(std::string_view signal_name) const {
   for (const auto& s : signals) {
     if (s.name == signal_name) return &s;
@@ -494,14 +499,8 @@ const DbcMessage* DbcDatabase::FindMessageById(uint32_t id, bool extended) const
 
 DbcDatabase ParseDbc(std::string_view text, const std::string& source) {
   Parser p(source);
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto nl = text.find('\n', start);
-    const std::string_view line = text.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
-    p.Line(line);
-    if (nl == std::string_view::npos) break;
-    start = nl + 1;
-  }
+  std::string_view line;
+  for (std::size_t pos = 0; NextLine(text, pos, line);) p.Line(line);
   return p.Finish();
 }
 

@@ -6,12 +6,15 @@
 //   (1700000000.123456) can0 123#R             remote request (123#R4: requesting 4 bytes)
 //   (1700000000.123456) can0 123##1DEADBEEF    CAN FD ('##' + flags nibble): counted, not read
 // Payload bytes may be separated by '.' (11.22.33, as cansend accepts). A trailing direction
-// marker (' R' or ' T', from candump -x) is accepted and ignored. Blank lines are skipped.
+// marker (' R' or ' T', from candump -x) is accepted and ignored. Blank lines are skipped; lines
+// end in \n, \r\n or a lone \r.
 //
 // A malformed line does not stop the read, so that a log cut short by a crashing bench PC still
 // gives its good frames: such lines are counted, and the first kCandumpReportedMalformed of them
 // are kept with line number and reason for the caller to show. Error frames (CAN_ERR_FLAG in the
 // id) count as malformed too: they carry no signal data. Only a file that cannot be read throws.
+// Times are not required to increase: the first backward step is reported (time_reversal), and
+// each caller decides (the pedal log sorts its frames, the log: CAN bus refuses to open).
 //
 // Usage:
 //   CandumpReadResult log = ReadCandumpLog("launch.log");     // throws CandumpError if unreadable
@@ -48,6 +51,15 @@ struct CandumpMalformedLine {
   std::string reason;
 };
 
+/// Where a log's time first goes backwards (candump writes frames in receive order, so this is a
+/// log merged or edited by hand). line 0: it never does.
+struct CandumpTimeReversal {
+  int line = 0;                 ///< the frame whose time is before its predecessor's
+  double time_s = 0.0;          ///< its time, as written
+  int previous_line = 0;        ///< the frame before it (of the frames read)
+  double previous_time_s = 0.0;
+};
+
 struct CandumpReadResult {
   std::string source;            ///< the file it was read from
   std::vector<CanFrame> frames;  ///< in file order (candump writes them in receive order)
@@ -56,6 +68,7 @@ struct CandumpReadResult {
   int fd_frames = 0;                            ///< well-formed CAN FD frames, not read (unsupported)
   int other_interface_frames = 0;               ///< frames skipped by the interface filter
   std::vector<std::string> interfaces;          ///< every interface seen, in order of appearance
+  CandumpTimeReversal time_reversal;            ///< the first backward step among `frames`
 };
 
 /// Reads a candump log. With `only_interface` (e.g. "can1") frames of other interfaces are

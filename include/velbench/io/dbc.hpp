@@ -12,7 +12,7 @@
 //   the CANdb++ pseudo message VECTOR__INDEPENDENT_SIG_MSG (signals attached to no message) is
 //   skipped with its signals, not loaded as a 0-byte message.
 // A SG_ belongs to the BO_ above it; a blank line does not end the message, any other statement
-// does.
+// does. Lines end in \n, \r\n or a lone \r.
 //
 // Ids: bit 31 of the DBC id marks a 29-bit (extended) id. Messages store the bare 29-bit id and
 // the flag, as CanFrame does.
@@ -80,6 +80,9 @@ struct DbcSignal {
   /// (NaN writes raw 0), into the signal's bits of `data`; the other bits are left as they are.
   /// `data` must hold at least BytesNeeded() bytes (the message's DLC always does).
   void Encode(double value, uint8_t* data) const;
+  /// The definition as the DBC writes it after the name, for messages that blame a decoded value
+  /// on it: "0|16@1+ (0.1,0) [0|100] \"%\"".
+  std::string Definition() const;
 };
 
 struct DbcMessage {
