@@ -21,19 +21,22 @@ struct ColumnSpec {
   std::string_view name;
   Column column;
   bool required;
+  double min, max;        // the physical range (maneuver_file.hpp)
+  std::string_view unit;  // for the range in messages
 };
 
 constexpr ColumnSpec kColumns[] = {
-    {"t_s", Column::kTime, true},
-    {"omega_ref_fl_rad_s", Column::kOmegaFl, true},
-    {"omega_ref_fr_rad_s", Column::kOmegaFr, true},
-    {"drive_moment_ref_nm", Column::kDriveMoment, false},
-    {"pedal_pct", Column::kPedal, false},
-    {"brake_moment_nm", Column::kBrake, false},
-    {"slope_pct", Column::kSlope, false},
-    {"speed_m_s", Column::kSpeed, false},
+    {"t_s", Column::kTime, true, -kManeuverMaxAbsTime_s, kManeuverMaxAbsTime_s, "s"},
+    {"omega_ref_fl_rad_s", Column::kOmegaFl, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s, "rad/s"},
+    {"omega_ref_fr_rad_s", Column::kOmegaFr, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s, "rad/s"},
+    {"drive_moment_ref_nm", Column::kDriveMoment, false, -kManeuverMaxMoment_nm, kManeuverMaxMoment_nm, "N*m"},
+    {"pedal_pct", Column::kPedal, false, 0.0, 100.0, "%"},
+    {"brake_moment_nm", Column::kBrake, false, 0.0, kManeuverMaxMoment_nm, "N*m"},
+    {"slope_pct", Column::kSlope, false, -kManeuverMaxSlope_pct, kManeuverMaxSlope_pct, "%"},
+    {"speed_m_s", Column::kSpeed, false, -kManeuverMaxSpeed_m_s, kManeuverMaxSpeed_m_s, "m/s"},
 };
 constexpr std::size_t kColumnCount = std::size(kColumns);
+static_assert(kColumns[static_cast<std::size_t>(Column::kSpeed)].column == Column::kSpeed, "kColumns in Column order");
 
 // A decoded pedal of exactly 100 % may come out a few ulps above it (raw * 0.1).
 constexpr double kPedalSlack_pct = 1e-9;
@@ -41,6 +44,19 @@ constexpr double kPedalSlack_pct = 1e-9;
 // difference by up to ~2.4e-7 s. Half a microsecond keeps a frame logged at a sample's time in
 // that sample.
 constexpr double kLogTimeTolerance_s = 0.5e-6;
+
+// One cell of a data row into `x`: what is wrong with it (without file and line, which the
+// caller adds), or "" when it is a finite number within its column's physical range.
+std::string CellProblem(const ColumnSpec& spec, std::string_view header_name, std::string_view cell, double& x) {
+  const std::string column(header_name);
+  if (cell.empty()) return column + ": empty cell (a gap in the data)";
+  if (!ParseNumber(cell, x)) return column + ": " + Quote(cell) + " is not a number";
+  if (!std::isfinite(x)) return column + ": " + Quote(cell) + " is not finite";
+  if (spec.column == Column::kBrake && x < 0.0) return column + ": " + Shorten(cell) + " is negative; a brake moment is >= 0";
+  if (x >= spec.min && x <= spec.max) return {};
+  return column + ": " + Shorten(cell) + " is outside " + FormatShortest(spec.min) + ".." + FormatShortest(spec.max) + " " +
+         std::string(spec.unit) + (spec.column == Column::kPedal ? "" : " (the limit for any car: a typo or a unit slip?)");
+}
 
 std::string Accepted() {
   std::string out;
@@ -98,7 +114,7 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
         const auto spec = std::find_if(std::begin(kColumns), std::end(kColumns),
                                        [&](const ColumnSpec& c) { return c.name == name; });
         if (spec == std::end(kColumns)) {
-          throw error("unknown column '" + std::string(header[i]) + "'; accepted: " + Accepted());
+          throw error("unknown column " + Quote(header[i]) + "; accepted: " + Accepted());
         }
         const auto index = static_cast<std::size_t>(spec - std::begin(kColumns));
         if (present[index] >= 0) {
@@ -128,21 +144,13 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
     }
     double row[kColumnCount] = {};
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      const std::string column(header[i]);
-      double x = 0.0;
-      if (cells[i].empty()) throw error(column + ": empty cell (a gap in the data)");
-      if (!ParseNumber(cells[i], x)) throw error(column + ": '" + std::string(cells[i]) + "' is not a number");
-      if (!std::isfinite(x)) throw error(column + ": '" + std::string(cells[i]) + "' is not finite");
-      if (kind[i] == Column::kPedal && !(x >= 0.0 && x <= 100.0)) {
-        throw error(column + ": " + std::string(cells[i]) + " is outside 0..100 %");
+      const auto c = static_cast<std::size_t>(kind[i]);
+      if (const std::string problem = CellProblem(kColumns[c], header[i], cells[i], row[c]); !problem.empty()) {
+        throw error(problem);
       }
-      if (kind[i] == Column::kBrake && x < 0.0) {
-        throw error(column + ": " + std::string(cells[i]) + " is negative; a brake moment is >= 0");
-      }
-      row[static_cast<std::size_t>(kind[i])] = x;
     }
     const double time = row[static_cast<std::size_t>(Column::kTime)];
-    const std::string time_text(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
+    const std::string time_text = Shorten(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
     std::vector<double>& t = values[static_cast<std::size_t>(Column::kTime)];
     if (!t.empty()) {
       const std::string previous = " (line " + std::to_string(prev_line) + ")";
@@ -193,9 +201,12 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
   return m;
 }
 
-CandumpPedalStats ApplyCandumpPedal(Maneuver& maneuver, const CandumpReadResult& log, const DbcDatabase& dbc,
-                                    const std::string& message, const std::string& signal) {
-  const DbcMessage* msg = dbc.FindMessage(message);
+namespace {
+
+// The pedal signal, checked: in the DBC, in its message, in %.
+const DbcSignal& PedalSignal(const DbcDatabase& dbc, const std::string& message, const std::string& signal,
+                             const DbcMessage*& msg) {
+  msg = dbc.FindMessage(message);
   if (msg == nullptr) {
     std::string names;
     for (const auto& m : dbc.messages) names += (names.empty() ? "" : ", ") + m.name;
@@ -213,64 +224,129 @@ CandumpPedalStats ApplyCandumpPedal(Maneuver& maneuver, const CandumpReadResult&
     throw ManeuverFileError(dbc.source, sig->line, "pedal signal '" + message + "." + signal + "' has unit '" +
                                                        sig->unit + "'; a pedal signal in % is expected");
   }
+  return *sig;
+}
 
-  CandumpPedalStats stats;
-  std::vector<double> frame_t, frame_pct;
+// A decoded pedal outside 0..100 %: blamed on the log and on the signal's definition, since a
+// wrong start bit, byte order or scale in the DBC gives such values from a good log.
+ManeuverFileError PedalOutOfRange(const CandumpReadResult& log, const DbcDatabase& dbc, const DbcMessage& msg,
+                                  const DbcSignal& sig, double pct, double rel_s, double log_time_s) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s.%s = %g %% at %.6f s (log time %.6f) is outside 0..100 %%", msg.name.c_str(),
+                sig.name.c_str(), pct, rel_s, log_time_s);
+  return ManeuverFileError(log.source, 0,
+                           std::string(buf) + "; decoded as the DBC defines it, " +
+                               ErrorText(dbc.source, sig.line, "SG_ " + sig.name + " : " + sig.Definition()) +
+                               ": check the start bit, length, byte order (@1 Intel, @0 Motorola), sign and scale "
+                               "against the log");
+}
+
+struct PedalFrames {
+  std::vector<double> t_s;  // after the log's first frame, sorted
+  std::vector<double> pct;
+};
+
+// The message's frames decoded; throws if none can be, or one is outside 0..100 %.
+PedalFrames DecodePedalFrames(const CandumpReadResult& log, const DbcDatabase& dbc, const DbcMessage& msg,
+                              const DbcSignal& sig, CandumpPedalStats& stats) {
+  PedalFrames out;
   const double t0 = log.frames.empty() ? 0.0 : log.frames.front().time_s;
   for (const CanFrame& f : log.frames) {
-    if (f.id != msg->id || f.extended != msg->extended || f.remote) continue;
-    if (f.len < sig->BytesNeeded()) {
+    if (f.id != msg.id || f.extended != msg.extended || f.remote) continue;
+    if (f.len < sig.BytesNeeded()) {
       ++stats.short_frames;
       continue;
     }
-    const double pct = sig->Decode(f.data.data(), f.len);
-    const double rel = f.time_s - t0;
+    const double pct = sig.Decode(f.data.data(), f.len);
     if (!(pct >= -kPedalSlack_pct && pct <= 100.0 + kPedalSlack_pct)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s.%s = %g %% at %.6f s (log time %.6f) is outside 0..100 %%",
-                    message.c_str(), signal.c_str(), pct, rel, f.time_s);
-      throw ManeuverFileError(log.source, 0, buf);
+      throw PedalOutOfRange(log, dbc, msg, sig, pct, f.time_s - t0, f.time_s);
     }
-    frame_t.push_back(rel);
-    frame_pct.push_back(std::clamp(pct, 0.0, 100.0));
+    out.t_s.push_back(f.time_s - t0);
+    out.pct.push_back(std::clamp(pct, 0.0, 100.0));
   }
-  if (frame_t.empty()) {
+  if (out.t_s.empty()) {
     char id[16];
-    std::snprintf(id, sizeof id, msg->extended ? "0x%08X" : "0x%03X", static_cast<unsigned>(msg->id));
-    std::string why = "no frame of pedal message '" + message + "' (id " + id + (msg->extended ? ", extended" : "") +
+    std::snprintf(id, sizeof id, msg.extended ? "0x%08X" : "0x%03X", static_cast<unsigned>(msg.id));
+    std::string why = "no frame of pedal message '" + msg.name + "' (id " + id + (msg.extended ? ", extended" : "") +
                       ") in the log (" + std::to_string(log.frames.size()) + " frames read)";
     if (stats.short_frames > 0) {
       why += "; " + std::to_string(stats.short_frames) + " of its frames are shorter than the " +
-             std::to_string(sig->BytesNeeded()) + " bytes '" + signal + "' needs";
+             std::to_string(sig.BytesNeeded()) + " bytes '" + sig.name + "' needs";
     }
     throw ManeuverFileError(log.source, 0, why);
   }
   // candump writes in receive order, but a log merged from several sources may not be.
-  if (!std::is_sorted(frame_t.begin(), frame_t.end())) {
-    std::vector<std::size_t> order(frame_t.size());
+  if (!std::is_sorted(out.t_s.begin(), out.t_s.end())) {
+    std::vector<std::size_t> order(out.t_s.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return frame_t[a] < frame_t[b]; });
-    std::vector<double> t_sorted, p_sorted;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return out.t_s[a] < out.t_s[b]; });
+    PedalFrames sorted;
     for (const std::size_t i : order) {
-      t_sorted.push_back(frame_t[i]);
-      p_sorted.push_back(frame_pct[i]);
+      sorted.t_s.push_back(out.t_s[i]);
+      sorted.pct.push_back(out.pct[i]);
     }
-    frame_t = std::move(t_sorted);
-    frame_pct = std::move(p_sorted);
+    out = std::move(sorted);
   }
-  stats.frames_used = static_cast<int>(frame_t.size());
-  stats.first_frame_s = frame_t.front();
-  stats.last_frame_s = frame_t.back();
+  return out;
+}
+
+std::string FormatSeconds(double t_s) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3f", t_s);
+  return buf;
+}
+
+// The part of the maneuver's time range the frames cover: an error when it is none, a warning in
+// stats.coverage_warning when it is not all.
+void CheckCoverage(const Maneuver& m, const CandumpReadResult& log, CandumpPedalStats& stats) {
+  const double t0 = m.t_s.front(), t1 = m.t_s.back();
+  stats.covered_from_s = std::max(stats.first_frame_s, t0);
+  stats.covered_to_s = std::min(stats.last_frame_s, t1);
+  const std::string frames = "the pedal frames lie at " + FormatSeconds(stats.first_frame_s) + ".." +
+                             FormatSeconds(stats.last_frame_s) + " s after the log's first frame";
+  const std::string maneuver = "the maneuver's " + FormatSeconds(t0) + ".." + FormatSeconds(t1) + " s";
+  if (!(stats.covered_to_s - stats.covered_from_s > kLogTimeTolerance_s)) {
+    throw ManeuverFileError(log.source, 0,
+                            "the log covers none of " + maneuver + " (" + frames + "): every sample would hold one " +
+                                "frame's pedal; log times count from the log's first frame, as t_s must");
+  }
+  if (stats.samples_before_log == 0 && stats.samples_after_log == 0) return;
+  const double share = 100.0 * (stats.covered_to_s - stats.covered_from_s) / (t1 - t0);
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.1f %%", share);
+  std::string w = "pedal log covers only " + FormatSeconds(stats.covered_from_s) + ".." +
+                  FormatSeconds(stats.covered_to_s) + " s of " + maneuver + " (" + pct + ")";
+  if (stats.samples_before_log > 0) {
+    w += "; " + std::to_string(stats.samples_before_log) + " samples before it take its first frame's pedal";
+  }
+  if (stats.samples_after_log > 0) {
+    w += "; " + std::to_string(stats.samples_after_log) + " samples after it hold its last frame's pedal";
+  }
+  stats.coverage_warning = w;
+}
+
+}  // namespace
+
+CandumpPedalStats ApplyCandumpPedal(Maneuver& maneuver, const CandumpReadResult& log, const DbcDatabase& dbc,
+                                    const std::string& message, const std::string& signal) {
+  const DbcMessage* msg = nullptr;
+  const DbcSignal& sig = PedalSignal(dbc, message, signal, msg);
+  CandumpPedalStats stats;
+  const PedalFrames frames = DecodePedalFrames(log, dbc, *msg, sig, stats);
+  stats.frames_used = static_cast<int>(frames.t_s.size());
+  stats.first_frame_s = frames.t_s.front();
+  stats.last_frame_s = frames.t_s.back();
 
   std::vector<double> pedal(maneuver.t_s.size());
   for (std::size_t i = 0; i < maneuver.t_s.size(); ++i) {
     const double t = maneuver.t_s[i];
-    const auto after = std::upper_bound(frame_t.begin(), frame_t.end(), t + kLogTimeTolerance_s);
-    const std::size_t k = after == frame_t.begin() ? 0 : static_cast<std::size_t>(after - frame_t.begin()) - 1;
-    if (after == frame_t.begin()) ++stats.samples_before_log;
-    if (t > frame_t.back() + kLogTimeTolerance_s) ++stats.samples_after_log;
-    pedal[i] = frame_pct[k] / 100.0;
+    const auto after = std::upper_bound(frames.t_s.begin(), frames.t_s.end(), t + kLogTimeTolerance_s);
+    const std::size_t k = after == frames.t_s.begin() ? 0 : static_cast<std::size_t>(after - frames.t_s.begin()) - 1;
+    if (after == frames.t_s.begin()) ++stats.samples_before_log;
+    if (t > frames.t_s.back() + kLogTimeTolerance_s) ++stats.samples_after_log;
+    pedal[i] = frames.pct[k] / 100.0;
   }
+  CheckCoverage(maneuver, log, stats);
   maneuver.pedal = std::move(pedal);
   maneuver.has_pedal = true;
   return stats;

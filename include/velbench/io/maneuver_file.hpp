@@ -17,7 +17,18 @@
 //                                  the wheel speeds)
 // Every cell must hold a finite number: an empty cell is a gap in the log, not a zero. At least
 // two rows. An unknown column is an error, not ignored: a misspelt optional column would
-// otherwise silently take its default.
+// otherwise silently take its default. Lines end in \n, \r\n or a lone \r.
+//
+// Physical limits (the constants below): generous for any car, tight enough that a typo or a unit
+// slip (a value x 1e100, N*mm for N*m) is an error naming the line instead of a bench run that
+// trips its safety monitor:
+//   |t_s| <= 1e9 s                          (31.7 years; a double still resolves 0.2 us there)
+//   |omega_ref_fl/fr_rad_s| <= 1000 rad/s   (a 0.15 m wheel at 150 m/s)
+//   |drive_moment_ref_nm| <= 50000 N*m      (a strong EV has < 15 kN*m at its wheels)
+//   brake_moment_nm 0..50000 N*m            (a 2.5 t car braking at 2 g on 0.4 m wheels: 20 kN*m)
+//   pedal_pct 0..100 %
+//   |slope_pct| <= 100 %                    (45 degrees; the steepest streets are about 35 %)
+//   |speed_m_s| <= 150 m/s                  (540 km/h)
 //
 // Example (config/maneuvers/example_launch.csv):
 //   # Example maneuver: gentle launch to 30 rad/s, hold, braked stop (10 s, 100 Hz).
@@ -42,6 +53,12 @@
 #include "velbench/io/dbc.hpp"
 
 namespace velbench::io {
+
+inline constexpr double kManeuverMaxAbsTime_s = 1e9;
+inline constexpr double kManeuverMaxWheelSpeed_rad_s = 1000.0;
+inline constexpr double kManeuverMaxMoment_nm = 50000.0;  ///< drive (|M|) and brake moment
+inline constexpr double kManeuverMaxSlope_pct = 100.0;
+inline constexpr double kManeuverMaxSpeed_m_s = 150.0;
 
 class ManeuverFileError : public std::runtime_error {
  public:
@@ -88,14 +105,24 @@ struct CandumpPedalStats {
   double last_frame_s = 0.0;     ///< last decoded frame, likewise
   int samples_before_log = 0;    ///< maneuver samples before first_frame_s (they get its value)
   int samples_after_log = 0;     ///< maneuver samples after last_frame_s (they hold its value)
+  double covered_from_s = 0.0;   ///< the part of the maneuver's t_s range the frames cover: from
+  double covered_to_s = 0.0;     ///< max(first frame, first sample) to min(last frame, last sample)
+  /// "" when the log covers the whole maneuver; otherwise the line a summary must show, e.g.
+  /// "pedal log covers only 0.000..4.990 s of the maneuver's 0.000..10.000 s (49.9 %); 501
+  /// samples after it hold its last frame's pedal".
+  std::string coverage_warning;
 };
 
 /// Replaces the maneuver's pedal by `signal` of `message` decoded from `log`. Log times count
 /// from the log's first frame (of any id) and are compared with the maneuver's t_s as they are;
 /// each sample takes the last frame at or before its time (zero-order hold; before the first
 /// frame, that frame's value). The signal's unit must be "%", its values 0..100; they are stored
-/// as 0..1. Throws ManeuverFileError if the message or signal is not in the DBC, or no frame of
-/// the message in the log can be decoded; the maneuver is unchanged then.
+/// as 0..1. Throws ManeuverFileError (the maneuver is unchanged then) if the message or signal is
+/// not in the DBC; if no frame of the message in the log can be decoded; if a decoded value is
+/// outside 0..100 % (the message names the log and the signal's DBC line: a flipped byte order
+/// gives such values); or if the frames cover none of the maneuver's time range (all before or
+/// all after it: every sample would hold one frame). A log covering only part of it is used, and
+/// coverage_warning says which part.
 CandumpPedalStats ApplyCandumpPedal(Maneuver& maneuver, const CandumpReadResult& log, const DbcDatabase& dbc,
                                     const std::string& message, const std::string& signal);
 
