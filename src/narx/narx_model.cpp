@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string_view>
 
+#include <Eigen/Eigenvalues>
+
 #include "velbench/io/text_fields.hpp"
 
 namespace velbench::narx {
@@ -148,6 +150,8 @@ struct Line {
   std::size_t begin;  // offset of the line in the file
 };
 
+constexpr const char* kLimitWhy = " (the limit for any car, narx_model.hpp): a degenerate or edited model";
+
 std::vector<std::string_view> Words(std::string_view s) {
   std::vector<std::string_view> w;
   std::size_t i = 0;
@@ -161,6 +165,92 @@ std::vector<std::string_view> Words(std::string_view s) {
   return w;
 }
 
+// Where each group of a model's numbers is in its file (1-based lines).
+struct ModelLines {
+  int mean = 0, scale = 0, y0 = 0, linear = 0, units = 0;
+  std::vector<int> unit;  // per sigmoid unit
+};
+
+// The magnitude a regressor of any car stays within, and its unit (narx_model.hpp).
+double RegressorLimit(int j) {
+  if (j < PedalIndex(0)) return kNarxMaxSpeed_m_s;
+  if (j < OmegaIndex(0)) return kNarxMaxPedal_pct;
+  if (j < MomentIndex(1)) return kNarxMaxWheelSpeed_rad_s;
+  return kNarxMaxMoment_nm;
+}
+
+std::string RegressorUnit(int j) {
+  if (j < PedalIndex(0)) return "m/s";
+  if (j < OmegaIndex(0)) return "%";
+  if (j < MomentIndex(1)) return "rad/s";
+  return "N*m";
+}
+
+// "<what> = <v> <unit> is outside <lo>..<hi> <unit>" for a number beyond its limit.
+std::string Outside(const std::string& what, double v, double lo, double hi, const std::string& unit) {
+  const std::string u = unit.empty() ? "" : " " + unit;
+  return what + " = " + io::FormatShortest(v) + u + " is outside " + io::FormatShortest(lo) + ".." + io::FormatShortest(hi) + u;
+}
+
+// The largest |pole| of the output feedback of the model's linear part,
+// M_e(t) = sum_k a_k M_e(t-k) + ..., a_k = L_k / scale_k (k = 1..4): the sigmoid units are
+// bounded, so the free run stays bounded if and only if (generically) this is below 1.
+double FeedbackPoleRadius(const NarxModel& m) {
+  Eigen::Matrix<double, kOutputLags, kOutputLags> companion = Eigen::Matrix<double, kOutputLags, kOutputLags>::Zero();
+  for (int k = 1; k <= kOutputLags; ++k) companion(0, k - 1) = m.linear[MomentIndex(k)] / m.scale[MomentIndex(k)];
+  for (int k = 1; k < kOutputLags; ++k) companion(k, k - 1) = 1.0;
+  return Eigen::EigenSolver<decltype(companion)>(companion, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+void CheckRegressorNumbers(const NarxModel& m, const ModelLines& at, const std::string& file) {
+  for (int j = 0; j < kRegressors; ++j) {
+    const double limit = RegressorLimit(j);
+    if (!(std::abs(m.mean[j]) <= limit))
+      throw NarxFileError(file, at.mean, Outside("mean of " + RegressorName(j), m.mean[j], -limit, limit, RegressorUnit(j)) + kLimitWhy);
+    if (!(m.scale[j] >= kNarxMinScale && m.scale[j] <= limit))
+      throw NarxFileError(file, at.scale, Outside("scale of " + RegressorName(j), m.scale[j], kNarxMinScale, limit, RegressorUnit(j)) + kLimitWhy);
+    if (!(std::abs(m.linear[j]) <= kNarxMaxMoment_nm))
+      throw NarxFileError(file, at.linear, Outside("linear weight of " + RegressorName(j), m.linear[j], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
+  }
+  if (!(std::abs(m.y0) <= kNarxMaxMoment_nm))
+    throw NarxFileError(file, at.y0, Outside("y0", m.y0, -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
+}
+
+void CheckUnitNumbers(const NarxModel& m, const ModelLines& at, const std::string& file) {
+  double reach = 0.0;  // how far the sigmoid part can move the output: sum |d_i|
+  for (int i = 0; i < m.units(); ++i) {
+    const int line = at.unit[static_cast<std::size_t>(i)];
+    const std::string unit = "unit " + std::to_string(i);
+    if (!(std::abs(m.translation[i]) <= kNarxMaxUnitWeight))
+      throw NarxFileError(file, line, Outside(unit + " translation", m.translation[i], -kNarxMaxUnitWeight, kNarxMaxUnitWeight, "") + kLimitWhy);
+    if (!(std::abs(m.output_weight[i]) <= kNarxMaxMoment_nm))
+      throw NarxFileError(file, line, Outside(unit + " output weight", m.output_weight[i], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
+    for (int j = 0; j < kRegressors; ++j) {
+      if (!(std::abs(m.dilation[i][j]) <= kNarxMaxUnitWeight))
+        throw NarxFileError(file, line, Outside(unit + " dilation of " + RegressorName(j), m.dilation[i][j], -kNarxMaxUnitWeight, kNarxMaxUnitWeight, "") + kLimitWhy);
+    }
+    reach += std::abs(m.output_weight[i]);
+  }
+  if (!(reach <= 2.0 * kNarxMaxMoment_nm))
+    throw NarxFileError(file, at.units, "the sigmoid units' output weights add up to " + io::FormatShortest(reach) +
+                                            " N*m, more than the whole moment range " + io::FormatShortest(2.0 * kNarxMaxMoment_nm) + " N*m" + kLimitWhy);
+}
+
+// The numbers of a model that parsed: within the limits of narx_model.hpp, and a free run that
+// stays bounded. A checksum proves the file is unchanged, not that its numbers make sense.
+void CheckModelNumbers(const NarxModel& m, const ModelLines& at, const std::string& file) {
+  CheckRegressorNumbers(m, at, file);
+  CheckUnitNumbers(m, at, file);
+  const double radius = FeedbackPoleRadius(m);
+  if (!(radius < 1.0)) {
+    char magnitude[32];
+    std::snprintf(magnitude, sizeof magnitude, "%.4g", radius);
+    throw NarxFileError(file, at.linear, "the free run is unstable: the output feedback of the linear part (me_nm[t-1..4] "
+                                         "weights / scales) has a pole of magnitude " + std::string(magnitude) +
+                                         " >= 1, so the motor moment grows without bound (the bounded sigmoid units cannot stop it)");
+  }
+}
+
 }  // namespace
 
 NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
@@ -168,19 +258,12 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   std::vector<Line> lines;
   {
     std::size_t pos = 0;
-    int number = 0;
-    while (pos < text.size()) {
-      std::size_t end = text.find('\n', pos);
-      const bool terminated = end != std::string::npos;
-      if (!terminated) end = text.size();
-      std::string_view t(text.data() + pos, end - pos);
-      if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
-      lines.push_back({++number, t, pos});
-      if (!terminated) {
-        // A last line without newline: the file was cut (the writer always ends with '\n').
-        throw NarxFileError(file, number, "truncated file (last line has no end of line)");
-      }
-      pos = end + 1;
+    std::string_view t;
+    bool ended = false;
+    for (std::size_t begin = 0; io::NextLine(text, pos, t, &ended); begin = pos) {
+      lines.push_back({static_cast<int>(lines.size()) + 1, t, begin});
+      // A last line without newline: the file was cut (the writer always ends with '\n').
+      if (!ended) throw NarxFileError(file, lines.back().number, "truncated file (last line has no end of line)");
     }
   }
   if (lines.empty()) throw NarxFileError(file, 0, "empty file (expected '" + std::string(kMagic) + " 1')");
@@ -189,7 +272,7 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
     if (w.size() != 2 || w[0] != kMagic)
       throw NarxFileError(file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
     if (w[1] != std::to_string(kVersion))
-      throw NarxFileError(file, 1, "version mismatch: file is version " + std::string(w[1]) + ", this build reads version " + std::to_string(kVersion));
+      throw NarxFileError(file, 1, "version mismatch: file is version " + io::Shorten(w[1]) + ", this build reads version " + std::to_string(kVersion));
   }
 
   NarxModel m;
@@ -198,14 +281,15 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   int inputs_seen = 0;
   int declared_units = -1;
   bool have_checksum = false;
+  ModelLines at;  // where each group of numbers is, for CheckModelNumbers
 
   auto numbers = [&](const Line& l, const std::vector<std::string_view>& w, std::size_t first, std::size_t count, double* out) {
     if (w.size() - first != count)
       throw NarxFileError(file, l.number, "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " + std::to_string(w.size() - first));
     for (std::size_t k = 0; k < count; ++k) {
       double v;
-      if (!io::ParseNumber(w[first + k], v)) throw NarxFileError(file, l.number, "bad number '" + std::string(w[first + k]) + "'");
-      if (!std::isfinite(v)) throw NarxFileError(file, l.number, "number is not finite: '" + std::string(w[first + k]) + "'");
+      if (!io::ParseNumber(w[first + k], v)) throw NarxFileError(file, l.number, "bad number " + io::Quote(w[first + k]));
+      if (!std::isfinite(v)) throw NarxFileError(file, l.number, "number is not finite: " + io::Quote(w[first + k]));
       out[k] = v;
     }
   };
@@ -226,7 +310,7 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
       const char* const expected[] = {kInputVx, kInputPedal, kInputOmega};
       if (inputs_seen >= 3) throw NarxFileError(file, l.number, "more than 3 'input' lines");
       if (r != expected[inputs_seen])
-        throw NarxFileError(file, l.number, "input " + std::to_string(inputs_seen + 1) + " is '" + std::string(r) + "', this build needs '" +
+        throw NarxFileError(file, l.number, "input " + std::to_string(inputs_seen + 1) + " is " + io::Quote(r) + ", this build needs '" +
                                                 expected[inputs_seen] + "' (units and the wheel-speed definition must match)");
       ++inputs_seen;
     } else if (key == "output") {
@@ -244,22 +328,28 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
     } else if (key == "mean") {
       numbers(l, w, 1, kRegressors, m.mean.data());
       have_mean = true;
+      at.mean = l.number;
     } else if (key == "scale") {
       numbers(l, w, 1, kRegressors, m.scale.data());
       for (double s : m.scale)
         if (!(s > 0.0)) throw NarxFileError(file, l.number, "scale values must be > 0");
       have_scale = true;
+      at.scale = l.number;
     } else if (key == "y0") {
       numbers(l, w, 1, 1, &m.y0);
       have_y0 = true;
+      at.y0 = l.number;
     } else if (key == "linear") {
       numbers(l, w, 1, kRegressors, m.linear.data());
       have_linear = true;
+      at.linear = l.number;
     } else if (key == "units") {
       double n;
       numbers(l, w, 1, 1, &n);
-      if (n < 0 || n > 10000 || n != std::floor(n)) throw NarxFileError(file, l.number, "units must be a whole number 0..10000");
+      if (n < 0 || n > kNarxMaxUnits || n != std::floor(n))
+        throw NarxFileError(file, l.number, "units must be a whole number 0.." + std::to_string(kNarxMaxUnits));
       declared_units = static_cast<int>(n);
+      at.units = l.number;
       m.dilation.reserve(declared_units);
     } else if (key == "unit") {
       if (declared_units < 0) throw NarxFileError(file, l.number, "'unit' before 'units'");
@@ -273,12 +363,13 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
       Regressors s;
       for (int j = 0; j < kRegressors; ++j) s[j] = values[3 + j];
       m.dilation.push_back(s);
+      at.unit.push_back(l.number);
     } else if (key == "checksum") {
       if (w.size() != 3 || w[1] != "fnv1a64" || w[2].size() != 16)
         throw NarxFileError(file, l.number, "checksum line must be 'checksum fnv1a64 <16 hex digits>'");
       std::uint64_t stored = 0;
       const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
-      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size()) throw NarxFileError(file, l.number, "bad checksum '" + std::string(w[2]) + "'");
+      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size()) throw NarxFileError(file, l.number, "bad checksum " + io::Quote(w[2]));
       const std::uint64_t actual = Fnv1a64(text.data(), l.begin);
       if (actual != stored) {
         char hex[17];
@@ -287,7 +378,7 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
       }
       have_checksum = true;
     } else {
-      throw NarxFileError(file, l.number, "unknown key '" + std::string(key) + "'");
+      throw NarxFileError(file, l.number, "unknown key " + io::Quote(key));
     }
   }
   const int last = lines.back().number;
@@ -307,6 +398,7 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   if (m.units() != declared_units)
     throw NarxFileError(file, last, "truncated file: " + std::to_string(m.units()) + " 'unit' lines, 'units' says " + std::to_string(declared_units));
   require(have_checksum, "the final 'checksum' line");
+  CheckModelNumbers(m, at, file);
   return m;
 }
 

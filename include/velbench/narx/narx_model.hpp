@@ -44,6 +44,25 @@ inline constexpr int PedalIndex(int lag) { return kInputLags + lag; }
 inline constexpr int OmegaIndex(int lag) { return 2 * kInputLags + lag; }
 inline constexpr int MomentIndex(int lag) { return 3 * kInputLags + lag - 1; }
 
+/// Limits of a model's numbers, checked when a file is read (ParseNarxModel): generous for any
+/// car, so that a file with a valid checksum but degenerate numbers (a subnormal scale, a mean of
+/// 1e308, 10000 units, an unstable output feedback) is an error naming its line instead of NaN
+/// fits or 3e8 N*m references.
+///   mean_j, scale_j      |mean| <= the regressor's limit; 1e-9 <= scale <= that limit (in its unit)
+///   y0, L_j, d_i         |x| <= kNarxMaxMoment_nm; sum_i |d_i| <= 2 kNarxMaxMoment_nm
+///   s_ij, c_i            |x| <= kNarxMaxUnitWeight (dimensionless; beyond it a unit is a step)
+///   units                0..kNarxMaxUnits (0: the linear ARX model)
+///   free run             the poles of the linear part's output feedback, a_k = L_k / scale_k on
+///                        me_nm[t-k], inside the unit circle (the sigmoid part is bounded, so the
+///                        free run stays bounded exactly when these are)
+inline constexpr double kNarxMaxSpeed_m_s = 150.0;          ///< Vx (540 km/h)
+inline constexpr double kNarxMaxPedal_pct = 100.0;          ///< SD
+inline constexpr double kNarxMaxWheelSpeed_rad_s = 1000.0;  ///< w (a 0.15 m wheel at 150 m/s)
+inline constexpr double kNarxMaxMoment_nm = 10000.0;        ///< M_e at the motor (cars: < 1500 N*m)
+inline constexpr double kNarxMinScale = 1e-9;               ///< the trainer's floor for a constant regressor
+inline constexpr double kNarxMaxUnitWeight = 1e6;
+inline constexpr int kNarxMaxUnits = 1000;
+
 /// Names of the regressors for files and reports: "vx_m_s[t-0]" ... "me_nm[t-4]".
 std::string RegressorName(int index);
 
@@ -112,6 +131,8 @@ class NarxFileError : public std::runtime_error {
 ///   units <n>
 ///   unit <i> <c_i> <d_i> <19 numbers s_i>       (n lines, i = 0..n-1 in order)
 ///   checksum fnv1a64 <16 hex digits>            (FNV-1a 64 of all bytes before this line)
+/// Lines end in \n (the writer's), \r\n or a lone \r (which change the checksum). After the
+/// checksum, the numbers are checked against the limits above.
 /// Numbers are shortest round-trip decimals (std::to_chars), so save -> load is bit-exact.
 std::string FormatNarxModel(const NarxModel& model);
 NarxModel ParseNarxModel(const std::string& text, const std::string& file_name);
