@@ -82,9 +82,8 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
   std::string buffer;
   int line_no = 0;
   bool header_done = false;
-  while (std::getline(in, buffer)) {
+  while (io::ReadLine(in, buffer)) {
     ++line_no;
-    if (!buffer.empty() && buffer.back() == '\r') buffer.pop_back();
     if (line_no == 1 && buffer.rfind("\xEF\xBB\xBF", 0) == 0) buffer.erase(0, 3);
     const std::string_view text = io::Trim(buffer);
     if (text.empty()) continue;
@@ -111,9 +110,9 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
       for (const auto cell : cells) {
         const std::string name = io::Lower(cell);
         if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
-          throw error("unknown column '" + std::string(cell) + "'; accepted: " + JoinNames(accepted));
+          throw error("unknown column " + io::Quote(cell) + "; accepted: " + JoinNames(accepted));
         }
-        if (log.Has(name)) throw error("column '" + name + "' appears twice");
+        if (log.Has(name)) throw error("column " + io::Quote(name) + " appears twice");
         log.columns.push_back(name);
       }
       std::vector<std::string> missing;
@@ -131,9 +130,9 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
     for (std::size_t c = 0; c < cells.size(); ++c) {
       double value = 0.0;
       if (!io::ParseNumber(cells[c], value)) {
-        throw error("column " + log.columns[c] + ": '" + std::string(cells[c]) + "' is not a number");
+        throw error("column " + log.columns[c] + ": " + io::Quote(cells[c]) + " is not a number");
       }
-      if (!std::isfinite(value)) throw error("column " + log.columns[c] + ": value is not finite (" + std::string(cells[c]) + ")");
+      if (!std::isfinite(value)) throw error("column " + log.columns[c] + ": value is not finite (" + io::Shorten(cells[c]) + ")");
       log.values[c].push_back(value);
     }
     log.lines.push_back(line_no);
