@@ -173,3 +173,11 @@ target_link_libraries(cli_narx_test PRIVATE nlohmann_json::nlohmann_json GTest::
 target_compile_definitions(cli_narx_test PRIVATE VELBENCH_CLI="$<TARGET_FILE:velbench>")
 add_dependencies(cli_narx_test velbench)
 gtest_discover_tests(cli_narx_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# Issue 14 input files: degenerate and malformed inputs of every line reader (maneuver, candump,
+# DBC, fit log, NARX model, drive cycle, log: CAN bus) rejected or reported with file and line.
+add_executable(input_files_test unit/input_files_validation_test.cpp)
+target_link_libraries(input_files_test PRIVATE velbench_canbus velbench_fit velbench_narx velbench_replay GTest::gtest_main velbench_warnings)
+target_compile_definitions(input_files_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(input_files_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests input_files_test)
