@@ -1,5 +1,6 @@
 #include "velbench/io/config_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -33,7 +34,10 @@ std::string NormaliseLineEndings(const std::string& text) {
 // (`? [a, b]`), which ConfigNode cannot name: both are errors here, with their lines.
 void CheckKeys(const YAML::Node& node, const std::string& path, const std::string& file, int depth) {
   const std::string where = path.empty() ? "(top level)" : path;
-  if (depth > 64) throw ConfigError(file, node.Mark().line + 1, where, "nested deeper than 64 levels");
+  if (depth > 64) {
+    throw ConfigError(file, std::max(1, node.Mark().line + 1), where.substr(0, where.find_first_of(".[")),
+                      "nested deeper than 64 levels (or an alias inside itself)");
+  }
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
       CheckKeys(node[i], path + "[" + std::to_string(i) + "]", file, depth + 1);
@@ -259,7 +263,13 @@ ConfigFile::ConfigFile(const std::string& path)
   if (!in) throw ConfigError(path, 0, "", "cannot open file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    YAML::Node node = YAML::Load(NormaliseLineEndings(text));
+    const std::vector<YAML::Node> documents = YAML::LoadAll(NormaliseLineEndings(text));
+    for (std::size_t i = 1; i < documents.size(); ++i) {
+      if (!documents[i].IsNull()) {
+        throw ConfigError(path, documents[i].Mark().line + 1, "", "a second YAML document ('---'): one per file");
+      }
+    }
+    const YAML::Node node = documents.empty() ? YAML::Node() : documents.front();
     if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
     CheckKeys(node, "", path, 0);
     root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));

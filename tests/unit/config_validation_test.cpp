@@ -75,7 +75,8 @@ void ExpectError(Load load, const std::string& file, int line, const std::string
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_EQ(e.key(), key) << e.what();
     EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).rfind(file + ":" + std::to_string(line) + ": " + key + ": ", 0), 0u) << e.what();
+    const std::string prefix = file + ":" + std::to_string(line) + ": " + (key.empty() ? "" : key + ": ");
+    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
   }
 }
 
@@ -106,6 +107,15 @@ TEST_F(ConfigValidationTest, DuplicateKeyInANestedFlowMapping) {
   const std::string text = Replace(Bench(), "pi:  {kp: 260, ki: 2050}", "pi:  {kp: 260, ki: 2050, kp: 1}");
   const std::string path = Write("dup.yaml", text);
   ExpectError([&] { LoadBenchConfig(path); }, path, LineOf(text, "kp: 1}"), "control.pi.kp", "duplicate key");
+}
+
+// Like a duplicate key, a second document would be ignored silently; an alias inside itself
+// would never end.
+TEST_F(ConfigValidationTest, SecondDocumentAndSelfAliasAreErrors) {
+  const std::string two = Write("two.yaml", "controller: LQ\n---\ncontroller: PI\n");
+  ExpectError([&] { daemon::LoadDaemonConfig(two); }, two, 3, "", "a second YAML document");
+  const std::string self = Write("self.yaml", "lcm: &x [1, *x]\n");
+  ExpectError([&] { daemon::LoadDaemonConfig(self); }, self, 1, "lcm", "an alias inside itself");
 }
 
 // --- Item 10: integers are range-checked at parse time, never wrapped by a cast.

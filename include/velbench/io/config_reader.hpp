@@ -1,8 +1,8 @@
 #pragma once
 // Location-aware YAML reading: every error names the file, the line and the full key path, and
 // keys nobody asked for are reported as unknown (a misspelt key must not be silently ignored).
-// A key given twice in one mapping and a key that is not a plain name (`? [a, b]`) are errors at
-// load; CR-LF and CR-only line endings read as LF. Numbers are read against their physical range.
+// A key given twice in one mapping, a key that is not a plain name (`? [a, b]`) and a second
+// document are errors at load; CR-LF and CR-only line endings read as LF. Numbers are read against their physical range.
 //
 // Usage:
 //   ConfigFile file("config/bench/default.yaml");          // throws ConfigError on bad YAML
