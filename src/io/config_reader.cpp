@@ -31,35 +31,43 @@ std::string NormaliseLineEndings(const std::string& text) {
 }
 
 // yaml-cpp keeps the first of two equal keys silently and accepts keys that are lists or maps
-// (`? [a, b]`), which ConfigNode cannot name: both are errors here, with their lines.
-void CheckKeys(const YAML::Node& node, const std::string& path, const std::string& file, int depth) {
-  const std::string where = path.empty() ? "(top level)" : path;
-  if (depth > 64) {
-    throw ConfigError(file, std::max(1, node.Mark().line + 1), where.substr(0, where.find_first_of(".[")),
-                      "nested deeper than 64 levels (or an alias inside itself)");
-  }
-  if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      CheckKeys(node[i], path + "[" + std::to_string(i) + "]", file, depth + 1);
+// (`? [a, b]`), which ConfigNode cannot name: both are errors here, with their lines. Aliases are
+// walked as often as they are used, so the walk is bounded in depth (an alias inside itself) and
+// in nodes (nested aliases expanding exponentially).
+struct KeyChecker {
+  static constexpr int kMaxDepth = 64;
+  static constexpr long kMaxNodes = 100000;
+  const std::string& file;
+  long nodes = 0;
+
+  void Check(const YAML::Node& node, const std::string& path, int depth) {
+    const std::string where = path.empty() ? "(top level)" : path;
+    if (depth > kMaxDepth || ++nodes > kMaxNodes) {
+      throw ConfigError(file, std::max(1, node.Mark().line + 1), where.substr(0, where.find_first_of(".[")),
+                        depth > kMaxDepth ? "nested deeper than 64 levels (or an alias inside itself)"
+                                          : "more than 100000 values (aliases expanding?)");
     }
-    return;
-  }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> first_line;
-  for (const auto& kv : node) {
-    const int line = (kv.first.Mark().line >= 0 ? kv.first.Mark() : node.Mark()).line + 1;
-    if (!kv.first.IsScalar()) {
-      throw ConfigError(file, line, where, "a key must be a plain name, not a list, a mapping or empty");
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) Check(node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+      return;
     }
-    const std::string key = kv.first.Scalar();
-    const std::string key_path = path.empty() ? key : path + "." + key;
-    const auto [it, inserted] = first_line.emplace(key, line);
-    if (!inserted) {
-      throw ConfigError(file, line, key_path, "duplicate key (first given on line " + std::to_string(it->second) + ")");
+    if (!node.IsMap()) return;
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      const int line = (kv.first.Mark().line >= 0 ? kv.first.Mark() : node.Mark()).line + 1;
+      if (!kv.first.IsScalar()) {
+        throw ConfigError(file, line, where, "a key must be a plain name, not a list, a mapping or empty");
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string key_path = path.empty() ? key : path + "." + key;
+      const auto [it, inserted] = first_line.emplace(key, line);
+      if (!inserted) {
+        throw ConfigError(file, line, key_path, "duplicate key (first given on line " + std::to_string(it->second) + ")");
+      }
+      Check(kv.second, key_path, depth + 1);
     }
-    CheckKeys(kv.second, key_path, file, depth + 1);
   }
-}
+};
 
 }  // namespace
 
@@ -271,7 +279,7 @@ ConfigFile::ConfigFile(const std::string& path)
     }
     const YAML::Node node = documents.empty() ? YAML::Node() : documents.front();
     if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
-    CheckKeys(node, "", path, 0);
+    KeyChecker{path}.Check(node, "", 0);
     root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);

@@ -110,12 +110,21 @@ TEST_F(ConfigValidationTest, DuplicateKeyInANestedFlowMapping) {
 }
 
 // Like a duplicate key, a second document would be ignored silently; an alias inside itself
-// would never end.
+// would never end, nested aliases would take exponential time.
 TEST_F(ConfigValidationTest, SecondDocumentAndSelfAliasAreErrors) {
   const std::string two = Write("two.yaml", "controller: LQ\n---\ncontroller: PI\n");
   ExpectError([&] { daemon::LoadDaemonConfig(two); }, two, 3, "", "a second YAML document");
   const std::string self = Write("self.yaml", "lcm: &x [1, *x]\n");
   ExpectError([&] { daemon::LoadDaemonConfig(self); }, self, 1, "lcm", "an alias inside itself");
+  std::ostringstream laughs;  // 10^9 values through aliases
+  laughs << "l0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 9; ++i) {
+    laughs << "l" << i << ": &l" << i << " [*l" << i - 1;
+    for (int j = 1; j < 10; ++j) laughs << ", *l" << i - 1;
+    laughs << "]\n";
+  }
+  const std::string bomb = Write("laughs.yaml", laughs.str());
+  EXPECT_THROW(daemon::LoadDaemonConfig(bomb), ConfigError);
 }
 
 // --- Item 10: integers are range-checked at parse time, never wrapped by a cast.
