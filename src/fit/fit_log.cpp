@@ -79,13 +79,14 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
 
   CsvLog log;
   log.source = path;
-  std::string buffer;
+  io::LineReader lines(in);
+  std::string_view raw;
   int line_no = 0;
   bool header_done = false;
-  while (io::ReadLine(in, buffer)) {
+  while (lines.Next(raw)) {
     ++line_no;
-    if (line_no == 1 && buffer.rfind("\xEF\xBB\xBF", 0) == 0) buffer.erase(0, 3);
-    const std::string_view text = io::Trim(buffer);
+    if (line_no == 1 && raw.starts_with("\xEF\xBB\xBF")) raw.remove_prefix(3);
+    const std::string_view text = io::Trim(raw);
     if (text.empty()) continue;
     auto error = [&](const std::string& problem) { return FitLogError(path, line_no, problem); };
     if (text.front() == '#') {

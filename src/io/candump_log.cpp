@@ -182,10 +182,11 @@ CandumpReadResult ReadCandumpLog(const std::string& path, std::string_view only_
 
   CandumpReadResult out;
   out.source = path;
-  std::string line;
+  LineReader lines(in);
+  std::string_view line;
   int line_no = 0;
   int previous_frame_line = 0;
-  while (ReadLine(in, line)) {
+  while (lines.Next(line)) {
     ++line_no;
     const std::string_view text = Trim(line);
     if (text.empty()) continue;

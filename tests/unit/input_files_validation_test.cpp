@@ -470,12 +470,13 @@ TEST(Shorten, CutsAtAWholeUtf8Character) {
 
 // --- item 16: CR-only line endings -----------------------------------------------------------------
 
-TEST(LineEndings, ReadLineAndNextLineSplitOnLfCrLfAndLoneCr) {
-  const std::string text = "a\nb\r\nc\rd\r\re";
-  const std::vector<std::string> want = {"a", "b", "c", "d", "", "e"};
+TEST(LineEndings, LineReaderAndNextLineSplitOnLfCrLfAndLoneCr) {
+  const std::string text = "a\nb\r\nc\rd\r\re\n\n\r\rf\r\r\ng";
+  const std::vector<std::string> want = {"a", "b", "c", "d", "", "e", "", "", "", "f", "", "g"};
   std::istringstream in(text);
+  io::LineReader reader(in);
   std::vector<std::string> got;
-  for (std::string l; io::ReadLine(in, l);) got.push_back(l);
+  for (std::string_view l; reader.Next(l);) got.emplace_back(l);
   EXPECT_EQ(got, want);
   std::vector<std::string> from_memory;
   std::string_view line;

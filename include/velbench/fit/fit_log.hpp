@@ -9,7 +9,7 @@
 // Common rules (all three logs):
 //   - the first significant line is the header; column names are exact (case-insensitive), in any
 //     order; unknown columns are errors (a misspelt optional column would silently drop data);
-//   - lines end in \n, \r\n or a lone \r (io::ReadLine);
+//   - lines end in \n, \r\n or a lone \r (io::LineReader);
 //   - '#' lines and blank lines are skipped; '# key: value' lines before the header are metadata
 //     (numbers only), e.g. '# mass_kg: 1528' in a coast-down log;
 //   - every cell a finite number (NaN/inf rejected with their line), every row complete;

@@ -8,7 +8,7 @@
 //   throw MyError(ErrorText(path, line, "unsorted time"));       // "path:12: unsorted time"
 //   for (std::string_view cell : SplitCells(line)) { double x; if (!ParseNumber(cell, x)) ... }
 //   throw MyError(ErrorText(path, line, Quote(cell) + " is not a number"));   // at most 40 chars
-//   while (ReadLine(in, buffer)) { ... }                          // a stream, any line ending
+//   LineReader lines(in); while (lines.Next(line)) { ... }        // a stream, any line ending
 //   for (std::size_t pos = 0; NextLine(text, pos, line);) { ... }  // text in memory, likewise
 
 #include <istream>
@@ -44,27 +44,35 @@ std::string Shorten(std::string_view s, std::size_t max_chars = kEchoMaxChars);
 /// Shorten(s, max_chars) in single quotes: "'abc'", "'abcdef...'".
 std::string Quote(std::string_view s, std::size_t max_chars = kEchoMaxChars);
 
-/// Reads the next line of `in` into `line` without its ending: "\n", "\r\n" or a lone "\r".
-/// False, like std::getline, when the stream is at its end before any character.
-bool ReadLine(std::istream& in, std::string& line);
-
-/// The line of `text` that starts at `pos`, without its ending (as ReadLine); `pos` moves to the
-/// start of the next line. False when `pos` is at the end of `text`. `ended` (optional) tells
-/// whether the line had an ending (a file's last line may not).
+/// The line of `text` that starts at `pos`, without its ending: "\n", "\r\n" or a lone "\r".
+/// `pos` moves to the start of the next line. False when `pos` is at the end of `text`. `ended`
+/// (optional) tells whether the line had an ending (a file's last line may not).
 bool NextLine(std::string_view text, std::size_t& pos, std::string_view& line, bool* ended = nullptr);
 
-/// The significant lines of a text stream (split by ReadLine: \n, CRLF from spreadsheets, a lone
+/// The lines of a stream without their endings, split as NextLine splits (std::getline alone
+/// reads a CR-only file as one line). Each line stays valid until the next call.
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : in_(in) {}
+  bool Next(std::string_view& line);
+
+ private:
+  std::istream& in_;
+  std::string chunk_;    // the stream up to its next '\n', which may hold lone-CR lines
+  std::size_t pos_ = 0;  // where the next line starts in chunk_
+};
+
+/// The significant lines of a text stream (split by LineReader: \n, CRLF from spreadsheets, a lone
 /// CR), a UTF-8 BOM removed, each line trimmed, blank lines and '#' comments skipped. line() is
 /// the 1-based number of the last one.
 class SignificantLines {
  public:
-  explicit SignificantLines(std::istream& in) : in_(in) {}
+  explicit SignificantLines(std::istream& in) : lines_(in) {}
   bool Next(std::string_view& text);
   int line() const { return line_; }
 
  private:
-  std::istream& in_;
-  std::string buffer_;
+  LineReader lines_;
   int line_ = 0;
 };
 
