@@ -2,6 +2,7 @@ add_executable(velbench
   velbench/main.cpp
   velbench/analyze_command.cpp
   velbench/json_format.cpp
+  velbench/run_verdict.cpp
   velbench/scenario_command.cpp
   velbench/replay_command.cpp
   velbench/bench_replay_command.cpp

@@ -37,6 +37,8 @@ target_link_libraries(velbench_scenario PUBLIC velbench_core PRIVATE velbench_wa
 add_library(velbench_vehicle
   vehicle/battery.cpp
   vehicle/powertrain.cpp
+  vehicle/tire.cpp
+  vehicle/result_checks.cpp
   vehicle/street_model.cpp
   vehicle/energy_meter.cpp
   vehicle/virtual_vehicle.cpp

@@ -24,7 +24,7 @@ velbench_unit_test(vehicle_test unit/battery_test.cpp unit/vehicle_blocks_test.c
 add_executable(integration_test integration/single_wheel_loop_test.cpp integration/cli_analyze_test.cpp
                integration/scenarios_test.cpp integration/cli_scenario_test.cpp
                integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp
-               integration/cli_bench_replay_test.cpp)
+               integration/cli_bench_replay_test.cpp integration/result_validity_test.cpp)
 target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_lcm nlohmann_json::nlohmann_json
                       GTest::gtest_main velbench_warnings)
 target_compile_definitions(integration_test PRIVATE

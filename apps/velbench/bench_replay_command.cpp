@@ -24,7 +24,9 @@
 #include "velbench/replay/lcm_replay_recorder.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
 #include "velbench/replay/vel_replay.hpp"
+#include "velbench/core/exit_codes.hpp"
 #include "velbench/replay_command.hpp"
+#include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
 
@@ -201,7 +203,9 @@ int RunBenchReplay(const ReplayOptions& o) {
   progress.Done();
   if (lcm) lcm->Finish(r);
   const std::string controller = control::ToString(opt.controller);
-  const nlohmann::json summary = Json(r, controller, setup.step_s);
+  nlohmann::json summary = Json(r, controller, setup.step_s);
+  summary["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(r.bench_energy);
+  const RunVerdict verdict = JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
 
   // The CSV: asked for, or a temporary one for the report.
   std::string csv = o.csv;
@@ -227,8 +231,10 @@ int RunBenchReplay(const ReplayOptions& o) {
     if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());
     if (!o.report.empty()) std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");
   }
-  if (r.interrupted) return kExitInterrupted;
-  return report_status == 0 ? 0 : 1;
+  std::fflush(stdout);
+  PrintVerdict(verdict);
+  if (verdict.exit_code() != core::kExitOk) return verdict.exit_code();
+  return report_status == 0 ? core::kExitOk : core::kExitError;
 }
 
 }  // namespace velbench::app

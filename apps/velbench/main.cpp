@@ -10,6 +10,7 @@
 #include "velbench/fit_command.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
+#include "velbench/core/exit_codes.hpp"
 #include "velbench/io/config_reader.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/io/candump_log.hpp"
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int status = app.exit(e);  // --help and --version: 0; a bad flag: bad input
+    return status == 0 ? velbench::core::kExitOk : velbench::core::kExitBadInput;
   }
   try {
     if (app.got_subcommand("analyze")) return velbench::app::RunAnalyze(analyze);
@@ -68,28 +70,31 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("fit")) return velbench::app::RunFitCommand(fit);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::io::ManeuverFileError& e) {
     std::fprintf(stderr, "velbench: maneuver file error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::io::DbcError& e) {
     std::fprintf(stderr, "velbench: DBC error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::io::CandumpError& e) {
     std::fprintf(stderr, "velbench: candump log error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::narx::NarxFileError& e) {
     std::fprintf(stderr, "velbench: NARX model error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::can::CanBusError& e) {
     std::fprintf(stderr, "velbench: CAN error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
   } catch (const velbench::io::ConfigError& e) {
     std::fprintf(stderr, "velbench: configuration error: %s\n", e.what());
-    return 2;
+    return velbench::core::kExitBadInput;
+  } catch (const std::invalid_argument& e) {  // a flag or a value rejected before the run
+    std::fprintf(stderr, "velbench: error: %s\n", e.what());
+    return velbench::core::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "velbench: error: %s\n", e.what());
-    return 1;
+    return velbench::core::kExitError;
   }
-  return 0;
+  return velbench::core::kExitOk;
 }

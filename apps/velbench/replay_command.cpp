@@ -1,5 +1,6 @@
 #include "velbench/replay_command.hpp"
 
+#include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
 
@@ -49,6 +50,8 @@ nlohmann::json StreetJson(const vehicle::StreetSummary& s) {
           {"battery_current_a", {{"min", s.min_current_a}, {"max", s.max_current_a}}},
           {"voltage_limited_steps", s.voltage_limited_steps},
           {"motor_limited_steps", s.motor_limited_steps},
+          {"friction_limit_steps", s.friction_limit_steps},
+          {"soc_range", {{"min", s.min_soc}, {"max", s.max_soc}}},
           {"interrupted", s.interrupted},
           {"max_speed_error_kmh", s.max_speed_error_kmh},
           {"tolerance_violations", s.tolerance_violations}};
@@ -77,6 +80,9 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   }
   if (s.motor_limited_steps) std::printf("  motor at its limit      %lld steps\n", s.motor_limited_steps);
   std::printf("  energy balance          closes to %.1e (battery = wheel + losses + aux)\n", s.BalanceResidual());
+  if (s.friction_limit_steps && s.mode == "forward") {
+    std::printf("  tires sliding           %lld steps (slip beyond the peak)\n", s.friction_limit_steps);
+  }
   if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
 }
 
@@ -112,15 +118,18 @@ int RunReplay(const ReplayOptions& o) {
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);
   progress.Done();
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
+  nlohmann::json j = StreetJson(s);
+  const RunVerdict verdict = JudgeRun(j, vehicle::CheckStreetResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
-    nlohmann::json j = StreetJson(s);
     if (!o.csv.empty()) j["csv"] = o.csv;
     std::cout << j.dump(2) << "\n";
   } else {
     PrintStreet(s);
     if (!o.csv.empty()) std::printf("  time series             %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
-  return s.interrupted ? kExitInterrupted : 0;
+  std::fflush(stdout);
+  PrintVerdict(verdict);
+  return verdict.exit_code();
 }
 
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {

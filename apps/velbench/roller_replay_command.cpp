@@ -16,6 +16,7 @@
 #include "velbench/io/vehicle_config.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/roller/roller_dyno.hpp"
+#include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
 
@@ -110,29 +111,31 @@ int RunRollerReplay(const ReplayOptions& o) {
   const roller::RollerSummary s = roller::RunRollerDyno(vehicle, cycle, opt, o.csv.empty() ? nullptr : &series);
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   const auto& e = s.energy;
+  nlohmann::json j = {
+      {"bench", "roller"}, {"vehicle", s.vehicle}, {"cycle", s.cycle}, {"friction", s.friction},
+      {"step_s", s.step_s}, {"steps", s.steps}, {"duration_s", s.duration_s}, {"distance_m", s.distance_m},
+      {"battery_energy_j", s.battery_j}, {"battery_energy_wh", s.battery_j / 3600.0},
+      {"mean_battery_power_w", s.mean_battery_power_w}, {"consumption_wh_per_km", s.consumption_wh_per_km},
+      {"final_soc", s.final_soc},
+      {"energy", {{"wheel_j", e.wheel_j}, {"wheel_traction_j", e.wheel_traction_j}, {"wheel_braking_j", e.wheel_braking_j},
+                  {"regen_j", e.regen_j}, {"loss_gear_j", e.loss_gear_j}, {"loss_motor_j", e.loss_motor_j},
+                  {"loss_inverter_j", e.loss_inverter_j}, {"loss_battery_j", e.loss_battery_j}, {"aux_j", e.aux_j}}},
+      {"roller", {{"radius_m", opt.geometry.roller_radius_m}, {"patch_length_m", s.roller_patch_length_m},
+                  {"rr_factor", s.roller_rr_factor}, {"rr_roller_j", s.rr_roller_j}, {"rr_flat_j", s.rr_flat_j},
+                  {"restraint_height_m", opt.restraint_height_m}, {"max_restraint_force_n", s.max_restraint_force_n},
+                  {"min_front_axle_load_n", s.min_front_axle_load_n}, {"traction_limit_steps", s.traction_limit_steps}}},
+      {"road_load", {{"source", s.road_load_source}, {"f0_n", s.road_load.f0_n}, {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
+                     {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
+      {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
+      {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
+      {"street", {{"compared", s.street_compared}, {"battery_energy_j", s.street_battery_j},
+                  {"mean_battery_power_w", s.street_mean_battery_power_w}, {"power_rmse_w", s.deviation.rmse_w},
+                  {"power_mean_diff_w", s.deviation.mean_w}, {"power_pearson", s.deviation.pearson},
+                  {"energy_diff_pct", s.deviation.energy_diff_pct}, {"samples", s.deviation.samples}}},
+      {"wall_s", s.wall_s}, {"street_wall_s", s.street_wall_s}, {"interrupted", s.interrupted}};
+  j["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(e);
+  const RunVerdict verdict = JudgeRun(j, roller::CheckRollerResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
-    nlohmann::json j = {
-        {"bench", "roller"}, {"vehicle", s.vehicle}, {"cycle", s.cycle}, {"friction", s.friction},
-        {"step_s", s.step_s}, {"steps", s.steps}, {"duration_s", s.duration_s}, {"distance_m", s.distance_m},
-        {"battery_energy_j", s.battery_j}, {"battery_energy_wh", s.battery_j / 3600.0},
-        {"mean_battery_power_w", s.mean_battery_power_w}, {"consumption_wh_per_km", s.consumption_wh_per_km},
-        {"final_soc", s.final_soc},
-        {"energy", {{"wheel_j", e.wheel_j}, {"wheel_traction_j", e.wheel_traction_j}, {"wheel_braking_j", e.wheel_braking_j},
-                    {"regen_j", e.regen_j}, {"loss_gear_j", e.loss_gear_j}, {"loss_motor_j", e.loss_motor_j},
-                    {"loss_inverter_j", e.loss_inverter_j}, {"loss_battery_j", e.loss_battery_j}, {"aux_j", e.aux_j}}},
-        {"roller", {{"radius_m", opt.geometry.roller_radius_m}, {"patch_length_m", s.roller_patch_length_m},
-                    {"rr_factor", s.roller_rr_factor}, {"rr_roller_j", s.rr_roller_j}, {"rr_flat_j", s.rr_flat_j},
-                    {"restraint_height_m", opt.restraint_height_m}, {"max_restraint_force_n", s.max_restraint_force_n},
-                    {"min_front_axle_load_n", s.min_front_axle_load_n}, {"traction_limit_steps", s.traction_limit_steps}}},
-        {"road_load", {{"source", s.road_load_source}, {"f0_n", s.road_load.f0_n}, {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
-                       {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
-        {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
-        {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
-        {"street", {{"compared", s.street_compared}, {"battery_energy_j", s.street_battery_j},
-                    {"mean_battery_power_w", s.street_mean_battery_power_w}, {"power_rmse_w", s.deviation.rmse_w},
-                    {"power_mean_diff_w", s.deviation.mean_w}, {"power_pearson", s.deviation.pearson},
-                    {"energy_diff_pct", s.deviation.energy_diff_pct}, {"samples", s.deviation.samples}}},
-        {"wall_s", s.wall_s}, {"street_wall_s", s.street_wall_s}, {"interrupted", s.interrupted}};
     if (!o.csv.empty()) j["csv"] = o.csv;
     std::cout << j.dump(2) << "\n";
   } else {
@@ -156,7 +159,9 @@ int RunRollerReplay(const ReplayOptions& o) {
     if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s\n", s.duration_s);
     if (!o.csv.empty()) std::printf("  time series             %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
-  return s.interrupted ? kExitInterrupted : 0;
+  std::fflush(stdout);
+  PrintVerdict(verdict);
+  return verdict.exit_code();
 }
 
 }  // namespace velbench::app

@@ -1,5 +1,7 @@
 #include "velbench/scenario_command.hpp"
 
+#include "velbench/core/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -82,6 +84,7 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
     PrintSummary(r);
     if (!o.csv.empty()) std::printf("  time series                 %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
+  if (r.tripped) return core::kExitSafetyTrip;  // the summary says why and when
   return r.interrupted ? kExitInterrupted : 0;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <string>
 
+#include "velbench/core/exit_codes.hpp"
 #include "velbench/core/stop_token.hpp"
 
 namespace CLI { class App; }
@@ -23,7 +24,7 @@ struct ScenarioCommandOptions {
 };
 
 /// Exit status of a run stopped by SIGINT/SIGTERM (its output and summary are complete).
-constexpr int kExitInterrupted = 130;
+inline constexpr int kExitInterrupted = core::kExitInterrupted;
 
 /// `velbench scenario`: runs a named scenario of ch. 4.3.4-4.3.7 and prints its summary.
 int RunScenarioCommand(const ScenarioCommandOptions& options);

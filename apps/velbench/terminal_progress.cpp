@@ -21,9 +21,21 @@ void TerminalProgress::Done() {
 }
 
 void TerminalProgress::Update(double f) {
-  if (!enabled_) return;
+  if (!enabled_ && estimated_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (elapsed < 1.0 || f <= 0.0) return;
+  if (!estimated_) {
+    estimated_ = true;
+    const double total_s = elapsed / f;
+    if (total_s > kLongRunNotice_s) {
+      char rate[64] = "";
+      if (simulated_s_ > 0.0) std::snprintf(rate, sizeof rate, " (%.3g s simulated at %.0fx real time)", simulated_s_, simulated_s_ / total_s);
+      std::fprintf(stderr, "%svelbench: %s: expected wall time about %.1f %s%s; Ctrl-C stops it with complete outputs and a partial summary\n",
+                   shown_ ? "\n" : "", label_.c_str(), total_s >= 7200.0 ? total_s / 3600.0 : total_s / 60.0,
+                   total_s >= 7200.0 ? "h" : "min", rate);
+    }
+  }
+  if (!enabled_) return;
   const int width = 30;
   const int filled = static_cast<int>(f * width);
   char bar[width + 1];

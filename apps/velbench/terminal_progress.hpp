@@ -1,6 +1,8 @@
 #pragma once
 // A progress bar on stderr: only when stderr is a terminal, not --quiet, and once the run has
 // taken more than a second; shows percent, rate and the estimated time left, and clears itself.
+// Whatever the terminal and --quiet, a run whose expected wall time (measured over its first
+// second) exceeds kLongRunNotice_s says so once on stderr, with how to stop it.
 
 #include <chrono>
 #include <string>
@@ -20,9 +22,11 @@ class TerminalProgress final : public core::ProgressSink {
   void Done();
 
  private:
+  static constexpr double kLongRunNotice_s = 180.0;
   std::string label_;
   bool enabled_;
   bool shown_ = false;
+  bool estimated_ = false;  // the long-run notice was considered (once)
   double simulated_s_ = 0.0;
   std::chrono::steady_clock::time_point start_;
 };

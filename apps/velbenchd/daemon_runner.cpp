@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "velbench/core/exit_codes.hpp"
 #include "velbench/bench_status_t.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/can/can_receiver.hpp"
@@ -417,7 +418,7 @@ int RunDaemon(const DaemonRunOptions& o) {
     std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", s.distance_m, s.energy_j / 3.6e6, s.soc);
     if (s.tripped) std::printf("  safe state          %s\n", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason));
   }
-  return 0;
+  return s.tripped ? core::kExitSafetyTrip : core::kExitOk;
 }
 
 }  // namespace velbench::app

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "daemon_runner.hpp"
+#include "velbench/core/exit_codes.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/can/can_receiver.hpp"
 #include "velbench/daemon/daemon_config.hpp"
@@ -40,7 +41,12 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-log", lcm_log, "also write every published message to this LCM log");
   app.add_option("--sim-idle-timeout", o.sim_idle_timeout_s, "sim clock: end after this many wall seconds without frames (5)");
   app.add_flag("--json", o.json, "print the summary as JSON");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // --help and --version: 0; a bad flag: bad input
+    return status == 0 ? velbench::core::kExitOk : velbench::core::kExitBadInput;
+  }
   try {
     o.config = velbench::daemon::LoadDaemonConfig(config);
     if (!can_url.empty()) o.config.can_url = can_url;
@@ -57,8 +63,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "velbenchd: CAN error: %s\n", e.what());
   } catch (const velbench::can::SignalLookupError& e) {
     std::fprintf(stderr, "velbenchd: DBC error: %s\n", e.what());
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "velbenchd: error: %s\n", e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "velbenchd: error: %s\n", e.what());
+    return velbench::core::kExitError;
   }
-  return 2;
+  return velbench::core::kExitBadInput;
 }

@@ -22,6 +22,16 @@ namespace fs = std::filesystem;
 constexpr double kClass2ThreePhaseEnd_s = 1477.0;
 constexpr const char* kClass2ThreePhase = "wltc_class2_3phase";
 
+// Physical limits of a drive cycle (docs/drive-cycles.md). Time: |t| <= 1e9 s (31.7 years; a
+// longer cycle is a typo and its step count would overflow). Speed: <= 500 km/h. Grade: the
+// steepest public roads are about 35-37 %; 45 % (24.2 degrees) is beyond what a road car climbs.
+constexpr double kMaxAbsTime_s = 1e9;
+constexpr double kMaxSpeed_m_s = 500.0 / 3.6;
+constexpr double kMaxGradePct = 45.0;
+const double kMaxSlope_rad = std::atan(kMaxGradePct / 100.0);
+
+std::string GradeText(double slope_rad) { return FormatShortest(std::round(1000.0 * std::tan(slope_rad)) / 10.0) + " %"; }
+
 enum class Quantity { kTime, kSpeed, kRoad };
 enum class Road { kNone, kSlopePct, kSlopeRad, kElevation };
 
@@ -87,13 +97,21 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 // Elevation -> slope angle per interval, over the distance travelled in it (trapezoidal, the same
 // rule as DistanceM). Where the vehicle stands (zero distance) the gradient is undefined: 0 there.
 // Each interval's slope is stored at the sample that starts it; the last sample repeats the last
-// interval's slope.
-std::vector<double> SlopeFromElevation(const std::vector<double>& t, const std::vector<double>& v,
-                                       const std::vector<double>& h) {
+// interval's slope. A grade beyond kMaxGradePct is an error naming the row that ends the interval.
+std::vector<double> SlopeFromElevation(const std::string& path, const std::vector<int>& lines, const std::vector<double>& t,
+                                       const std::vector<double>& v, const std::vector<double>& h) {
   std::vector<double> slope(t.size(), 0.0);
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const double ds = 0.5 * (v[i] + v[i + 1]) * (t[i + 1] - t[i]);
     slope[i] = ds > 0.0 ? std::atan((h[i + 1] - h[i]) / ds) : 0.0;
+    if (std::abs(slope[i]) > kMaxSlope_rad) {
+      throw DriveCycleError(path, lines[i + 1],
+                            "elevation_m: " + FormatShortest(h[i]) + " -> " + FormatShortest(h[i + 1]) + " m over " +
+                                FormatShortest(std::round(10.0 * ds) / 10.0) + " m travelled (line " +
+                                std::to_string(lines[i]) + " to this one) is a grade of " + GradeText(slope[i]) +
+                                "; grades beyond " + FormatShortest(kMaxGradePct) +
+                                " % are more than a car climbs (a typo, or elevation noise to smooth)");
+    }
   }
   slope.back() = slope[slope.size() - 2];
   return slope;
@@ -165,6 +183,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   std::vector<const ColumnKind*> kinds;  // per header column
   int time_col = -1, speed_col = -1, road_col = -1;
   std::vector<double> t, v, road;
+  std::vector<int> lines_of_rows;  // the file line of each sample, for errors found after reading
   std::string prev_time_text;
   int prev_line = 0;
 
@@ -233,18 +252,25 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       const ColumnKind& kind = *kinds[i];
       if (static_cast<int>(i) == time_col) {
         time = x * kind.to_si;
+        if (!(std::abs(time) <= kMaxAbsTime_s)) {
+          throw error(column + ": " + Shorten(cells[i]) + " is " + FormatShortest(time) +
+                      " s; times must lie within +-1e9 s (31.7 years)");
+        }
       } else if (static_cast<int>(i) == speed_col) {
         if (x < 0.0) {
           throw error(column + ": " + Shorten(cells[i]) + " is negative; speed must be >= 0");
         }
         speed = x * kind.to_si;
-      } else if (kind.road == Road::kSlopePct) {
-        road_value = std::atan(x / 100.0);
-      } else if (kind.road == Road::kSlopeRad) {
-        if (!(std::abs(x) < std::numbers::pi / 2)) {
-          throw error(column + ": " + Shorten(cells[i]) + " is not an angle within (-pi/2, pi/2)");
+        if (!(speed <= kMaxSpeed_m_s)) {
+          throw error(column + ": " + Shorten(cells[i]) + " is above 500 km/h, more than a road vehicle drives");
         }
-        road_value = x;
+      } else if (kind.road == Road::kSlopePct || kind.road == Road::kSlopeRad) {
+        road_value = kind.road == Road::kSlopePct ? std::atan(x / 100.0) : x;
+        if (!(std::abs(road_value) <= kMaxSlope_rad)) {
+          throw error(column + ": " + Shorten(cells[i]) + " is a grade of " +
+                      (std::abs(x) < std::numbers::pi / 2 || kind.road == Road::kSlopePct ? GradeText(road_value) : "over 100 %") +
+                      "; grades beyond " + FormatShortest(kMaxGradePct) + " % are more than a car climbs");
+        }
       } else {
         road_value = x;  // elevation: turned into slope once all speeds are known
       }
@@ -257,6 +283,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
     }
     prev_time_text = time_text;
     prev_line = line_no;
+    lines_of_rows.push_back(line_no);
     t.push_back(time);
     v.push_back(speed);
     if (road_col >= 0) road.push_back(road_value);
@@ -273,7 +300,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   c.source = path;
   if (road_col >= 0) {
     const bool elevation = kinds[static_cast<std::size_t>(road_col)]->road == Road::kElevation;
-    c.slope_rad = elevation ? SlopeFromElevation(t, v, road) : std::move(road);
+    c.slope_rad = elevation ? SlopeFromElevation(path, lines_of_rows, t, v, road) : std::move(road);
   }
   c.time_s = std::move(t);
   c.speed_mps = std::move(v);

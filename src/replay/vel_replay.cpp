@@ -1,3 +1,4 @@
+#include "velbench/core/step_count.hpp"
 #include "velbench/replay/vel_replay.hpp"
 
 #include <algorithm>
@@ -90,12 +91,13 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   vehicle::EnergyMeter reference_meter(vehicle, h, meter_options);
   const bool reference_soc = !ref.soc.empty();
   const double duration = ref.duration_s;
-  const auto steps = static_cast<long long>(std::floor(duration / h + 1e-9));
+  const long long steps = core::StepCount(duration, h, "bench replay of '" + ref.name + "'");
   const long long compare_every = EverySteps(o.compare_rate_hz, h);
   const long long record_every = EverySteps(o.record_rate_hz, h);
   // Street side (s_) and bench side (b_) at the comparison rate.
   std::vector<double> s_wl, s_wr, s_m, s_p, b_wl, b_wr, b_m, b_p;
   const auto samples = static_cast<std::size_t>(steps / compare_every + 1);
+  core::RequireFitsInMemory(8.0 * sizeof(double) * static_cast<double>(samples), "bench replay of '" + ref.name + "'");
   for (auto* v : {&s_wl, &s_wr, &s_m, &s_p, &b_wl, &b_wr, &b_m, &b_p}) v->reserve(samples);
   const auto& columns = ReplaySeriesColumns();
   r.series.columns = columns;
@@ -187,6 +189,8 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   r.drive_moment = Compare(s_m, b_m);
   r.mech_power = Compare(s_p, b_p);
   r.bench_energy_j = bench_meter.energy().battery_j;
+  r.bench_energy = bench_meter.energy();
+  r.bench_meter_stats = bench_meter.stats();
   r.final_soc_bench = bench_meter.battery().soc;
   r.reference_chain_energy_j = reference_meter.energy().battery_j;
   const bool whole_street_run = ref.has_street_energy && r.steps == steps && !ref.interrupted;
@@ -197,6 +201,29 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   r.trip_reason = bench::ToString(monitor.reason());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
+}
+
+}  // namespace velbench::replay
+
+namespace velbench::replay {
+
+vehicle::ResultCheck CheckReplayResult(const VelReplayResult& r) {
+  vehicle::ResultCheck out;
+  vehicle::CheckEnergyFigures(r.bench_energy, r.bench_meter_stats, "bench energy", out);
+  for (const SignalMetrics* m : {&r.wheel_speed_fl, &r.wheel_speed_fr, &r.drive_moment, &r.mech_power}) {
+    if (m->samples > 1 && !(std::isfinite(m->pearson) && std::isfinite(m->rmse))) {
+      out.Add("bench replay: a bench-vs-reference metric is not finite (NaN or inf)");
+      break;
+    }
+  }
+  for (double x : {r.street_energy_j, r.bench_energy_j, r.energy_diff_pct, r.final_soc_street, r.final_soc_bench,
+                   r.drive_moment_peak_nm}) {
+    if (!std::isfinite(x)) {
+      out.Add("bench replay: a summary figure is not finite (NaN or inf)");
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace velbench::replay

@@ -1,3 +1,4 @@
+#include "velbench/core/step_count.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 
 #include <algorithm>
@@ -179,7 +180,7 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   const RoadLoadCoefficients rls = s.road_load;
   const auto wall_start = std::chrono::steady_clock::now();  // the roller run alone
   const double patch = s.roller_patch_length_m;
-  const auto steps = static_cast<long long>(std::floor(cycle.duration_s() / h + 1e-9));
+  const long long steps = core::StepCount(cycle.duration_s(), h, "roller on '" + cycle.name + "'");
   s.steps = steps;
   s.duration_s = static_cast<double>(steps) * h;
 
@@ -346,6 +347,7 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   s.distance_m = meter.stats().distance_m;
   s.consumption_wh_per_km = s.distance_m > 0.0 ? s.battery_j / 3600.0 / (s.distance_m / 1000.0) : 0.0;
   s.final_soc = b.soc;
+  s.meter_stats = meter.stats();
   const double n_steps = static_cast<double>(std::max(1LL, s.steps));
   s.rms_slip = std::sqrt(slip_sq / n_steps);
   s.speed_rmse_kmh = 3.6 * std::sqrt(speed_err_sq / n_steps);
@@ -360,6 +362,23 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
     }
   }
   return s;
+}
+
+}  // namespace velbench::roller
+
+namespace velbench::roller {
+
+vehicle::ResultCheck CheckRollerResult(const RollerSummary& s) {
+  vehicle::ResultCheck out;
+  vehicle::CheckEnergyFigures(s.energy, s.meter_stats, "roller energy", out);
+  for (double x : {s.battery_j, s.consumption_wh_per_km, s.final_soc, s.max_slip, s.min_slip, s.rms_slip,
+                   s.speed_rmse_kmh, s.max_speed_error_kmh}) {
+    if (!std::isfinite(x)) {
+      out.Add("roller: a summary figure is not finite (NaN or inf)");
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace velbench::roller

@@ -130,6 +130,17 @@ double Battery::OcvDischargeCell(const BatteryParams& p, double soc, double temp
          temperature_C * p.dVoc_dis_dT;
 }
 
+double Battery::EmptySoc(const BatteryParams& p, double temperature_C) {
+  if (OcvDischargeCell(p, 0.0, temperature_C) >= p.cell_v_min) return 0.0;
+  double lo = 0.0, hi = kSocMaxForModel;  // OCV(lo) < v_min; the OCV rises with the SOC
+  if (OcvDischargeCell(p, hi, temperature_C) < p.cell_v_min) return 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (OcvDischargeCell(p, mid, temperature_C) < p.cell_v_min ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 // (2.66) with b2 = +35 in exp(-b2 SOC): the printed -35 grows to ~1e15 V at SOC = 1 (§15 item 12).
 double Battery::OcvChargeCell(const BatteryParams& p, double soc, double temperature_C) {
   const double s = ClampSoc(soc);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "velbench/vehicle/result_checks.hpp"
+
 namespace velbench::vehicle {
 
 EnergyMeter::EnergyMeter(const VehicleParams& v, double step_s, const EnergyMeterOptions& o)
@@ -12,7 +14,10 @@ EnergyMeter::EnergyMeter(const VehicleParams& v, double step_s, const EnergyMete
       load_every_(std::max(1LL, std::llround(std::max(o.load_step_s, step_s) / step_s))),
       battery_every_(std::max(1LL, std::llround(std::max(o.battery_step_s, step_s) / step_s))),
       battery_(v.battery, v.initial_soc, v.ambient_K),
-      b_(battery_.StepPower(0.0, 0.0)) {}  // the state at t = 0, for the first records
+      b_(battery_.StepPower(0.0, 0.0)) {  // the state at t = 0, for the first records
+  RequireChargedBattery(v);
+  stats_.min_soc = stats_.max_soc = b_.soc;
+}
 
 void EnergyMeter::Finish() {
   CloseLoadInterval();
@@ -53,6 +58,8 @@ void EnergyMeter::CloseBatteryInterval() {
   stats_.max_voltage_v = std::max(stats_.max_voltage_v, b_.voltage_v);
   stats_.max_current_a = std::max(stats_.max_current_a, b_.current_a);
   stats_.min_current_a = std::min(stats_.min_current_a, b_.current_a);
+  stats_.min_soc = std::min(stats_.min_soc, b_.soc);
+  stats_.max_soc = std::max(stats_.max_soc, b_.soc);
   battery_power_sum_ = battery_time_ = 0.0;
   battery_count_ = 0;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -11,11 +12,13 @@
 #include "velbench/core/arkode_integrator.hpp"
 #include "velbench/core/flush_denormals.hpp"
 #include "velbench/core/friction_brake.hpp"
+#include "velbench/core/step_count.hpp"
 #include "velbench/vehicle/battery.hpp"
 #include "velbench/vehicle/cycle_trace.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
 #include "velbench/vehicle/magic_formula_table.hpp"
 #include "velbench/vehicle/powertrain.hpp"
+#include "velbench/vehicle/result_checks.hpp"
 #include "velbench/vehicle/road_load.hpp"
 #include "velbench/vehicle/tire.hpp"
 
@@ -89,8 +92,10 @@ class WheelTireSystem {
     for (int i = 0; i < 2; ++i) {
       const TransientTire& t = *tires[i];
       const int w = idx[i][0], u = idx[i][1];
-      if (!in.forward && i == undriven) {
-        const double kappa = -inertia[i] * in.accel_m_s2 / (r_ * r_) * inv_c_;
+      if (!in.forward) {
+        // Backward: both axles quasi-static (see QuasiStaticSlip).
+        const double kappa = i == undriven ? -inertia[i] * in.accel_m_s2 / (r_ * r_) * inv_c_
+                                           : QuasiStaticSlip(i, moments[i], inertia[i], in.accel_m_s2);
         const double v_next = V + h * in.accel_m_s2;
         x[w] = v_next * (1.0 + kappa) / r_;
         x[u] = kappa * t.sigma_m();
@@ -141,6 +146,49 @@ class WheelTireSystem {
     quasi_static_undriven_ = !in.forward;
   }
 
+  // Backward mode, driven axle: the slip at which the tire transmits what the prescribed motion
+  // needs, J_W w' = M - F_x r with w' = a / r, on the rising branch of the Magic Formula (Newton
+  // on the table, bisection as the safeguard). Beyond the tire's peak the slip holds the peak and
+  // the step counts as beyond the friction limit. Solved once per held (moment, acceleration).
+  double QuasiStaticSlip(int i, double moment_nm, double inertia_kgm2, double accel_m_s2) {
+    if (moment_nm == qs_moment_[i] && accel_m_s2 == qs_accel_[i]) {
+      beyond_friction_ = beyond_friction_ || qs_beyond_[i];
+      return qs_kappa_[i];
+    }
+    const MagicFormulaCurve& curve = mf_.curve();
+    const double force = (moment_nm - inertia_kgm2 * accel_m_s2 / r_) / r_;
+    const double k_peak = curve.peak_slip();
+    double kappa = 0.0;
+    const bool beyond = std::isfinite(k_peak) && std::abs(force) >= curve.peak_force_n();
+    if (beyond) {
+      kappa = std::copysign(k_peak, force);
+    } else {
+      double lo = std::isfinite(k_peak) ? -k_peak : -1e3, hi = -lo;
+      kappa = std::clamp(force * inv_c_, lo, hi);
+      for (int it = 0; it < 60; ++it) {
+        double f = 0.0, df = 0.0;
+        mf_.Evaluate(kappa, &f, &df);
+        const double err = f - force;
+        if (std::abs(err) <= 1e-9 * v_.tire.D_x_n) break;
+        (err > 0.0 ? hi : lo) = kappa;
+        const double newton = df > 0.0 ? kappa - err / df : 0.5 * (lo + hi);
+        kappa = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+      }
+    }
+    qs_moment_[i] = moment_nm;
+    qs_accel_[i] = accel_m_s2;
+    qs_kappa_[i] = kappa;
+    qs_beyond_[i] = beyond;
+    beyond_friction_ = beyond_friction_ || beyond;
+    return kappa;
+  }
+  /// True once per step in which a driven wheel needed more than the tire's peak force.
+  bool TakeBeyondFriction() {
+    const bool b = beyond_friction_;
+    beyond_friction_ = false;
+    return b;
+  }
+
   void EndOfStep(State& x) {
     if (have_step_slip_) {  // the fixed-step path: reuse the slip of the step
       // The quasi-steady undriven axle of the backward mode has no relaxation state to update.
@@ -155,6 +203,8 @@ class WheelTireSystem {
   }
 
   double front_slip() const { return front_.slip(); }
+  /// Forward mode: a tire's slip beyond its peak (sliding: locked or spinning).
+  bool AnyTireSliding() const { return mf_.curve().BeyondPeak(front_.slip()) || mf_.curve().BeyondPeak(rear_.slip()); }
   double j_front() const { return j_front_; }
   double j_rear() const { return j_rear_; }
 
@@ -168,6 +218,10 @@ class WheelTireSystem {
   double inv_j_[2] = {0.0, 0.0}, inv_c_ = 0.0;
   bool have_step_slip_ = false;
   bool quasi_static_undriven_ = false;
+  double qs_moment_[2] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double qs_accel_[2] = {0.0, 0.0}, qs_kappa_[2] = {0.0, 0.0};
+  bool qs_beyond_[2] = {false, false};
+  bool beyond_friction_ = false;
 };
 
 
@@ -180,12 +234,7 @@ const std::vector<std::string> kColumns = {
 
 }  // namespace
 
-double StreetSummary::BalanceResidual() const {
-  const StreetEnergy& e = energy;
-  const double rhs = e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j +
-                     e.loss_battery_j + e.aux_j;
-  return std::abs(e.battery_j - rhs) / std::max(std::abs(e.battery_j), 1e-300);
-}
+double StreetSummary::BalanceResidual() const { return EnergyBalanceResidual(energy); }
 
 StreetModel::StreetModel(const VehicleParams& vehicle, const StreetOptions& options) : v_(vehicle), o_(options) {
   if (!(o_.step_s > 0.0) || o_.step_s > 1.0) throw std::invalid_argument("street model step must be in (0, 1] s");
@@ -225,13 +274,14 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   s.step_s = h;
   s.initial_soc = v_.initial_soc;
   s.cycle_distance_m = cycle.DistanceM();
-  const auto steps = static_cast<long long>(std::floor(cycle.duration_s() / h + 1e-9));
+  const long long steps = core::StepCount(cycle.duration_s(), h, "street model on '" + cycle.name + "'");
   s.steps = steps;
   s.duration_s = static_cast<double>(steps) * h;
 
   CycleCursor cursor(cycle);
   const PreviewedTrace preview(cycle, forward ? v_.driver.preview_window_s : 0.0);
   if (o_.references != nullptr) {
+    core::RequireFitsInMemory(6.0 * sizeof(double) * static_cast<double>(steps), "street references for '" + cycle.name + "'");
     ReferenceTrace& trace = *o_.references;
     trace = ReferenceTrace{};
     trace.step_s = h;
@@ -403,7 +453,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     }
 
     // Wheel/tire (+ vehicle) states over the step.
-    if (ode) {
+    if (ode && forward) {  // backward: the wheels are quasi-static, nothing stiff to integrate
       ode->Reset(t, x);
       x = ode->AdvanceTo(t + h);
     } else {
@@ -416,6 +466,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       x[kWr] = std::max(0.0, x[kWr]);
     }
     wheels.EndOfStep(x);
+    if (forward ? wheels.AnyTireSliding() : wheels.TakeBeyondFriction()) ++s.friction_limit_steps;
   }
   s.energy = meter.energy();
   s.energy.friction_brake_j = friction_brake_j;
@@ -428,9 +479,12 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   s.voltage_limited_steps = st.voltage_limited_intervals;
   s.motor_limited_steps += st.regen_limited_intervals * load_every;
   s.final_soc = b.soc;
+  s.min_soc = st.min_soc;
+  s.max_soc = st.max_soc;
+  s.tire_peak_force_n = MagicFormulaCurve(v_.tire).peak_force_n();
   const StreetEnergy& e = s.energy;
   s.consumption_wh_per_km = s.distance_m > 0.0 ? e.battery_j / 3600.0 / (s.distance_m / 1000.0) : 0.0;
-  s.regen_share = e.wheel_braking_j < 0.0 ? e.regen_j / -e.wheel_braking_j : 0.0;
+  s.regen_share = RegenShare(e);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return s;
 }

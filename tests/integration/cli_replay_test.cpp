@@ -184,11 +184,11 @@ TEST(CliReplay, RollerFlagsReachTheRunAndTheSummary) {
   EXPECT_EQ(text.out.find("vs street model"), std::string::npos) << text.out;
 }
 
-// Bad roller values are usage errors from CLI11's validators: main() returns app.exit(e), i.e.
-// CLI::ExitCodes::ValidationError (105), as for `--maneuver` with a missing file; the message
-// names the flag. Roller flags on another bench fail like `--narx` without level 3 (exit 1).
+// Bad roller values are usage errors from CLI11's validators: bad input, exit 2
+// (core/exit_codes.hpp), as for `--maneuver` with a missing file; the message names the flag.
+// Roller flags on another bench fail like `--narx` without level 3 (exit 2 too).
 TEST(CliReplay, RollerFlagsRejectBadValuesAndOtherBenches) {
-  constexpr int kCliValidationError = 105;
+  constexpr int kCliValidationError = 2;
   struct Case { const char* args; const char* flag; };
   for (const Case c : {Case{"--roller-radius -1", "--roller-radius"}, Case{"--roller-radius 0", "--roller-radius"},
                        Case{"--roller-radius inf", "--roller-radius"}, Case{"--restraint-height -0.1", "--restraint-height"},
@@ -201,7 +201,7 @@ TEST(CliReplay, RollerFlagsRejectBadValuesAndOtherBenches) {
   for (const char* bench : {"--bench vel", "--model street"}) {
     for (const char* flag : {"--roller-radius 0.25", "--restraint-height 0.2", "--road-load dyno-set", "--no-street", "--friction none"}) {
       const auto r = velbench::testing::RunCli(std::string("replay --cycle nedc --quiet ") + bench + " " + flag);
-      EXPECT_EQ(r.status, 1) << bench << " " << flag << ": " << r.out;
+      EXPECT_EQ(r.status, 2) << bench << " " << flag << ": " << r.out;
       const std::string name = std::string(flag).substr(0, std::string(flag).find(' '));
       EXPECT_NE(r.out.find(name + " is for --bench roller"), std::string::npos) << r.out;
     }

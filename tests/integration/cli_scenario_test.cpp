@@ -61,7 +61,7 @@ TEST(CliScenario, SameSeedGivesBitIdenticalCsv) {
 
 TEST(CliScenario, MismatchReportsTheSafetyTrip) {
   const Result r = RunCli("scenario mismatch --controller LQI");
-  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.status, 4) << r.out;  // the safety monitor trips on the divergence: exit 4
   EXPECT_NE(r.out.find("UNSTABLE, safety trip (divergence)"), std::string::npos) << r.out;
 }
 

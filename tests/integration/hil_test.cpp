@@ -227,7 +227,7 @@ TEST(Hil, WatchdogTripsOnCanSilence) {
              "--clock", "sim", "--speed", "4"},
             Temp("wd_ecu.out"));
   EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
-  ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
+  ASSERT_EQ(daemon.Wait(30.0), 4) << daemon.output();  // exit 4: the run ended in the safe state
   ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
   std::lock_guard<std::mutex> lock(tm.m_);
   double trip_t = -1.0;

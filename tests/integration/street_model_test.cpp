@@ -60,17 +60,21 @@ TEST(StreetModel, ForwardAndBackwardEnergyAgree) {
 }
 
 // The fixed-step (linearly implicit) wheel/tire integration against the adaptive ARKODE
-// reference on the first 300 s of WLTC 3b, and the step convergence of the consumption.
+// reference on the first 300 s of WLTC 3b (forward mode: backward mode's wheels are quasi-static,
+// there is nothing stiff to integrate), and the step convergence of the consumption (backward).
 TEST(StreetModel, FixedStepAgreesWithArkodeAndConverges) {
   const io::DriveCycle cycle = io::LoadDriveCycle("wltc_class3b").Truncated(300.0, "wltc3b_300s");
   const VehicleParams v = Vehicle("a_class_research_ev");
   StreetOptions o;
+  o.mode = StreetOptions::Mode::kForward;
   o.step_s = 1e-2;
-  const double fixed = StreetModel(v, o).Run(cycle).energy.battery_j;
+  const double fixed_forward = StreetModel(v, o).Run(cycle).energy.battery_j;
   o.wheel_integrator = StreetOptions::WheelIntegrator::kArkode;
   const double arkode = StreetModel(v, o).Run(cycle).energy.battery_j;
-  EXPECT_NEAR(fixed / arkode, 1.0, 1e-3);
+  EXPECT_NEAR(fixed_forward / arkode, 1.0, 1e-3);
+  o.mode = StreetOptions::Mode::kBackward;
   o.wheel_integrator = StreetOptions::WheelIntegrator::kFixed;
+  const double fixed = StreetModel(v, o).Run(cycle).energy.battery_j;
   o.step_s = 1e-3;
   const double fine = StreetModel(v, o).Run(cycle).energy.battery_j;
   o.step_s = 1e-1;

@@ -118,17 +118,43 @@ namespace {
 TEST(MagicFormulaTable, MatchesTheFormulaAndItsSlope) {
   const TireParams p;
   const MagicFormulaTable table(p);
+  const MagicFormulaCurve curve(p);
   double worst_y = 0.0, worst_dy = 0.0;
   for (int i = -20000; i <= 20000; ++i) {
     const double x = 1.1 * i / 20000.0;  // also outside the table (exact fallback)
     double y = 0.0, dy = 0.0, ye = 0.0, dye = 0.0;
     table.Evaluate(x, &y, &dy);
-    MagicFormulaWithSlope(p.B_x, p.C_x, p.D_x_n, p.E_x, x, &ye, &dye);
+    curve.ForceWithSlope(x, &ye, &dye);
     worst_y = std::max(worst_y, std::abs(y - ye));
     worst_dy = std::max(worst_dy, std::abs(dy - dye));
   }
   EXPECT_LT(worst_y, 1e-9 * p.D_x_n);
   EXPECT_LT(worst_dy, 1e-5 * p.slip_stiffness());
+}
+
+// E_x = 1.37 > 1: eq. 2.11 peaks at 4.96 kN near kappa 0.0695 and reverses beyond 0.22 (spec ch2
+// §15 item 8). The model's curve follows it up to the peak and holds the peak beyond, in both
+// directions, so a locked or spinning wheel keeps its friction instead of being pushed further.
+TEST(MagicFormulaCurve, HoldsThePeakBeyondItWhereEAboveOneWouldReverseTheForce) {
+  const TireParams p;
+  const MagicFormulaCurve curve(p);
+  EXPECT_NEAR(curve.peak_slip(), 0.0695, 5e-4);
+  EXPECT_NEAR(curve.peak_force_n(), 4961.0, 1.0);
+  EXPECT_NEAR(curve.Force(curve.peak_slip() - 1e-9), curve.peak_force_n(), 1e-3);  // continuous at the peak
+  for (double x : {0.1, 0.22, 0.3, 0.5, 1.0, 5.0, 1e3}) {
+    EXPECT_LT(MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, x), curve.peak_force_n()) << x;
+    EXPECT_EQ(curve.Force(x), curve.peak_force_n()) << x;
+    EXPECT_EQ(curve.Force(-x), -curve.peak_force_n()) << x;
+    EXPECT_TRUE(curve.BeyondPeak(x));
+  }
+  for (double x : {0.0, 0.01, 0.05, -0.05}) {
+    EXPECT_EQ(curve.Force(x), MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, x)) << x;  // eq. 2.11 as printed below the peak
+  }
+  TireParams e_below_one = p;
+  e_below_one.E_x = 0.5;  // the printed curve keeps its sign: used unchanged everywhere
+  const MagicFormulaCurve plain(e_below_one);
+  EXPECT_FALSE(std::isfinite(plain.peak_slip()));
+  EXPECT_EQ(plain.Force(0.5), MagicFormula(p.B_x, p.C_x, p.D_x_n, 0.5, 0.5));
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 #include "velbench/core/time_series.hpp"
 #include "velbench/replay/bench_references.hpp"
 #include "velbench/scenario/scenario_runner.hpp"
+#include "velbench/vehicle/result_checks.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::replay {
@@ -80,6 +81,8 @@ struct VelReplayResult {
   double street_energy_j = 0.0, bench_energy_j = 0.0, energy_diff_pct = 0.0;
   double reference_chain_energy_j = 0.0;  ///< the references through the bench's chain
   double final_soc_street = 0.0, final_soc_bench = 0.0;
+  vehicle::StreetEnergy bench_energy;          ///< the bench's booking (battery, wheel, losses)
+  vehicle::EnergyMeterStats bench_meter_stats;  ///< its SOC, voltage and current extremes
   bool tripped = false;
   std::string trip_reason;
   bool interrupted = false;
@@ -88,6 +91,10 @@ struct VelReplayResult {
 
 VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
                              const BenchReferences& references, const VelReplayOptions& options);
+
+/// The validity checks of vehicle/result_checks.hpp on the bench's energy booking, and every
+/// figure of the result finite.
+vehicle::ResultCheck CheckReplayResult(const VelReplayResult& r);
 
 /// Pearson correlation and RMSE of two equally long series.
 SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b);

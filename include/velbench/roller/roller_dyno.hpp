@@ -41,6 +41,7 @@
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/roller/lugre.hpp"
 #include "velbench/vehicle/street_model.hpp"
+#include "velbench/vehicle/result_checks.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::roller {
@@ -105,6 +106,7 @@ struct RollerSummary {
   double mean_battery_power_w = 0.0;    ///< battery_j / duration
   double consumption_wh_per_km = 0.0;
   double final_soc = 0.0;
+  vehicle::EnergyMeterStats meter_stats;  ///< SOC, voltage and current extremes of the booking
   // Roller-specific.
   RoadLoadCoefficients road_load;
   std::string road_load_source;         ///< what was used: "street-fit", "dyno-set" or "given"
@@ -137,5 +139,8 @@ PowerDeviation ComparePower(const std::vector<double>& a_w, const std::vector<do
                             double energy_b_j);
 
 const char* FrictionName(RollerOptions::Friction f);
+
+/// The validity checks of vehicle/result_checks.hpp on the roller's energy booking.
+vehicle::ResultCheck CheckRollerResult(const RollerSummary& s);
 
 }  // namespace velbench::roller

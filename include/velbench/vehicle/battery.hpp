@@ -79,6 +79,9 @@ class Battery {
 
   // Cell-level characteristics (for tests and documentation), SOC in [0, 1].
   static double OcvDischargeCell(const BatteryParams& p, double soc, double temperature_C);
+  /// The SOC at which the discharge OCV falls to cell_v_min (the battery is empty below it; 0 when
+  /// the OCV stays above cell_v_min down to SOC 0).
+  static double EmptySoc(const BatteryParams& p, double temperature_C);
   static double OcvChargeCell(const BatteryParams& p, double soc, double temperature_C);
   static double RsCell(const BatteryParams& p, double soc, double temperature_K);
   static double CsCell(const BatteryParams& p, double soc, double temperature_K);

@@ -32,6 +32,7 @@ struct EnergyMeterStats {
   long long voltage_limited_intervals = 0;
   long long regen_limited_intervals = 0;  ///< loss-chain intervals whose braking exceeded the motor
   double distance_m = 0.0;
+  double min_soc = 1e300, max_soc = -1e300;  ///< over the battery intervals (and the initial state)
 };
 
 class EnergyMeter {

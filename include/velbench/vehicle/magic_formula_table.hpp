@@ -2,7 +2,8 @@
 // The longitudinal Magic Formula and its slope, tabulated for the model loop: cubic Hermite
 // interpolation on 8192 intervals over |slip| <= 1 (the exact function, with its exact slope, at
 // the nodes), the exact formula outside. Maximum error below 1e-9 of D over the range (tested);
-// it replaces two atan, a sin and a cos per axle and step with a few multiplications.
+// it replaces two atan, a sin and a cos per axle and step with a few multiplications. Beyond the
+// peak slip the force holds its peak (MagicFormulaCurve, tire.hpp: E_x > 1 reverses it there).
 //
 // Usage:
 //   MagicFormulaTable mf(tire);
@@ -17,7 +18,7 @@ namespace velbench::vehicle {
 class MagicFormulaTable {
  public:
   explicit MagicFormulaTable(const TireParams& p, int intervals = 8192, double range = 1.0)
-      : p_(p), range_(range), step_(2.0 * range / intervals), inv_step_(intervals / (2.0 * range)),
+      : p_(p), curve_(p), range_(range), step_(2.0 * range / intervals), inv_step_(intervals / (2.0 * range)),
         y_(static_cast<std::size_t>(intervals) + 1), dy_(static_cast<std::size_t>(intervals) + 1) {
     for (int i = 0; i <= intervals; ++i) {
       MagicFormulaWithSlope(p.B_x, p.C_x, p.D_x_n, p.E_x, -range + i * step_, &y_[static_cast<std::size_t>(i)],
@@ -25,9 +26,10 @@ class MagicFormulaTable {
     }
   }
 
+  const MagicFormulaCurve& curve() const { return curve_; }
   void Evaluate(double x, double* y, double* dy) const {
-    if (!(x > -range_ && x < range_)) {
-      MagicFormulaWithSlope(p_.B_x, p_.C_x, p_.D_x_n, p_.E_x, x, y, dy);
+    if (!(x > -range_ && x < range_) || curve_.BeyondPeak(x)) {
+      curve_.ForceWithSlope(x, y, dy);
       return;
     }
     const double s = (x + range_) * inv_step_;
@@ -41,6 +43,7 @@ class MagicFormulaTable {
 
  private:
   TireParams p_;
+  MagicFormulaCurve curve_;
   double range_, step_, inv_step_;
   std::vector<double> y_, dy_;
 };

@@ -99,10 +99,16 @@ struct StreetSummary {
   double duration_s = 0.0, distance_m = 0.0, cycle_distance_m = 0.0;
   StreetEnergy energy;
   double initial_soc = 0.0, final_soc = 0.0;
+  double min_soc = 0.0, max_soc = 0.0;  ///< over the run
   double consumption_wh_per_km = 0.0;  ///< battery_j / distance
   double regen_share = 0.0;            ///< regen_j / |wheel braking energy|
   double min_voltage_v = 0.0, max_voltage_v = 0.0, max_current_a = 0.0, min_current_a = 0.0;
   long long voltage_limited_steps = 0, motor_limited_steps = 0;
+  /// Steps beyond the tires' friction: backward mode, a driven wheel needed more than the tire's
+  /// peak force (the cycle asks more than the driven axle transmits: the figures are invalid);
+  /// forward mode, a tire slid (slip beyond its peak: locked or spinning).
+  long long friction_limit_steps = 0;
+  double tire_peak_force_n = 0.0;  ///< the tire's peak longitudinal force (Magic Formula maximum)
   // Forward mode: speed tracking against the cycle (UN GTR 15 tolerance +-2 km/h, +-1 s).
   double max_speed_error_kmh = 0.0;
   long long tolerance_violations = 0;  ///< 10 Hz samples outside the tolerance band
