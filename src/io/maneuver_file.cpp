@@ -36,7 +36,14 @@ constexpr ColumnSpec kColumns[] = {
     {"speed_m_s", Column::kSpeed, false, -kManeuverMaxSpeed_m_s, kManeuverMaxSpeed_m_s, "m/s"},
 };
 constexpr std::size_t kColumnCount = std::size(kColumns);
-static_assert(kColumns[static_cast<std::size_t>(Column::kSpeed)].column == Column::kSpeed, "kColumns in Column order");
+// kColumns[c] describes Column c: rows are indexed by Column.
+constexpr bool InColumnOrder() {
+  for (std::size_t i = 0; i < kColumnCount; ++i) {
+    if (static_cast<std::size_t>(kColumns[i].column) != i) return false;
+  }
+  return true;
+}
+static_assert(InColumnOrder(), "kColumns must list the columns in Column order");
 
 // A decoded pedal of exactly 100 % may come out a few ulps above it (raw * 0.1).
 constexpr double kPedalSlack_pct = 1e-9;

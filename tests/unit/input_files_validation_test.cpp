@@ -252,7 +252,8 @@ TEST_F(InputFilesTest, ManeuverValuesBeyondAnyCarNameTheirLine) {
       {"0.01,3,-1001,10,0,0,1\n", "omega_ref_fr_rad_s: -1001 is outside -1000..1000 rad/s"},
       {"0.01,3,3,1e308,0,0,1\n", "drive_moment_ref_nm: 1e308 is outside -50000..50000 N*m"},
       {"0.01,3,3,10,60000,0,1\n", "brake_moment_nm: 60000 is outside 0..50000 N*m"},
-      {"0.01,3,3,10,0,850,1\n", "slope_pct: 850 is outside -100..100 %"},
+      {"0.01,3,3,10,0,850,1\n", "slope_pct: 850 is outside -45..45 %"},
+      {"0.01,3,3,10,0,-45.5,1\n", "slope_pct: -45.5 is outside -45..45 %"},
       {"0.01,3,3,10,0,0,1e100\n", "speed_m_s: 1e100 is outside -150..150 m/s"},
   };
   for (const auto& c : cases) {

@@ -27,7 +27,8 @@
 //   |drive_moment_ref_nm| <= 50000 N*m      (a strong EV has < 15 kN*m at its wheels)
 //   brake_moment_nm 0..50000 N*m            (a 2.5 t car braking at 2 g on 0.4 m wheels: 20 kN*m)
 //   pedal_pct 0..100 %
-//   |slope_pct| <= 100 %                    (45 degrees; the steepest streets are about 35 %)
+//   |slope_pct| <= 45 %                     (24.2 degrees, as drive cycles: the steepest public
+//                                           roads are about 35-37 %)
 //   |speed_m_s| <= 150 m/s                  (540 km/h)
 //
 // Example (config/maneuvers/example_launch.csv):
@@ -57,7 +58,7 @@ namespace velbench::io {
 inline constexpr double kManeuverMaxAbsTime_s = 1e9;
 inline constexpr double kManeuverMaxWheelSpeed_rad_s = 1000.0;
 inline constexpr double kManeuverMaxMoment_nm = 50000.0;  ///< drive (|M|) and brake moment
-inline constexpr double kManeuverMaxSlope_pct = 100.0;
+inline constexpr double kManeuverMaxSlope_pct = 45.0;
 inline constexpr double kManeuverMaxSpeed_m_s = 150.0;
 
 class ManeuverFileError : public std::runtime_error {
