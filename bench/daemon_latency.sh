@@ -11,7 +11,7 @@ PORT=$((30000 + RANDOM % 20000))
 URL="udpm://239.255.76.67:$PORT?ttl=0"
 TMP=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$TMP"' EXIT
 cat > "$TMP/daemon.yaml" <<YAML
-bench: bench/default.yaml
+bench: $PWD/config/bench/default.yaml
 realtime: {priority: $PRIO, cpu: $CPU, lock_memory: true}
 can: {url: 'udp:listen=127.0.0.1:$((PORT+1)),peer=127.0.0.1:$((PORT+2))'}
 lcm: {url: '$URL', state_rate_hz: 1000, stats_rate_hz: 10}

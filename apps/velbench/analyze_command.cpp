@@ -1,5 +1,7 @@
 #include "velbench/analyze_command.hpp"
 
+#include "velbench/core/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <complex>
@@ -166,7 +168,7 @@ void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
 int RunAnalyze(const AnalyzeOptions& options) {
   const std::string path = options.config.empty() ? io::DefaultBenchConfigPath() : options.config;
   const io::BenchConfig cfg = io::LoadBenchConfig(path);
-  const control::BenchControllers ctl = control::ResolveControllers(cfg.DesignModel(), cfg.control);
+  const control::BenchControllers ctl = cfg.Controllers();  // a failed design: file:line error, exit 2
   const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
   const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);
   if (options.json) {
@@ -174,7 +176,7 @@ int RunAnalyze(const AnalyzeOptions& options) {
   } else {
     PrintText(cfg, ctl, a);
   }
-  return a.all_stable() ? 0 : 3;
+  return a.all_stable() ? core::kExitOk : core::kExitInvalidResult;  // an unstable design must not be run
 }
 
 void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {

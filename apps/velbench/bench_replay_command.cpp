@@ -84,7 +84,8 @@ nlohmann::json Json(const replay::VelReplayResult& r, const std::string& control
   return j;
 }
 
-void PrintSummary(const replay::VelReplayResult& r, const std::string& controller, const io::CandumpReadResult* pedal_log) {
+void PrintSummary(const replay::VelReplayResult& r, const std::string& controller, const io::CandumpReadResult* pedal_log,
+                  const io::CandumpPedalStats* pedal_stats) {
   std::printf("replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
               r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
   const bool targets = HasTargets(r);
@@ -115,6 +116,9 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
                 pedal_log->malformed_lines);
     for (const auto& m : pedal_log->malformed) std::printf("%s line %d (%s)", &m == &pedal_log->malformed.front() ? ": " : ", ", m.line, m.reason.c_str());
     std::printf("\n");
+    if (pedal_stats != nullptr && !pedal_stats->coverage_warning.empty()) {
+      std::printf("  pedal log        WARNING: %s\n", pedal_stats->coverage_warning.c_str());
+    }
   }
   if (r.tripped) std::printf("  SAFETY TRIP      %s\n", r.trip_reason.c_str());
   if (r.interrupted) std::printf("  INTERRUPTED      after %.1f s; the figures cover that part\n", r.duration_s);
@@ -167,7 +171,9 @@ int RunBenchReplay(const ReplayOptions& o) {
   replay::BenchReferences refs;
   std::optional<io::CandumpReadResult> pedal_log;
   std::optional<replay::NarxMotorModel> narx;
-  if (o.level == 3) narx.emplace(narx::LoadNarxModel(o.narx));
+  std::optional<io::CandumpPedalStats> pedal_stats;
+  // The model's period must be the street model's load step: checked at load, naming the file.
+  if (o.level == 3) narx.emplace(replay::LoadNarxMotorModel(o.narx, vehicle::StreetOptions{}.load_step_s));
   if (o.level >= 2) {
     if (!o.maneuver.empty() || !o.pedal_log.empty()) throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
     const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
@@ -183,7 +189,10 @@ int RunBenchReplay(const ReplayOptions& o) {
       if (dot == std::string::npos) throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
       const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
       pedal_log = io::ReadCandumpLog(o.pedal_log);
-      io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot), o.pedal_signal.substr(dot + 1));
+      pedal_stats = io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot), o.pedal_signal.substr(dot + 1));
+      if (!pedal_stats->coverage_warning.empty()) {
+        std::fprintf(stderr, "velbench: WARNING: %s\n", pedal_stats->coverage_warning.c_str());
+      }
     }
     refs = replay::ManeuverReferences(vehicle, maneuver, 1e-3);
   }
@@ -223,10 +232,14 @@ int RunBenchReplay(const ReplayOptions& o) {
     if (!o.csv.empty()) j["csv"] = o.csv;
     if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
     if (!o.report.empty()) j["report"] = o.report;
-    if (pedal_log) j["pedal_log"] = {{"path", o.pedal_log}, {"frames", pedal_log->frames.size()}, {"malformed_lines", pedal_log->malformed_lines}};
+    if (pedal_log) {
+      j["pedal_log"] = {{"path", o.pedal_log}, {"frames", pedal_log->frames.size()}, {"malformed_lines", pedal_log->malformed_lines},
+                        {"covered_from_s", pedal_stats->covered_from_s}, {"covered_to_s", pedal_stats->covered_to_s},
+                        {"coverage_warning", pedal_stats->coverage_warning}};
+    }
     std::cout << j.dump(2) << "\n";
   } else {
-    PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr);
+    PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr, pedal_stats ? &*pedal_stats : nullptr);
     if (!o.csv.empty()) std::printf("  time series      %s (%zu rows at %g Hz)\n", o.csv.c_str(), r.series.rows(), rate_hz);
     if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());
     if (!o.report.empty()) std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");

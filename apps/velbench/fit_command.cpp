@@ -1,6 +1,8 @@
 // `velbench fit`: identification from logs and synthetic logs (usage: fit_command.hpp).
 #include "velbench/fit_command.hpp"
 
+#include "velbench/core/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -19,8 +21,8 @@
 namespace velbench::app {
 namespace {
 
-constexpr int kExitLogError = 2;
-constexpr int kExitIllConditioned = 3;
+constexpr int kExitLogError = core::kExitBadInput;
+constexpr int kExitIllConditioned = core::kExitInvalidResult;  // the fit must not be used
 
 nlohmann::json ParametersJson(const std::vector<fit::FittedParameter>& ps) {
   nlohmann::json out = nlohmann::json::array();
@@ -212,7 +214,7 @@ int RunFitCommand(const FitCommandOptions& o) {
     return kExitLogError;
   }
   std::fprintf(stderr, "velbench fit: unknown action '%s'\n", o.action.c_str());
-  return 1;
+  return core::kExitBadInput;
 }
 
 CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions& o) {

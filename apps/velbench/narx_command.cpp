@@ -1,5 +1,7 @@
 #include "velbench/narx_command.hpp"
 
+#include "velbench/core/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -240,13 +242,13 @@ int RunNarxCommand(const NarxCommandOptions& o) {
     if (o.action == "coverage") return Coverage(o);
   } catch (const narx::NarxDataError& e) {
     std::fprintf(stderr, "velbench: NARX data error: %s\n", e.what());
-    return 2;
+    return core::kExitBadInput;
   } catch (const narx::NarxFileError& e) {
     std::fprintf(stderr, "velbench: NARX model file error: %s\n", e.what());
-    return 2;
+    return core::kExitBadInput;
   }
   std::fprintf(stderr, "velbench narx: choose generate, train, eval or coverage\n");
-  return 1;
+  return core::kExitBadInput;
 }
 
 }  // namespace velbench::app

@@ -42,7 +42,7 @@ std::string ApplyRoadLoad(const std::string& text, roller::RollerOptions& opt) {
   }
   const std::string expected = "expected street-fit, dyno-set or F0,F1,F2 (three numbers: N, N/(m/s), N/(m/s)^2)";
   const std::vector<std::string_view> cells = io::SplitCells(text);
-  if (cells.size() != 3) return expected + ", got '" + text + "'";
+  if (cells.size() != 3) return expected + ", got " + io::Quote(text);
   double f[3] = {};
   for (std::size_t i = 0; i < 3; ++i) {
     if (!io::ParseNumber(cells[i], f[i]) || !std::isfinite(f[i])) {
@@ -60,7 +60,7 @@ CLI::Validator FiniteLength(bool zero_ok) {
       [zero_ok, bound](std::string& text) -> std::string {
         double x = 0.0;
         if (io::ParseNumber(text, x) && std::isfinite(x) && (zero_ok ? x >= 0.0 : x > 0.0)) return {};
-        return "expected a finite length in m " + bound + ", got '" + text + "'";
+        return "expected a finite length in m " + bound + ", got " + io::Quote(text);
       },
       "M " + bound);
 }

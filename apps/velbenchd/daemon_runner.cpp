@@ -418,7 +418,7 @@ int RunDaemon(const DaemonRunOptions& o) {
     std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", s.distance_m, s.energy_j / 3.6e6, s.soc);
     if (s.tripped) std::printf("  safe state          %s\n", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason));
   }
-  return s.tripped ? core::kExitSafetyTrip : core::kExitOk;
+  return tripped_by_fault ? core::kExitSafetyTrip : core::kExitOk;  // a requested stop ramps down too, but is no fault
 }
 
 }  // namespace velbench::app

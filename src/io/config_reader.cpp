@@ -1,5 +1,7 @@
 #include "velbench/io/config_reader.hpp"
 
+#include "velbench/io/text_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,6 +11,9 @@
 
 namespace velbench::io {
 namespace {
+
+// An offending value as echoed in messages: quoted and shortened (a 1 MB value is not echoed whole).
+std::string ValueText(const YAML::Node& v) { return v.IsScalar() ? Quote(v.Scalar()) : std::string("<not a scalar>"); }
 
 std::string Format(double v) {
   std::ostringstream os;
@@ -139,7 +144,7 @@ double ConfigNode::Number(const std::string& key) const {
   const YAML::Node v = Get(key);
   double out = 0.0;
   if (!v.IsScalar() || !YAML::convert<double>::decode(v, out) || !std::isfinite(out)) {
-    Fail(key, "expected a finite number, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+    Fail(key, "expected a finite number, got " + ValueText(v));
   }
   return out;
 }
@@ -175,7 +180,7 @@ long long ConfigNode::Integer(const std::string& key, long long min_value, long 
   long long out = 0;
   if (!v.IsScalar() || !YAML::convert<long long>::decode(v, out)) {
     Fail(key, "expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) +
-                  "], got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+                  "], got " + ValueText(v));
   }
   if (out < min_value || out > max_value) {
     Fail(key, "must be in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "] (got " +
@@ -201,7 +206,7 @@ bool ConfigNode::BoolOr(const std::string& key, bool fallback) const {
   const YAML::Node v = Get(key);
   bool out = false;
   if (!v.IsScalar() || !YAML::convert<bool>::decode(v, out)) {
-    Fail(key, "expected true or false, got '" + (v.IsScalar() ? v.Scalar() : std::string("<not a scalar>")) + "'");
+    Fail(key, "expected true or false, got " + ValueText(v));
   }
   return out;
 }
@@ -215,8 +220,7 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size
   for (const auto& item : v) {
     double x = 0.0;
     if (!item.IsScalar() || !YAML::convert<double>::decode(item, x) || !std::isfinite(x)) {
-      Fail(key, "list entry '" + (item.IsScalar() ? item.Scalar() : std::string("<not a scalar>")) +
-                    "' is not a finite number");
+      Fail(key, "list entry " + ValueText(item) + " is not a finite number");
     }
     if (x < range.min || x > range.max) {
       Fail(key, "list entry " + std::to_string(out.size() + 1) + " must be in [" + Format(range.min) + ", " +
@@ -238,7 +242,7 @@ std::string ConfigNode::Text(const std::string& key, const std::vector<std::stri
       ok = ok || a == s;
       list += (list.empty() ? "" : ", ") + a;
     }
-    if (!ok) Fail(key, "'" + s + "' is not one of: " + list);
+    if (!ok) Fail(key, Quote(s) + " is not one of: " + list);
   }
   return s;
 }

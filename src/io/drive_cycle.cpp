@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "velbench/io/bench_config.hpp"
+#include "velbench/io/physical_limits.hpp"
 
 namespace velbench::io {
 namespace {
@@ -22,12 +23,7 @@ namespace fs = std::filesystem;
 constexpr double kClass2ThreePhaseEnd_s = 1477.0;
 constexpr const char* kClass2ThreePhase = "wltc_class2_3phase";
 
-// Physical limits of a drive cycle (docs/drive-cycles.md). Time: |t| <= 1e9 s (31.7 years; a
-// longer cycle is a typo and its step count would overflow). Speed: <= 500 km/h. Grade: the
-// steepest public roads are about 35-37 %; 45 % (24.2 degrees) is beyond what a road car climbs.
-constexpr double kMaxAbsTime_s = 1e9;
-constexpr double kMaxSpeed_m_s = 500.0 / 3.6;
-constexpr double kMaxGradePct = 45.0;
+// Physical limits of a drive cycle: io/physical_limits.hpp (docs/drive-cycles.md).
 const double kMaxSlope_rad = std::atan(kMaxGradePct / 100.0);
 
 std::string GradeText(double slope_rad) { return FormatShortest(std::round(1000.0 * std::tan(slope_rad)) / 10.0) + " %"; }
@@ -252,7 +248,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       const ColumnKind& kind = *kinds[i];
       if (static_cast<int>(i) == time_col) {
         time = x * kind.to_si;
-        if (!(std::abs(time) <= kMaxAbsTime_s)) {
+        if (!(std::abs(time) <= kMaxAbsTraceTime_s)) {
           throw error(column + ": " + Shorten(cells[i]) + " is " + FormatShortest(time) +
                       " s; times must lie within +-1e9 s (31.7 years)");
         }
@@ -261,8 +257,8 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
           throw error(column + ": " + Shorten(cells[i]) + " is negative; speed must be >= 0");
         }
         speed = x * kind.to_si;
-        if (!(speed <= kMaxSpeed_m_s)) {
-          throw error(column + ": " + Shorten(cells[i]) + " is above 500 km/h, more than a road vehicle drives");
+        if (!(speed <= kMaxVehicleSpeed_m_s)) {
+          throw error(column + ": " + Shorten(cells[i]) + " is above 540 km/h (150 m/s), more than a road vehicle drives");
         }
       } else if (kind.road == Road::kSlopePct || kind.road == Road::kSlopeRad) {
         road_value = kind.road == Road::kSlopePct ? std::atan(x / 100.0) : x;

@@ -275,7 +275,7 @@ NarxData LoadNarxCsv(const std::string& path) {
       throw NarxDataError(path, lines.line(), std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
     double v[5];
     for (int k = 0; k < 5; ++k) {
-      if (!io::ParseNumber(cells[col[k]], v[k])) throw NarxDataError(path, lines.line(), std::string("bad number in ") + names[k] + ": '" + std::string(cells[col[k]]) + "'");
+      if (!io::ParseNumber(cells[col[k]], v[k])) throw NarxDataError(path, lines.line(), std::string("bad number in ") + names[k] + ": " + io::Quote(cells[col[k]]));
       if (!std::isfinite(v[k])) throw NarxDataError(path, lines.line(), std::string(names[k]) + " is not finite");
     }
     d.Push(v[0], v[1], v[2], v[3], v[4]);

@@ -35,8 +35,9 @@ std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The URL the user gave cannot be opened: bad input (exit 2), like a bad CAN URL.
 [[noreturn]] void Fail(const std::string& url, const std::string& reason) {
-  throw std::runtime_error("LCM: cannot open '" + url + "': " + reason);
+  throw std::invalid_argument("LCM: cannot open '" + url + "': " + reason);
 }
 
 bool ParseInt(std::string_view s, long long& out) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -313,9 +314,10 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   const double load_dt = static_cast<double>(load_every) * h;
   const double brake_alpha_load = 1.0 - std::exp(-load_dt / v_.brake.pressure_time_constant_s);
   if (o_.motor_model != nullptr && std::abs(o_.motor_model->sample_period_s() - load_dt) > 1e-12) {
-    throw std::invalid_argument("street model: the motor-moment model's sample period (" +
-                                std::to_string(o_.motor_model->sample_period_s()) + " s) must equal load_step_s (" +
-                                std::to_string(load_dt) + " s)");
+    char buf[160];  // %.17g: shortest enough to tell 1e-09 from 0.01 (std::to_string printed 0.000000)
+    std::snprintf(buf, sizeof buf, "street model: the motor-moment model's sample period (%.17g s) must equal load_step_s (%.17g s)",
+                  o_.motor_model->sample_period_s(), load_dt);
+    throw std::invalid_argument(buf);
   }
   double v_ref = 0.0, a_ref = 0.0, f_roll = 0.0, f_aero = 0.0, f_grade = 0.0;
   double m_powertrain = 0.0, pedal = 0.0, brake = 0.0, f_drive = 0.0, brake_front = 0.0, brake_rear = 0.0;

@@ -139,13 +139,21 @@ TEST(CliBenchReplay, RerunsAreBitIdentical) {
 // Level 1 from the shipped maneuver, with the pedal from the shipped candump log (decoded with
 // the shipped DBC): the summary names the log and its frame count.
 TEST(CliBenchReplay, Level1ManeuverWithCandumpPedal) {
-  const auto r = RunCli("replay --bench vel --level 1 --maneuver " + Source("config/maneuvers/example_launch.csv") +
-                        " --pedal-log " + Source("config/maneuvers/example_pedal.log") + " --json --quiet");
+  const std::string err = Temp("level1_pedal.err");
+  const auto r = velbench::testing::RunCliStdout("replay --bench vel --level 1 --maneuver " + Source("config/maneuvers/example_launch.csv") +
+                                                 " --pedal-log " + Source("config/maneuvers/example_pedal.log") + " --json --quiet",
+                                                 err);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["level"], 1);
   EXPECT_GT(j["pedal_log"]["frames"].get<int>(), 100);
   EXPECT_EQ(j["pedal_log"]["malformed_lines"].get<int>(), 0);
+  // The example log covers the first 4.99 s of the 10 s maneuver: said in the JSON and on stderr.
+  EXPECT_NEAR(j["pedal_log"]["covered_to_s"].get<double>(), 4.99, 1e-6);  // the log's microsecond time stamps
+  EXPECT_NE(j["pedal_log"]["coverage_warning"].get<std::string>().find("covers only"), std::string::npos);
+  std::ifstream in(err);
+  const std::string warning((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(warning.find("WARNING: pedal log covers only"), std::string::npos) << warning;
   EXPECT_GT(j["metrics"]["wheel_speed_fl"]["pearson"].get<double>(), 0.999);
   const auto text = RunCli("replay --bench vel --level 1 --cycle " + Source("config/maneuvers/example_launch.csv") + " --quiet");
   ASSERT_EQ(text.status, 0) << text.out;
@@ -173,9 +181,10 @@ TEST(CliBenchReplay, BadManeuverFilesNameTheLine) {
     std::filesystem::remove(path);
   }
   // Level 3 needs its NARX model, and the model only goes with level 3.
-  EXPECT_EQ(RunCli("replay --bench vel --level 3 --cycle nedc --quiet").status, 1);
-  EXPECT_EQ(RunCli("replay --bench vel --level 4 --cycle nedc --quiet").status, 1);
-  EXPECT_EQ(RunCli("replay --bench vel --level 2 --narx " + Source("config/narx/virtual_vcu.narx") + " --cycle nedc --quiet").status, 1);
+  // Wrong flag combinations are bad input (exit 2, docs/exit-codes.md).
+  EXPECT_EQ(RunCli("replay --bench vel --level 3 --cycle nedc --quiet").status, 2);
+  EXPECT_EQ(RunCli("replay --bench vel --level 4 --cycle nedc --quiet").status, 2);
+  EXPECT_EQ(RunCli("replay --bench vel --level 2 --narx " + Source("config/narx/virtual_vcu.narx") + " --cycle nedc --quiet").status, 2);
 }
 
 // --report: a self-contained HTML page with the plots (python3 + matplotlib, set up by

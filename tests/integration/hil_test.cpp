@@ -162,9 +162,10 @@ class Telemetry {
 
 // A daemon configuration for the tests: the shipped one with this test's ports and rates.
 std::string WriteConfig(const std::string& name, double state_rate_hz, const std::string& can_url = DaemonBus(),
-                        const std::string& dbc = "can/vehicle.dbc") {
+                        const std::string& dbc = Source("config/can/vehicle.dbc")) {
   const std::string path = Temp(name + ".yaml");
-  std::ofstream(path) << "bench: bench/default.yaml\nvehicle: a_class_research_ev\n"
+  // Paths in a daemon configuration resolve against its own folder (here /tmp): absolute ones.
+  std::ofstream(path) << "bench: " << Source("config/bench/default.yaml") << "\nvehicle: a_class_research_ev\n"
                       << "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
                       << "can: {url: '" << can_url << "', dbc: '" << dbc << "', input_timeout_s: 0.05}\n"
                       << "lcm: {url: '" << LcmUrl() << "', state_rate_hz: " << state_rate_hz << ", stats_rate_hz: 10}\n";

@@ -488,9 +488,8 @@ TEST_F(LogCanBusTest, InterfaceFilterAndEmptyLog) {
   EXPECT_EQ(rx[0].frame.data[0], 2);
   EXPECT_NEAR(rx[0].time_s, 0.0, 1e-9);  // relative to the first frame replayed
 
-  const auto empty = OpenCanBus("log:" + Write(""));
-  EXPECT_TRUE(empty->at_end());
-  EXPECT_EQ(empty->Receive(rx, 4, 0.0), 0);
+  // A log with nothing to replay is refused when the bus opens (docs/can.md, issue 14 item 8).
+  EXPECT_THROW((void)OpenCanBus("log:" + Write("")), CanBusError);
 }
 
 // --- conversions ----------------------------------------------------------------------------

@@ -652,7 +652,7 @@ void ExpectOpenError(const std::string& url, const std::string& fragment) {
     o.url = url;
     LcmPublisher pub(o);
     FAIL() << url << ": no error";
-  } catch (const std::runtime_error& e) {
+  } catch (const std::invalid_argument& e) {  // the user's URL: bad input (exit 2)
     const std::string what = e.what();
     EXPECT_NE(what.find("LCM: cannot open '" + url + "'"), std::string::npos) << what;
     EXPECT_NE(what.find(fragment), std::string::npos) << what;

@@ -50,16 +50,17 @@
 #include <string>
 #include <vector>
 
+#include "velbench/io/physical_limits.hpp"
 #include "velbench/io/candump_log.hpp"
 #include "velbench/io/dbc.hpp"
 
 namespace velbench::io {
 
-inline constexpr double kManeuverMaxAbsTime_s = 1e9;
+inline constexpr double kManeuverMaxAbsTime_s = kMaxAbsTraceTime_s;
 inline constexpr double kManeuverMaxWheelSpeed_rad_s = 1000.0;
 inline constexpr double kManeuverMaxMoment_nm = 50000.0;  ///< drive (|M|) and brake moment
-inline constexpr double kManeuverMaxSlope_pct = 45.0;
-inline constexpr double kManeuverMaxSpeed_m_s = 150.0;
+inline constexpr double kManeuverMaxSlope_pct = kMaxGradePct;
+inline constexpr double kManeuverMaxSpeed_m_s = kMaxVehicleSpeed_m_s;
 
 class ManeuverFileError : public std::runtime_error {
  public:
