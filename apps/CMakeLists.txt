@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_executable(velbench
   velbench/main.cpp
   velbench/analyze_command.cpp

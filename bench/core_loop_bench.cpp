@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmarks of the chapter-4 core (issue: one wheel step <= 150 ns median next to a bare 5x5
 // matrix-vector product; full design <= 5 ms). Reproduce with:
 //   build/release/bench/velbench_core_bench --benchmark_repetitions=10

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: Apache-2.0
 # Issue 6 benchmark: velbenchd on the real clock for S seconds at 10 kHz, fed by ecu-sim (WLTC 3b,
 # real time) over the UDP CAN bus, publishing states at 1 kHz to a Python subscriber that checks
 # the sequence numbers; then cyclictest with the same period, loop count, priority and CPU in the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plant identification cost (issue 7): FitPlant on 10 s of 10 kHz data (machine and hub speed,
 // 0.01 rad/s noise) from a ±30 % start; target <= 10 s per fit. One fit per iteration, so the
 // figure includes the covariance.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // NARX torque model (ch. 5.3): cost of one evaluation step (spec §11 D5 budget 10 us for n <= 50;
 // issue 7 target <= 1 us at n = 10) and the training time on one hour of 100 Hz data (target
 // <= 60 s).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmark of the roller-dyno run (issue 8: NEDC, 1180 s, at 1 ms step <= 200 ms wall), with and
 // without the LuGre tire-roller friction; the street comparison and the road-load calibration
 // (a street run) are off the clock (they are the street model's own benchmark). Reproduce with (one line):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // velbench_rt_latency_bench: how well the daemon's RtLoop keeps a 10 kHz period on this machine,
 // next to cyclictest (Debian rt-tests) run right after with the same period, count, priority and
 // CPU, so the ratio shows what the loop itself adds on top of the kernel and hardware.

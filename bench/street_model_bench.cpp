@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmark of the street model (issue 4: WLTC 3b, 1800 s, at 1 ms step <= 100 ms wall; the same
 // cycle at 10 ms and 100 ms for the step convergence). Reproduce with (one line):
 //   build/release/bench/velbench_street_bench --benchmark_repetitions=5

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmarks of the two-wheel bench and LQI* (issue: one two-wheel LQI* step <= 400 ns median;
 // a 10 s scenario at 10 kHz <= 50 ms wall). Reproduce with (one line):
 //   build/release/bench/velbench_two_wheel_bench --benchmark_repetitions=10

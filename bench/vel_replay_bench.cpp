@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmark of the bench replay (issue 5: WLTC 3b, level 2, 10 kHz, both wheels, CSV at 100 Hz:
 // <= 10 s wall on this machine, >= 180x real time). Each iteration runs the whole job as the CLI
 // does: the street model makes the references, the bench follows them, the CSV is written.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Independent cross-check of the C++ controller design with python-control.
 
 Reads the JSON of `velbench analyze --json` (the plant matrices A, B1, C and the weights), designs

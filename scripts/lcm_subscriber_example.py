@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Example LCM subscriber for the bench daemon's telemetry (velbenchd, rt::LcmPublisher).
 
 Prints the bench state at a reduced rate (the daemon publishes it every control step, far faster

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Generates the shipped example maneuver and its CAN log (deterministic: no random numbers).
 
     config/maneuvers/example_launch.csv   10 s at 100 Hz: a gentle launch to 30 rad/s and a stop

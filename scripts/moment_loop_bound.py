@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """How well eq. 4.30 can follow a replay's drive-moment reference on a perfect bench.
 
 The moment loop of LQI* (ch. 4.3.8, eq. 4.30) is M* = k_FF M_ref + k_I,M int(M_ref - M_sum) dt.

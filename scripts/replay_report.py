@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Turn a bench replay (100 Hz CSV + run summary JSON) into a self-contained HTML report.
 
     velbench replay --bench vel --level 2 --cycle wltc_class3b --csv run.csv --json > run.json

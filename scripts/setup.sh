@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs everything velbench needs on Debian bookworm (system packages as root, Python packages
 # from PyPI) and builds the release preset. Idempotent; silent when everything is in place.
 set -euo pipefail

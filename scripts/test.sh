@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole test suite: setup + release build + every ctest test, then the unit tests again
 # built with AddressSanitizer and UndefinedBehaviorSanitizer.
 set -euo pipefail

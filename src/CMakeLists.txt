@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(velbench_core
   core/dead_time.cpp
   bench/driven_wheel.cpp

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 include(GoogleTest)
 
 # Unit tests: one executable per module, labelled "unit" (also run under ASan/UBSan in CI).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/analyze_command.hpp"
 
 #include "velbench/core/exit_codes.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench replay --bench vel`: a drive cycle (level 2) or a maneuver file (level 1) on the
 // simulated VEL bench; summary table, JSON, CSV, LCM log and HTML report.
 #include <spawn.h>

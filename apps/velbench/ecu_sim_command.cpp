@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench ecu-sim`: plays the car's side of the CAN bus for velbenchd (issue 6): a drive cycle
 // through the street model's driver and powertrain, or a candump log, sent as the car's frames
 // (config/can/vehicle.dbc) at the car's rates — VCU_Pedal and VCU_Motor at 100 Hz, VCU_Vehicle

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench fit`: identification from logs and synthetic logs (usage: fit_command.hpp).
 #include "velbench/fit_command.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `velbench fit`: offline identification from logs (issue 7 items 1-2; docs/identification.md).
 //

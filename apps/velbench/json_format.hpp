@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // JSON helpers shared by the velbench subcommands (nlohmann::json).
 // Complex numbers are [re, im]; infinite margins are null.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, fit, narx).
 #include <CLI/CLI.hpp>
 #include <csignal>

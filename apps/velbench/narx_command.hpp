@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `velbench narx`: the NARX pedal-to-torque model of ch. 5.3 (docs in the header of
 // include/velbench/narx/narx_training.hpp).

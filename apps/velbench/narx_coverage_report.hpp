@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Text and JSON forms of the NARX coverage report (include/velbench/narx/narx_coverage.hpp) for
 // `velbench narx coverage` (everything) and `velbench narx train` (ranges and warnings only).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/replay_command.hpp"
 
 #include "velbench/run_verdict.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench replay --bench roller`: a drive cycle on the chassis roller dynamometer (ch. 3), with
 // the LuGre tire-roller friction or without, against the street model (docs/roller.md).
 #include <CLI/CLI.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The verdict on a finished run, shared by every command that prints figures: whether its
 // results are valid (vehicle/result_checks.hpp, plus every number of the summary finite), whether

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A progress bar on stderr: only when stderr is a terminal, not --quiet, and once the run has
 // taken more than a second; shows percent, rate and the estimated time left, and clears itself.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // velbenchd's run: the bench core in a real-time loop, fed from CAN, publishing over LCM.
 //

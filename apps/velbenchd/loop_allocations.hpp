@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Counts heap allocations made on the real-time loop thread, for the run summary: velbenchd
 // replaces the global operator new with one that counts when the calling thread has been marked

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // velbenchd: the VEL bench daemon (issue 6; docs/daemon.md). Runs the bench core in a 10 kHz
 // real-time loop, reads the car's pedal/torque from CAN, publishes every state over LCM.
 #include <CLI/CLI.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/bench/driven_wheel.hpp"
 
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/bench/simulated_wheel.hpp"
 
 namespace velbench::bench {

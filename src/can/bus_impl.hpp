@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Inside velbench_canbus: the transports behind OpenCanBus, the cannelloni codec and the small
 // helpers they share. Not installed; include/velbench/can/can_bus.hpp is the interface.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenCanBus and the SocketCAN transport; the shared helpers of bus_impl.hpp.
 #include "velbench/can/can_bus.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/can/can_receiver.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The log transport: a candump log replayed as if it were arriving now.
 #include <algorithm>
 #include <atomic>

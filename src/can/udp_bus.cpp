@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The UDP transport: cannelloni version 2 datagrams between two fixed endpoints (docs/can.md).
 #include <arpa/inet.h>
 #include <netdb.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/control/bench_controllers.hpp"
 
 namespace velbench::control {

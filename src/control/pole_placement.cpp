@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/control/pole_placement.hpp"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/control/speed_controllers.hpp"
 
 #include <algorithm>

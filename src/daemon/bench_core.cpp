@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/daemon/bench_core.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // 2-RC equivalent-circuit identification (model and method: battery_fit.hpp).
 #include "velbench/fit/battery_fit.hpp"
 #include "ceres_solve.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The Ceres settings and the summary copy the small fits share (battery, coast-down: dense
 // problems of a few parameters, solved to tight tolerances). Private to src/fit.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Coast-down road-load fit (model and method: coastdown_fit.hpp).
 #include "velbench/fit/coastdown_fit.hpp"
 #include "ceres_solve.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Identification logs: strict CSV reading (rules and columns in fit_log.hpp).
 #include "velbench/fit/fit_log.hpp"
 

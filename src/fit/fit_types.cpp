@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared summary pieces of the identification fits (fit_types.hpp).
 #include "velbench/fit/fit_types.hpp"
 

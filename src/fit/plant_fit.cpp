@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Three-mass plant identification by multiple shooting (method and choices: plant_fit.hpp).
 #include "velbench/fit/plant_fit.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Synthetic identification logs (what each contains: synthetic_logs.hpp).
 #include "velbench/fit/synthetic_logs.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/bench_config.hpp"
 
 #include <cstdlib>

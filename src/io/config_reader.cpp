@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/config_reader.hpp"
 
 #include "velbench/io/text_fields.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/text_fields.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/lcm_log_writer.hpp"
 
 #include <lcm/eventlog.h>

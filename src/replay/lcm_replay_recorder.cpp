@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/replay/lcm_replay_recorder.hpp"
 
 #include <cmath>

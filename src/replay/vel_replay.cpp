@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/core/step_count.hpp"
 #include "velbench/replay/vel_replay.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/core/step_count.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/rt/rt_loop.hpp"
 
 #include <pthread.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/scenario/scenario_library.hpp"
 
 #include "velbench/control/design.hpp"

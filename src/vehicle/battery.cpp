@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Battery equivalent-circuit model (spec ch2 §11); the interface and the fixes of the printed
 // equations are documented in battery.hpp.
 //

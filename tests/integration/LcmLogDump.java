@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decodes an LCM log the way lcm-spy does: the Java types are found on the class path by
 // fingerprint (lcm.spy.LCMTypeDatabase, the class lcm-spy itself uses), then each event is
 // decoded and its public fields printed, one event per line, for lcm_log_java_crosscheck.py.

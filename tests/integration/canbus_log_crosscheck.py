@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Peer check of the log: CAN transport against python-can's candump writer.
 
 Writes random frames (11- and 29-bit ids, 0..8 data bytes, remote requests, one error frame in

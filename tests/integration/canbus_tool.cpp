@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CAN transports and the SignalMailbox from the command line, for the Python cross-checks
 // against cantools and python-can (tests/integration/vehicle_dbc_crosscheck.py,
 // canbus_log_crosscheck.py).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench analyze` as a separate process: exit codes, JSON keys, configuration errors.
 #include <gtest/gtest.h>
 

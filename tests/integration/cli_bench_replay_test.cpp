@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench replay --bench vel` as a separate process: interrupted runs, bit-identical reruns,
 // level 1 with a maneuver file and a candump pedal log, bad maneuver files, the report.
 #include <fcntl.h>

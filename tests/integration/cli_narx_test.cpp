@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench narx coverage|train|eval` as a separate process on freshly generated data: the JSON
 // keys of docs/identification.md, JSON alone on stdout, warnings on stderr. Training runs with
 // quick options (1 unit, 1 iteration, 0.3 s): the full training is narx_training_test's job.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench replay --model street` as a separate process: summary, JSON keys, bad input.
 #include <gtest/gtest.h>
 

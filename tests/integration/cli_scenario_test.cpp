@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `velbench scenario` as a separate process: listing, summary, JSON, CSV determinism, errors.
 #include <gtest/gtest.h>
 

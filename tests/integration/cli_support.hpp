@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs the velbench CLI as a separate process and captures its output and exit status.
 #include <array>

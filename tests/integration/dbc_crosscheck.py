@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Peer check of the C++ DBC decoding (velbench::io::DbcSignal) against cantools.
 
 For every message of the DBC, encodes frames of random values for every signal with cantools

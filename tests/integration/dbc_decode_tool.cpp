@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decodes a candump log with a DBC, for tests/integration/dbc_crosscheck.py to compare with
 // cantools. One line per frame of a DBC message:
 //   <frame index> <message> <hex> <signal>=<value> ...

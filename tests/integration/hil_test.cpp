@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Hardware-in-the-loop style tests (issue 6): velbenchd and `velbench ecu-sim` as separate
 // processes talking over the virtual CAN bus (UDP on loopback) and LCM multicast (ttl=0) on
 // test-unique ports; the test subscribes over LCM like the automation system would. Lockstep

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Decode an LCM log written by velbench (lcm_log_sample) with Python's lcm.EventLog.
 
 Needs the lcm-gen Python bindings (package `velbench`) on PYTHONPATH; ctest sets it to

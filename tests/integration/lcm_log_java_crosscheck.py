@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Java (the lcm-spy side) and Python decode the same velbench LCM log to the same values.
 
 Writes a replay log with the CLI (level 1, the example maneuver), dumps it with LcmLogDump.java,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // lcm_log_sample PATH [STEPS]: writes a deterministic LCM log (for tests and peer scripts).
 // Per step i (utime = 1000*i µs): bench_state_t on VELBENCH_STATE; every 2nd step energy_state_t
 // on VELBENCH_ENERGY; every 10th bench_status_t RUNNING on VELBENCH_STATUS; finally one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // lcm_publish_sample --url URL [--prefix P] [--seconds S] [--rate HZ]: a miniature bench daemon
 // for the subscriber tests. An RtLoop at HZ (default 1000, normal scheduling) posts a
 // bench_state_t every step and a loop_stats_t every 100 steps to an LcmPublisher; at the end a

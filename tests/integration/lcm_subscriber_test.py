@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Runs scripts/lcm_subscriber_example.py against lcm_publish_sample (RtLoop + LcmPublisher,
 2 s of bench states at 1 kHz) and checks that the subscriber saw every state and 0 seq gaps.
 

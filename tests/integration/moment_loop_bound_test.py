@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """scripts/moment_loop_bound.py: its eq. 4.30 filter against the closed form, and bad input.
 
 On a ramp M_ref = a t the ideal loop (k_FF s + k_I)/(s + k_I) settles to the error

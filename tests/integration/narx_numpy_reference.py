@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Spec ch5 §11 A2: the C++ NARX evaluator against an independent NumPy implementation of
 eq. 5.4/5.5 (MathWorks form, mean-centred and scaled regressors) for random models with m = 19 and
 n in {1, 10, 50}, free run and one step: max abs error <= 1e-12. The model files are written here

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // For tests/integration/narx_numpy_reference.py: loads a model file and a data CSV and writes the
 // free-run and one-step predictions of NarxEvaluator (shortest round-trip numbers).
 //   narx_reference_tool MODEL DATA.csv OUT.csv

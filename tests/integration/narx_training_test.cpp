@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // NARX identification on the synthetic control unit (spec ch5 §11 B2, B3, B5; issue 7 item 4):
 // the whole workflow of Fig 5.22/5.23 on 20 min of route data and an Artemis-like validation.
 #include <gtest/gtest.h>

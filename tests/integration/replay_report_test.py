@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Integration test of scripts/replay_report.py (run: python3 tests/integration/replay_report_test.py).
 
 Writes synthetic replay CSVs (60 s at 100 Hz, all columns; a truncated run without SOC columns and

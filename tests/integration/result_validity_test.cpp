@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Issue 14: wrong results must not leave with exit 0. Each test is one item of the issue with its
 // input (or its minimal form); exit codes from core/exit_codes.hpp.
 #include <gtest/gtest.h>

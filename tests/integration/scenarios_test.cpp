@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The time-domain and sensitivity findings of ch. 4.3.4-4.3.8 (spec ch4b) on the simulated
 // two-wheel bench at 10 kHz with the configured dead times, in lockstep time.
 #include <gtest/gtest.h>

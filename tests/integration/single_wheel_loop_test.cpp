@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One driven side in closed loop at 10 kHz with the dead times as sample buffers, in lockstep time.
 #include "velbench/bench/single_wheel_loop.hpp"
 

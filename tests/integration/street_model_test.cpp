@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The street model over whole drive cycles (ch. 2): energy balance, forward tracking, step
 // convergence against ARKODE, plausibility against a published figure.
 #include <gtest/gtest.h>

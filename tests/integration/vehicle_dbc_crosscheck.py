@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Peer check of config/can/vehicle.dbc, decoded and encoded by velbench, against cantools.
 
 Both directions, for every signal of every message:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replay on the VEL bench (issue 5): level 2 against the dissertation's figures (ch. 5 §5.1.4,
 // Figs 5.12/5.13, spec ch5 §8), determinism, the level-1 path and the energy booking.
 #include "velbench/replay/vel_replay.hpp"

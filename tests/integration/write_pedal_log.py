@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes a 10 s candump log of VCU_Pedal frames (100 Hz, pedal 0 -> 40 % -> 0) with python-can's
 can.CanutilsLogWriter, the frames encoded by cantools from config/can/vehicle.dbc: the input of
 the HIL test that replays a python-can log through velbenchd. Exit 77 when a module is missing."""

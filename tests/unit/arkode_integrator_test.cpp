@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/core/arkode_integrator.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Unit tests of the battery equivalent-circuit model (spec ch2 §11, reference values §14).
 //
 // Usage: built into vehicle_test; run `vehicle_test --gtest_filter='Battery*'`.

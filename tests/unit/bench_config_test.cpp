@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bad configuration gets a clear error naming file, line and key.
 #include "velbench/io/bench_config.hpp"
 

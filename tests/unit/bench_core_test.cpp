@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bench daemon's per-period core (issue 6): tracking, the CAN watchdog and no allocation in
 // the loop. Lockstep: simulated time only.
 #include "velbench/daemon/bench_core.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CAN transports: the UDP bus in both directions and on the wire (cannelloni version 2, checked
 // byte by byte with a plain UDP socket), malformed datagrams counted, helpful URL errors, log
 // replay paced and fast, SocketCAN where the kernel has it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // From bus to loop: the CanReceiver thread keeps frames in order and counts what the queue could
 // not hold; the SignalMailbox decodes config/can/vehicle.dbc's signals, clamps and counts bad
 // values and short frames, and names what it cannot find.

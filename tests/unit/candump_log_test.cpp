@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // candump logs: every form candump -l writes is read, a malformed line is counted with its line
 // number and reason while the rest of the file is read, and FormatCandumpLine writes what
 // ReadCandumpLog reads back.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Issue 14, items 9-12 and 16: what every YAML the project reads (bench, vehicle, daemon) must
 // reject at load, with file, line and key; and what it must read as written.
 #include <gtest/gtest.h>

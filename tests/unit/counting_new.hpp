@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A counting global operator new for the tests that assert "no allocation" (the real-time and
 // 100 Hz paths): every allocation of the test binary is counted, in total and per thread;

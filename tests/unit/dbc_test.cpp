@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // DBC: the shipped database loads as written, Intel and Motorola signals decode and encode as
 // a bit-by-bit reference of the DBC numbering says (signed, odd start bits, up to 64 bits),
 // decoding does not allocate, and every malformed file is rejected with its line.

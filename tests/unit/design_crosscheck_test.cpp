@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C++ design against python-control on the same matrices (golden file made by
 // scripts/crosscheck_design.py; the command that regenerates it is in that script's docstring).
 #include <gtest/gtest.h>

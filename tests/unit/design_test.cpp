@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C++ design reproduces the published chapter-4 gains (ch4a §4.2, §4.3, Table 4.4).
 #include "velbench/control/design.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Drive cycles: the shipped ones match their published checksums, user CSV files are read in
 // their stated units, and every malformed file is rejected with its file and line.
 #include "velbench/io/drive_cycle.hpp"

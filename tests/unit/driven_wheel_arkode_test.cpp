@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The exact ZOH discretisation of drive lag + plant against an adaptive ARKODE integration of the
 // continuous model (issue: "ZOH plant against the ARKODE reference over a 2 s torque-step
 // scenario: max speed error below 1e-6 rad/s").

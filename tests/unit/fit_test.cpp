@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Offline identification (issue 7 items 1-2): the three fits recover known parameters from
 // synthetic logs with stated noise, bad logs are rejected with file:line, and an excitation that
 // cannot identify the parameters is reported, never returned as a good fit.

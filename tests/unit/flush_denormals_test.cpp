@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // core::ScopedFlushDenormals: subnormals become zero inside the scope, the caller's mode returns
 // after it (include/velbench/core/flush_denormals.hpp).
 #include "velbench/core/flush_denormals.hpp"

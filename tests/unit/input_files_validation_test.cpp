@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Issue 14: inputs that ran to wrong results with exit 0, or gave errors that said too little.
 // Each test feeds the issue's input (or its minimal form) to the reader that must catch it:
 //   item 6   a maneuver value x 1e100 (wheel speed, moment, slope, speed, time) names its line

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Margins, sensitivity peaks and delay limits as reconstructed in ch4a §7.2 (published gains,
 // J_W = 0.1243, alpha_t = 1800 rad/s, T_d = 0.2 ms, T_m = 0.7 ms, exact dead times).
 #include "velbench/control/loop_analysis.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Maneuver files: the shipped example loads and is physically consistent, columns are read by
 // name in their units, every malformed file is rejected with its line, and a pedal from a CAN
 // log replaces the file's pedal with a zero-order hold.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Coverage report of NARX identification data (spec ch5 §6.5 step 2, §11 B4, Fig 5.21).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // NARX torque model (ch. 5.3): the exact-math and file checks of spec ch5 §11 A and B5.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Roller dynamometer of ch. 3 (issue 8). Section numbers refer to
 // ../shared/spec/ch3-roller-dyno-lugre.md.
 #include <gtest/gtest.h>

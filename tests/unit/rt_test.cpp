@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bench daemon's real-time machinery (issue 6): latency histogram, RtLoop (simulated and
 // real clock, overrun policies, set-up warnings, statistics from another thread) and the LCM
 // publisher (10,000 messages through the queue to a real udpm subscriber, bad URLs, no allocation

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "velbench/bench/three_mass_plant.hpp"
 
 #include <gtest/gtest.h>

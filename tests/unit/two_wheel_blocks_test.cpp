@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Differential friction, two-wheel coupling, moment loop, safety monitor, profiles.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Road load, tire, motor efficiency and power-flow blocks against the worked values of
 // spec ch2 §14 (derived from the dissertation's Table 2.1 and 2.8).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Differential friction (eq. 4.1) and the coupling of the two driven sides.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One driven side of the bench as the loop sees it: drive lag + three-mass plant, discretised
 // exactly (zero-order hold of the combined 6-state system) at the loop step.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Incremental-encoder speed measurement on the loading machine (ch4a §3.6, eq. 4.6 for its delay).
 // The speed is the difference of two quantised angle readings over one step. With

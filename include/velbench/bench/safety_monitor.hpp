@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Safety monitor of the bench loop: checks every period and, on a trip, latches a safe state in
 // which all commands ramp to zero. A trip takes effect in the period it is detected: the command

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The simulated hardware of one driven side, behind the interface a real drive would have:
 // write a moment reference, advance one period, read the measured machine speed and hub moment.

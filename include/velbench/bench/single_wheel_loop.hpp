@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One driven side in closed loop, in lockstep simulated time (read -> update -> write):
 // the controller reads y[k], commands u[k]; the simulated wheel advances to k+1.

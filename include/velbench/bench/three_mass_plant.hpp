@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Three-mass model of one driven side of the VEL bench (dissertation eq. 4.2-4.3, ch4a §3).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The driven axle on the VEL bench: two simulated sides coupled through the differential.
 //

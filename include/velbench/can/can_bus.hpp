@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // CAN buses for the bench daemon: a live SocketCAN interface, a point-to-point virtual bus over
 // UDP in the cannelloni format (bridge it to a real bus with cannelloni), or a candump log

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // From the bus to the real-time loop: a CanReceiver thread waits on the bus and hands frames
 // over through a lock-free queue, so the loop never makes a system call for CAN; a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // From the real-time loop to the bus: the loop only copies the frame into a lock-free queue
 // (Post: no lock, no system call, never blocks; a full queue drops and counts); a sender thread

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The bench controller of the driven axle: one speed controller per wheel (PI, LQ or LQI; each
 // with its own observer and integrator) and, for LQI*, the driving-moment loop of eq. 4.30.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Everything `velbench analyze` reports for one bench: plant poles, the gains of each controller,
 // its delay-free closed-loop poles (Table 4.4), and its loop with the configured lag and dead

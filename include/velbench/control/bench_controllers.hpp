@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The controller settings of a bench configuration and the gains they resolve to.
 // `GainSource::kDesign` designs LQ/LQI from Q and R on the configured plant (so plant and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Continuous algebraic Riccati equation  A'P + PA - P B R^-1 B' P + Q = 0  (eq. 4.11).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Speed-controller designs of ch. 4.3.2 for one driven side, in continuous time:
 //   LQ  (eq. 4.8-4.19): u = -K x_hat + F w_ref, Luenberger observer, precompensator F (eq. 4.15)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Frequency and stability analysis of the speed loops of ch. 4.3.3 (eq. 4.17, 4.23-4.29).
 //

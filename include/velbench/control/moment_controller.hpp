@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Driving-moment controller of eq. 4.30 (after Forstinger 2017), the "*" in LQI*:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Single-input pole placement: the unique K with eig(A - b K) = poles.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Discrete speed controllers for one driven side, run at the loop step (default 100 us).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Adaptive reference integration of dx/dt = f(t, x) with SUNDIALS ARKODE (ARKStep).
 // Explicit Runge-Kutta for non-stiff models (the bench plant), implicit DIRK with a dense

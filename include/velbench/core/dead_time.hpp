@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pure dead time e^(-sT) as a sampled delay line: Step(x[k]) returns x(t_k - T).
 // A delay that is not a whole number of steps is linearly interpolated between the two

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The exit codes of every program (velbench, velbenchd): one table, used by every command.
 // docs/exit-codes.md lists them for users; each command's documentation says which it returns.

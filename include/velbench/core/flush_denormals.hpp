@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Subnormal numbers flushed to zero for the scope of a fixed-step loop (FTZ + DAZ on x86-64, FZ
 // on AArch64; elsewhere nothing changes).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Direction factor of a friction brake's moment, shared by every model with a friction brake
 // (street model, roller dyno, the bench's side shafts, the daemon's virtual car).

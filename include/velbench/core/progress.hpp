@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Progress of a long run, reported by the run loops (every 2^16 steps; cheap) to whoever wants
 // to show it. The CLI shows a bar on stderr for interactive runs longer than a second.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Seeded random numbers that are the same on every platform and library: std::mt19937_64 is
 // fully specified by the standard, and the conversion to [0, 1) is done here (53 bits) instead

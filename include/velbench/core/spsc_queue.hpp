@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A bounded lock-free queue for exactly one producer thread and one consumer thread: how the
 // real-time loop hands data to the threads around it (CAN reception in, LCM publishing out)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The number of fixed steps of a run, checked: a duration that is not finite, negative, or so
 // long that the count would overflow (or exceed kMaxSteps) is an error naming the run, not a

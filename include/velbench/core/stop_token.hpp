@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A cooperative stop request for long runs: the CLI's SIGINT/SIGTERM handler sets it, the run
 // loops poll it (a relaxed atomic load, cheap enough for every step) and end early with complete

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Row-major time series with named columns (SI units, named in the columns), the in-memory form
 // every run records before it is written as CSV.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the bench daemon computes every period (issue 6), without its I/O: the car's CAN signals
 // in, the virtual vehicle (every `vehicle_step_s`) makes the references, the two-wheel bench with

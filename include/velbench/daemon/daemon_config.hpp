@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The bench daemon's configuration file (config/daemon/default.yaml; keys and ranges in
 // docs/daemon.md). A relative path in it (bench, vehicle file, can.dbc, a log: URL's file)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Identification of a 2-RC battery equivalent circuit from a current/voltage/SOC log:
 //

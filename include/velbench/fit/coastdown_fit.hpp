@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Road-load coefficients from a coast-down: F(v) = F0 + F1 v + F2 v², with
 //

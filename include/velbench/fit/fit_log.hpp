@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Logs for offline identification (issue 7): CSV files with a header row, read strictly, with
 // every problem reported as "file:line: ..." (io::ErrorText), never silently repaired.

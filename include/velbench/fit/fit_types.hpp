@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pieces every identification summary shares: a fitted parameter with its standard deviation,
 // the fit quality, the solver's report and the conditioning verdict.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Offline identification of the three-mass plant (eq. 4.3, ch4a §3.2) from a bench log:
 // J_T, J_W, J_Pt2W, K_S, D_S, K_Ax, D_Ax, from the logged machine moment M_M and the known

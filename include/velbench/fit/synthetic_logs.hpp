@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Synthetic identification logs from known parameters, for the tests, the benchmark and
 // `velbench fit synth`. Each generator simulates with a method independent of, or exact for, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The bench configuration file (config/bench/*.yaml), parsed and validated once, at the edge.
 // Keys and units are documented in docs/configuration.md; every key is required unless the

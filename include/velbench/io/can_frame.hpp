@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One CAN frame as it travels between candump logs, SocketCAN and the virtual bus.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // candump log files, as written by `candump -l` (and replayed by `canplayer`): one frame a line,
 //   (1700000000.123456) can0 123#DEADBEEF      classic frame; 3 hex digits: 11-bit id

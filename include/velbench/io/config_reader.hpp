@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Location-aware YAML reading: every error names the file, the line and the full key path, and
 // keys nobody asked for are reported as unknown (a misspelt key must not be silently ignored).

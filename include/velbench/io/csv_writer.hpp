@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // CSV output that is never left half-written: rows are formatted into a buffer (shortest
 // round-trip decimal, std::to_chars, so equal numbers always print the same), flushed as whole

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // CAN databases in Vector's DBC format: the subset bench engineers write by hand and CANdb++ or
 // cantools export.

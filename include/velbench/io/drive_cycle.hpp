@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Drive cycles: the shipped ones by name (config/cycles/*.csv) and user CSV files.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Default LCM channel names for velbench telemetry (types in lcmtypes/velbench/*.lcm).
 //

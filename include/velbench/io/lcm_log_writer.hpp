@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // LCM log files (the lcm-logger format, readable by lcm-logplayer, lcm-spy, lcm.EventLog in
 // Python and lcm::LogFile in C++) written directly by the simulator, without a UDP round trip.

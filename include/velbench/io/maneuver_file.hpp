@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Maneuver files: a logged maneuver to replay on the bench at model level 1 (the wheel speeds
 // and the drive moment or pedal are given; the bench follows them).

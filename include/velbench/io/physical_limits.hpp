@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The physical limits every trace reader applies (drive cycles, maneuver files): values beyond
 // them are typos, not driving, and are rejected naming the line (docs/drive-cycles.md,

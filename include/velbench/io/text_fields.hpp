@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The small text pieces every line-oriented reader here shares (drive cycles, maneuver files,
 // candump logs, DBC files, fit logs, NARX files): one error format, one way to split lines (\n,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Vehicle files (config/vehicles/*.yaml), parsed and validated once; errors name file, line and
 // key (ConfigError). Sections body, driveline, powertrain and battery are required with every key;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Coverage of NARX identification data (spec ch5 §6.5 step 2 "check coverage", §11 B4, Fig 5.21):
 // which operating points a record excites, and whether a validation record stays inside what the

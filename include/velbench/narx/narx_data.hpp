@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Identification data for the NARX torque model: uniformly sampled records of (t, Vx, SD, w, M_e),
 // the synthetic "virtual control unit" that stands in for the CarMaker RWD / Artemis data (spec

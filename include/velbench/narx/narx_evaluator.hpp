@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Sample-by-sample evaluation of a NarxModel, fit for the 100 Hz real-time loop of model level 3:
 // fixed-size ring buffers for the input and moment histories, no allocation after construction.

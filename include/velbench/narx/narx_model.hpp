@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The NARX pedal-to-torque model of ch. 5.3 (spec ch5 §6): the motor moment M_e of the car under
 // test from the accelerator pedal, the vehicle speed and the driven-wheel speed, with its own past

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Identification of the NARX torque model (spec ch5 §6.5, workflow of Fig 5.22/5.23) and its
 // metrics (eq. 5.6, spec §6.7).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the simulated VEL bench follows in a replay, uniformly sampled: the reference speeds of the
 // two driven wheels, the powertrain moment M_drive,ref, the friction-brake moment, and for the

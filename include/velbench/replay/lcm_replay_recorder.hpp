@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Records a bench replay as an LCM log, with the lcmtypes the daemon publishes
 // (lcmtypes/velbench): bench_state_t on VELBENCH_STATE and energy_state_t on VELBENCH_ENERGY for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Model level 3 (ch. 5 §4, Fig. 5.25): the street model's physical pedal map replaced by the
 // identified NARX model: the driver's pedal SD, the vehicle speed Vx and the driven-wheel speed w

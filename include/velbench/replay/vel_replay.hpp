@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Replay on the simulated VEL bench (dissertation ch. 5 §3-§4, spec ch5 §2.8): the two-wheel
 // bench with LQI* follows BenchReferences (level 1: a maneuver file, level 2: the street model in

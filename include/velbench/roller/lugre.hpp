@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Tire-roller friction and the roller corrections of dissertation ch. 3 (spec ch3 §3.1, §3.2,
 // §3.6-§3.8): the uniform-load steady-state LuGre force in its driving (eq. 3.7/3.8) and braking

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A chassis roller-dynamometer run of a drive cycle (dissertation ch. 3, spec ch3), in the style
 // of the street model's forward mode, at a fixed step (1 ms):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fixed-size histogram of durations for the real-time loop: wake-up latency and compute time
 // are recorded every period (10 kHz), so recording must be O(1), lock-free and allocation-free.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // LCM telemetry out of the real-time loop. The loop thread only copies a small POD message into a
 // lock-free SPSC queue (Post: no lock, no allocation, no system call, never blocks; a full queue

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The periodic real-time loop of the bench daemon: one dedicated thread calls a step callback on
 // an absolute deadline grid (deadline k = t0 + k * period, CLOCK_MONOTONIC, clock_nanosleep with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A sequence lock for one writer that must never wait (the real-time thread) and any number of
 // readers that may retry (monitoring threads): the writer publishes a snapshot with two counter

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The named scenarios of ch. 4.3.4-4.3.7 (spec ch4b §5-§7). Values the dissertation does not give
 // (acceleration shape, S2 timings, left/right speeds, Monte Carlo spreads) are chosen here and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs one scenario on the simulated two-wheel bench in lockstep time (read -> update -> write
 // every period), with the chosen axle controller and the safety monitor, and summarises it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A reference signal made of levels joined by smooth transitions. A transition from a to b over
 // [t0, t0 + T] follows a + (b - a) s(tau), s(tau) = tau - sin(2 pi tau) / (2 pi), tau = (t - t0)/T:

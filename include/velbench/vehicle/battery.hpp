@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Battery equivalent-circuit model of dissertation ch. 2.2.2 (spec ch2 §11): per-cell OCV with
 // discharge and charge branches (eq. 2.65/2.66), two RC links (2.77) with the SOC-, temperature-

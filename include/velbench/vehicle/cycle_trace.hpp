@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How a run walks a drive cycle: CycleCursor (the trace as DriveCycle interpolates it, O(1) per
 // step for a run that only goes forward) and PreviewedTrace (the forward-mode driver's view: the

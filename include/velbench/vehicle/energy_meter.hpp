@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The energy booking of ch. 2.3 for a run of fixed steps: powertrain power at the wheels in, the
 // loss chain (eq. 2.83) and the battery equivalent circuit out, multi-rate like the street model:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The longitudinal Magic Formula and its slope, tabulated for the model loop: cubic Hermite
 // interpolation on 8192 intervals over |slip| <= 1 (the exact function, with its exact slope, at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Powertrain losses and battery-side power (dissertation ch. 2.2.1 and 2.3, eq. 2.64 and 2.83).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The checks a run's figures pass before they are reported as valid. A run that fails one still
 // prints its figures, marked invalid with the reasons, and exits with core::kExitInvalidResult

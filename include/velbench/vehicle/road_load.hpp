@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Driving resistances and axle loads of ch. 2.1.1 and 2.1.3 (straight driving), and the
 // tire-temperature rolling-resistance model of Ficht & Lienkamp (eq. 2.7-2.10).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The street vehicle model of ch. 2: a speed trace in, wheel speeds, moments, powertrain losses
 // and battery energy out.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Longitudinal tire force: Pacejka Magic Formula (eq. 2.11) driven by the transient slip of the
 // single-contact-point relaxation model (eq. 2.14-2.29), with the dissertation's three low-speed

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Parameters of the street vehicle model (dissertation ch. 2, spec ch2 §12), SI units.
 // Defaults are the dissertation's test vehicle (front-driven battery-electric Mercedes A-Class

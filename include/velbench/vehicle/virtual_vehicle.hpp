@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The car around the bench when the bench daemon runs (issue 6): one step at a time, driven by
 // what the car says on CAN — the motor torque request (or, without one, the accelerator pedal
