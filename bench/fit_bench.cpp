@@ -23,7 +23,7 @@ void BM_FitPlant10s10kHz(benchmark::State& state) {
   const auto truth = ThreeMassPlant<double>::FromTable(cfg.loop.plant);
   const velbench::fit::PlantLog log = velbench::fit::SynthesizePlantLog(truth, {});
   velbench::fit::PlantFitOptions options;
-  options.initial = {truth.J_T * 1.3, truth.J_W * 0.7, truth.J_Pt2W * 1.3, truth.K_S * 0.7,
+  options.initial = {truth.J_T * 1.3, truth.J_W * 0.7,  truth.J_Pt2W * 1.3, truth.K_S * 0.7,
                      truth.D_S * 1.3, truth.K_Ax * 1.3, truth.D_Ax * 0.7};
   options.num_threads = static_cast<int>(state.range(0));
   int iterations = 0;

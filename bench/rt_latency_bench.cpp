@@ -61,12 +61,18 @@ Args Parse(int argc, char** argv) {
     }
     if (i + 1 >= argc) Usage(argv[0]);
     const char* v = argv[++i];
-    if (k == "--seconds") a.seconds = std::atof(v);
-    else if (k == "--rate") a.rate_hz = std::atof(v);
-    else if (k == "--priority") a.priority = std::atoi(v);
-    else if (k == "--cpu") a.cpu = std::atoi(v);
-    else if (k == "--work") a.work = std::atoi(v);
-    else Usage(argv[0]);
+    if (k == "--seconds")
+      a.seconds = std::atof(v);
+    else if (k == "--rate")
+      a.rate_hz = std::atof(v);
+    else if (k == "--priority")
+      a.priority = std::atoi(v);
+    else if (k == "--cpu")
+      a.cpu = std::atoi(v);
+    else if (k == "--work")
+      a.work = std::atoi(v);
+    else
+      Usage(argv[0]);
   }
   if (!(a.seconds > 0.0) || !(a.rate_hz > 0.0) || a.work < 0) Usage(argv[0]);
   return a;
@@ -185,8 +191,8 @@ int main(int argc, char** argv) {
     sink = sink + x[0];
     return true;
   });
-  std::printf("RtLoop: %.0f Hz for %.1f s (%lld steps), priority %d, cpu %d, work %d%s\n", args.rate_hz,
-              args.seconds, steps, args.priority, args.cpu, args.work,
+  std::printf("RtLoop: %.0f Hz for %.1f s (%lld steps), priority %d, cpu %d, work %d%s\n", args.rate_hz, args.seconds,
+              steps, args.priority, args.cpu, args.work,
               args.default_system ? ", default system (no cpu_dma_latency)" : "");
   std::fflush(stdout);
   loop.Start();
@@ -197,8 +203,8 @@ int main(int argc, char** argv) {
   const rt::LatencyHistogram& ch = loop.compute_histogram();
   Percentiles ours{Us(wh.Percentile(0.5)), Us(wh.Percentile(0.99)), Us(wh.Percentile(0.999)), Us(wh.max())};
   std::printf("  %lld steps, %lld overruns, %lld skipped; wake-up mean %.1f us, %lld above 10 ms\n",
-              static_cast<long long>(st.steps), static_cast<long long>(st.overruns),
-              static_cast<long long>(st.skipped), wh.mean() * 1e-3, static_cast<long long>(wh.overflow()));
+              static_cast<long long>(st.steps), static_cast<long long>(st.overruns), static_cast<long long>(st.skipped),
+              wh.mean() * 1e-3, static_cast<long long>(wh.overflow()));
   std::printf("  compute p50 %.1f us, p99 %.1f us, max %.1f us\n", Us(ch.Percentile(0.5)), Us(ch.Percentile(0.99)),
               Us(ch.max()));
 
@@ -230,8 +236,10 @@ int main(int argc, char** argv) {
 
   std::printf("\nwake-up latency [us]   %12s %12s\n", "RtLoop", "cyclictest");
   auto row = [&](const char* name, double a, double b) {
-    if (ct) std::printf("  %-20s %12.1f %12.1f\n", name, a, b);
-    else std::printf("  %-20s %12.1f %12s\n", name, a, "-");
+    if (ct)
+      std::printf("  %-20s %12.1f %12.1f\n", name, a, b);
+    else
+      std::printf("  %-20s %12.1f %12s\n", name, a, "-");
   };
   row("p50", ours.p50_us, ct ? ct->wakeup.p50_us : 0.0);
   row("p99", ours.p99_us, ct ? ct->wakeup.p99_us : 0.0);
@@ -239,7 +247,8 @@ int main(int argc, char** argv) {
   row("max", ours.max_us, ct ? ct->wakeup.max_us : 0.0);
   std::printf("  %-20s %12.1f %12s\n", "compute p99", Us(ch.Percentile(0.99)), "-");
   if (ct) {
-    std::printf("ratio RtLoop p99 / cyclictest p99: %.2f\n", ct->wakeup.p99_us > 0 ? ours.p99_us / ct->wakeup.p99_us : 0.0);
+    std::printf("ratio RtLoop p99 / cyclictest p99: %.2f\n",
+                ct->wakeup.p99_us > 0 ? ours.p99_us / ct->wakeup.p99_us : 0.0);
   } else {
     std::printf("cyclictest: %s\n", ct_note.c_str());
   }

@@ -33,8 +33,16 @@ void BM_StreetWltc3b(benchmark::State& state, vehicle::StreetOptions::Mode mode)
   std::snprintf(label, sizeof label, "%.0f steps, %.2f Wh/km", 1800.0 / o.step_s, wh_per_km);
   state.SetLabel(label);
 }
-BENCHMARK_CAPTURE(BM_StreetWltc3b, backward, vehicle::StreetOptions::Mode::kBackward)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_StreetWltc3b, forward, vehicle::StreetOptions::Mode::kForward)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StreetWltc3b, backward, vehicle::StreetOptions::Mode::kBackward)
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StreetWltc3b, forward, vehicle::StreetOptions::Mode::kForward)
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

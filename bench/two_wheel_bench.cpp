@@ -27,8 +27,10 @@ void BM_TwoWheelStep_LqiStar(benchmark::State& state) {
   for (auto _ : state) {
     const double ref = 50.0 + 5.0 * static_cast<double>(k & 1023) / 1024.0;
     control::AxleReferences r{{ref, ref + 0.5}, 400.0};
-    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(), bench.side(bench::kRight).measured_speed_rad_s()};
-    const bench::AxleCommands cmd = monitor.Apply(ctl.Update(r, y, bench.hub_moment_sum_nm()), {r.omega_ref_rad_s, y}, k);
+    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
+                                  bench.side(bench::kRight).measured_speed_rad_s()};
+    const bench::AxleCommands cmd =
+        monitor.Apply(ctl.Update(r, y, bench.hub_moment_sum_nm()), {r.omega_ref_rad_s, y}, k);
     bench.Step(cmd.machine_moment_nm, cmd.drive_moment_nm);
     benchmark::DoNotOptimize(cmd.drive_moment_nm);
     ++k;

@@ -26,7 +26,7 @@ std::string Poles(const Eigen::VectorXcd& p) {
   for (Eigen::Index i = 0; i < p.size(); ++i) {
     const auto z = p(i);
     const bool real = std::abs(z.imag()) < 1e-6 * std::max(1.0, std::abs(z));  // split double pole
-    if (!real && z.imag() < 0.0) continue;  // print each conjugate pair once
+    if (!real && z.imag() < 0.0) continue;                                     // print each conjugate pair once
     if (os.tellp() > 0) os << ", ";
     const double re = std::abs(z.real()) < 1e-9 * std::max(1.0, std::abs(z)) ? 0.0 : z.real();
     os << re;
@@ -53,9 +53,11 @@ std::string Margin(double value, double omega, const char* unit) {
 
 nlohmann::json ReportJson(const control::FrequencyReport& r) {
   nlohmann::json crossings = nlohmann::json::array();
-  for (const auto& c : r.gain_crossovers) crossings.push_back({{"omega_rad_s", c.omega_rad_s}, {"phase_margin_deg", c.margin}});
+  for (const auto& c : r.gain_crossovers)
+    crossings.push_back({{"omega_rad_s", c.omega_rad_s}, {"phase_margin_deg", c.margin}});
   nlohmann::json phase = nlohmann::json::array();
-  for (const auto& c : r.phase_crossovers) phase.push_back({{"omega_rad_s", c.omega_rad_s}, {"gain_margin_db", c.margin}});
+  for (const auto& c : r.phase_crossovers)
+    phase.push_back({{"omega_rad_s", c.omega_rad_s}, {"gain_margin_db", c.margin}});
   return {{"Ms", r.Ms},
           {"Ms_omega_rad_s", r.Ms_omega_rad_s},
           {"phase_margin_deg", FiniteOrNull(r.phase_margin_deg)},
@@ -74,8 +76,10 @@ nlohmann::json ReportJson(const control::FrequencyReport& r) {
 
 nlohmann::json GainsJson(const control::LoopController& c) {
   switch (c.kind) {
-    case ControllerKind::kPi: return {{"kp", c.pi.kp}, {"ki", c.pi.ki}};
-    case ControllerKind::kLq: return {{"K", ToJson(Eigen::MatrixXd(c.lq.K))}, {"L", ToJson(Eigen::MatrixXd(c.lq.L))}, {"F", c.lq.F}};
+    case ControllerKind::kPi:
+      return {{"kp", c.pi.kp}, {"ki", c.pi.ki}};
+    case ControllerKind::kLq:
+      return {{"K", ToJson(Eigen::MatrixXd(c.lq.K))}, {"L", ToJson(Eigen::MatrixXd(c.lq.L))}, {"F", c.lq.F}};
     case ControllerKind::kLqi: {
       Eigen::MatrixXd k(1, 6);
       k << c.lqi.K_x, c.lqi.K_xi;
@@ -93,18 +97,25 @@ nlohmann::json AnalysisJson(const io::BenchConfig& cfg, const control::BenchCont
   j["step_s"] = cfg.loop.step_s;
   j["gains_source"] = cfg.control.source == control::GainSource::kDesign ? "design" : "fixed";
   const auto& p = cfg.loop.plant;
-  j["plant"] = {{"J_T_kgm2", p.J_T_kgm2()}, {"J_W_kgm2", p.J_W_kgm2}, {"J_Pt2W_kgm2", p.J_Pt2W_kgm2()},
-                {"A", ToJson(Eigen::MatrixXd(cfg.PlantModel().A))}, {"B1", ToJson(Eigen::MatrixXd(cfg.PlantModel().B1))},
-                {"C", ToJson(Eigen::MatrixXd(cfg.PlantModel().C))}, {"design_J_W_kgm2", cfg.design_plant.J_W_kgm2},
+  j["plant"] = {{"J_T_kgm2", p.J_T_kgm2()},
+                {"J_W_kgm2", p.J_W_kgm2},
+                {"J_Pt2W_kgm2", p.J_Pt2W_kgm2()},
+                {"A", ToJson(Eigen::MatrixXd(cfg.PlantModel().A))},
+                {"B1", ToJson(Eigen::MatrixXd(cfg.PlantModel().B1))},
+                {"C", ToJson(Eigen::MatrixXd(cfg.PlantModel().C))},
+                {"design_J_W_kgm2", cfg.design_plant.J_W_kgm2},
                 {"poles", ComplexToJson(a.plant_poles)}};
   j["delays"] = {{"alpha_t_rad_s", a.delays.alpha_t_rad_s}, {"T_d_s", a.delays.T_d_s}, {"T_m_s", a.delays.T_m_s}};
-  j["weights"] = {{"LQ", {{"Q_diag", ToJson(Eigen::MatrixXd(cfg.control.lq_weights.Q_diag))}, {"R", cfg.control.lq_weights.R}}},
-                  {"LQI", {{"Q_diag", ToJson(Eigen::MatrixXd(cfg.control.lqi_weights.Q_diag))}, {"R", cfg.control.lqi_weights.R}}}};
+  j["weights"] = {
+      {"LQ", {{"Q_diag", ToJson(Eigen::MatrixXd(cfg.control.lq_weights.Q_diag))}, {"R", cfg.control.lq_weights.R}}},
+      {"LQI", {{"Q_diag", ToJson(Eigen::MatrixXd(cfg.control.lqi_weights.Q_diag))}, {"R", cfg.control.lqi_weights.R}}}};
   if (cfg.control.source == control::GainSource::kDesign) {
-    j["design"] = {{"LQ", {{"care_relative_residual", ctl.lq_summary.care_relative_residual},
-                           {"observer_pole_error", ctl.lq_summary.observer_pole_error}}},
-                   {"LQI", {{"care_relative_residual", ctl.lqi_summary.care_relative_residual},
-                            {"observer_pole_error", ctl.lqi_summary.observer_pole_error}}}};
+    j["design"] = {{"LQ",
+                    {{"care_relative_residual", ctl.lq_summary.care_relative_residual},
+                     {"observer_pole_error", ctl.lq_summary.observer_pole_error}}},
+                   {"LQI",
+                    {{"care_relative_residual", ctl.lqi_summary.care_relative_residual},
+                     {"observer_pole_error", ctl.lqi_summary.observer_pole_error}}}};
   }
   for (const auto& c : a.controllers) {
     nlohmann::json cj = GainsJson(c.gains);
@@ -121,20 +132,19 @@ nlohmann::json AnalysisJson(const io::BenchConfig& cfg, const control::BenchCont
   return j;
 }
 
-void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
-               const control::BenchAnalysis& a) {
+void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl, const control::BenchAnalysis& a) {
   const auto& p = cfg.loop.plant;
   std::printf("velbench analyze: %s\n  config %s\n\n", cfg.name.c_str(), cfg.source_file.c_str());
-  std::printf("Plant (one driven side): J_T %.4f, J_W %.4f, J_Pt2W %.5f kg·m²\n", p.J_T_kgm2(),
-              p.J_W_kgm2, p.J_Pt2W_kgm2());
+  std::printf("Plant (one driven side): J_T %.4f, J_W %.4f, J_Pt2W %.5f kg·m²\n", p.J_T_kgm2(), p.J_W_kgm2,
+              p.J_Pt2W_kgm2());
   if (cfg.design_plant.J_W_kgm2 != p.J_W_kgm2 || cfg.design_plant.J_T_kgm2() != p.J_T_kgm2() ||
       cfg.design_plant.J_Pt2W_kgm2() != p.J_Pt2W_kgm2()) {
     std::printf("  controllers' model differs from the plant: J_W %.4f in the design model\n",
                 cfg.design_plant.J_W_kgm2);
   }
   std::printf("  open-loop poles: %s\n", Poles(a.plant_poles).c_str());
-  std::printf("Loop: step %.0f us, alpha_t %.0f rad/s, T_d %.2f ms, T_m %.2f ms; gains: %s\n\n",
-              cfg.loop.step_s * 1e6, a.delays.alpha_t_rad_s, a.delays.T_d_s * 1e3, a.delays.T_m_s * 1e3,
+  std::printf("Loop: step %.0f us, alpha_t %.0f rad/s, T_d %.2f ms, T_m %.2f ms; gains: %s\n\n", cfg.loop.step_s * 1e6,
+              a.delays.alpha_t_rad_s, a.delays.T_d_s * 1e3, a.delays.T_m_s * 1e3,
               cfg.control.source == control::GainSource::kDesign ? "designed from Q, R" : "fixed (from config)");
   std::printf("PI   kp %g  ki %g\n", ctl.pi.kp, ctl.pi.ki);
   std::printf("LQ   K %s\n     L %s\n     F %.3f\n", Row(ctl.lq.K).c_str(), Row(ctl.lq.L).c_str(), ctl.lq.F);
@@ -142,9 +152,10 @@ void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
   k << ctl.lqi.K_x, ctl.lqi.K_xi;
   std::printf("LQI  K %s\n     L %s\n     F %.3f\n\n", Row(k).c_str(), Row(ctl.lqi.L).c_str(), ctl.lqi.F);
   std::printf("Closed-loop poles without delay (Table 4.4):\n");
-  for (const auto& c : a.controllers) std::printf("  %-4s %s\n", control::ToString(c.kind), Poles(c.closed_loop_poles).c_str());
-  std::printf("\n%-4s %-6s %-14s %-20s %-20s %-9s %-9s %s\n", "", "delay", "Ms @ rad/s", "min PM @ rad/s",
-              "GM @ rad/s", "BW rad/s", "Tm,max", "stable");
+  for (const auto& c : a.controllers)
+    std::printf("  %-4s %s\n", control::ToString(c.kind), Poles(c.closed_loop_poles).c_str());
+  std::printf("\n%-4s %-6s %-14s %-20s %-20s %-9s %-9s %s\n", "", "delay", "Ms @ rad/s", "min PM @ rad/s", "GM @ rad/s",
+              "BW rad/s", "Tm,max", "stable");
   for (const auto& c : a.controllers) {
     for (int which = 0; which < 2; ++which) {
       const auto& r = which == 0 ? c.ideal : c.with_delays;
@@ -153,13 +164,15 @@ void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
       char tm[16] = "";
       if (which == 1) std::snprintf(tm, sizeof tm, "%.2f ms", c.max_stable_Tm_s * 1e3);
       std::printf("%-4s %-6s %-14s %-20s %-20s %-9.1f %-9s %s\n", which == 0 ? control::ToString(c.kind) : "",
-                  which == 0 ? "none" : "config", ms, Margin(r.phase_margin_deg, r.phase_margin_omega_rad_s, "deg").c_str(),
+                  which == 0 ? "none" : "config", ms,
+                  Margin(r.phase_margin_deg, r.phase_margin_omega_rad_s, "deg").c_str(),
                   Margin(r.gain_margin_db, r.gain_margin_omega_rad_s, "dB").c_str(), r.bandwidth_rad_s, tm,
                   which == 0 ? "" : (c.stable ? "yes" : "NO (unstable)"));
     }
   }
   std::printf("\nNoise to moment |N(j1e5)|: ");
-  for (const auto& c : a.controllers) std::printf("%s %.4f  ", control::ToString(c.kind), c.with_delays.noise_gain_at_1e5);
+  for (const auto& c : a.controllers)
+    std::printf("%s %.4f  ", control::ToString(c.kind), c.with_delays.noise_gain_at_1e5);
   std::printf("\n%s\n", a.all_stable() ? "All controllers stable with the configured delays."
                                        : "WARNING: a controller is unstable with the configured delays.");
 }

@@ -2,7 +2,9 @@
 #pragma once
 #include <string>
 
-namespace CLI { class App; }
+namespace CLI {
+class App;
+}
 
 namespace velbench::app {
 

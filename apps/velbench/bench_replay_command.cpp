@@ -65,30 +65,47 @@ nlohmann::json Json(const replay::VelReplayResult& r, const std::string& control
   auto metric = [](const replay::SignalMetrics& m) {
     return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}, {"samples", m.samples}};
   };
-  nlohmann::json j = {{"bench", "vel"}, {"level", r.level}, {"cycle", r.name}, {"vehicle", r.vehicle},
-                      {"controller", controller}, {"step_s", step_s}, {"steps", r.steps}, {"wall_s", r.wall_s},
-                      {"duration_s", r.duration_s}, {"interrupted", r.interrupted}, {"tripped", r.tripped},
-                      {"trip_reason", r.trip_reason}, {"drive_moment_peak_nm", r.drive_moment_peak_nm},
-                      {"metrics", {{"wheel_speed_fl", metric(r.wheel_speed_fl)}, {"wheel_speed_fr", metric(r.wheel_speed_fr)},
-                                   {"drive_moment", metric(r.drive_moment)}, {"mech_power", metric(r.mech_power)}}},
-                      {"energy", {{"street_j", r.street_energy_j}, {"bench_j", r.bench_energy_j}, {"diff_pct", r.energy_diff_pct},
-                                  {"reference_chain_j", r.reference_chain_energy_j}}},
+  nlohmann::json j = {{"bench", "vel"},
+                      {"level", r.level},
+                      {"cycle", r.name},
+                      {"vehicle", r.vehicle},
+                      {"controller", controller},
+                      {"step_s", step_s},
+                      {"steps", r.steps},
+                      {"wall_s", r.wall_s},
+                      {"duration_s", r.duration_s},
+                      {"interrupted", r.interrupted},
+                      {"tripped", r.tripped},
+                      {"trip_reason", r.trip_reason},
+                      {"drive_moment_peak_nm", r.drive_moment_peak_nm},
+                      {"metrics",
+                       {{"wheel_speed_fl", metric(r.wheel_speed_fl)},
+                        {"wheel_speed_fr", metric(r.wheel_speed_fr)},
+                        {"drive_moment", metric(r.drive_moment)},
+                        {"mech_power", metric(r.mech_power)}}},
+                      {"energy",
+                       {{"street_j", r.street_energy_j},
+                        {"bench_j", r.bench_energy_j},
+                        {"diff_pct", r.energy_diff_pct},
+                        {"reference_chain_j", r.reference_chain_energy_j}}},
                       {"soc", {{"street_final", r.final_soc_street}, {"bench_final", r.final_soc_bench}}}};
   if (HasTargets(r)) {
     const Targets t = ForLevel(r.level);
     const nlohmann::json speed = {{"pearson_min", t.speed_pearson_min}, {"rmse_max", t.speed_rmse_max}};
     j["targets"] = {{"source", t.source},
-                    {"wheel_speed_fl", speed}, {"wheel_speed_fr", speed},
+                    {"wheel_speed_fl", speed},
+                    {"wheel_speed_fr", speed},
                     {"drive_moment", {{"pearson_min", t.moment_pearson_min}, {"rmse_max", t.moment_rmse_max}}},
                     {"energy", {{"diff_pct_max", t.energy_diff_pct_max}}}};
   }
   return j;
 }
 
-void PrintSummary(const replay::VelReplayResult& r, const std::string& controller, const io::CandumpReadResult* pedal_log,
-                  const io::CandumpPedalStats* pedal_stats) {
-  std::printf("replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
-              r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
+void PrintSummary(const replay::VelReplayResult& r, const std::string& controller,
+                  const io::CandumpReadResult* pedal_log, const io::CandumpPedalStats* pedal_stats) {
+  std::printf(
+      "replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
+      r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
   const bool targets = HasTargets(r);
   const Targets t = ForLevel(r.level);
   auto verdict = [&](bool ok) { return targets ? (ok ? "  met" : "  MISSED") : ""; };
@@ -97,25 +114,30 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
               targets ? "          target (ch. 5 §5.1.4)" : "");
   auto speed_row = [&](const char* name, const replay::SignalMetrics& m) {
     std::printf("  %-16s %12.7f %11.4f rad/s", name, m.pearson, m.rmse);
-    if (targets) std::printf("   >= %.5f, <= %.3f%s", t.speed_pearson_min, t.speed_rmse_max,
-                             verdict(m.pearson >= t.speed_pearson_min && m.rmse <= t.speed_rmse_max));
+    if (targets)
+      std::printf("   >= %.5f, <= %.3f%s", t.speed_pearson_min, t.speed_rmse_max,
+                  verdict(m.pearson >= t.speed_pearson_min && m.rmse <= t.speed_rmse_max));
     std::printf("\n");
   };
   speed_row("wheel speed FL", r.wheel_speed_fl);
   speed_row("wheel speed FR", r.wheel_speed_fr);
   std::printf("  %-16s %12.7f %11.4f N·m ", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
-  if (targets) std::printf("  >= %.4f, <= %.2f%s", t.moment_pearson_min, t.moment_rmse_max,
-                           verdict(r.drive_moment.pearson >= t.moment_pearson_min && r.drive_moment.rmse <= t.moment_rmse_max));
+  if (targets)
+    std::printf("  >= %.4f, <= %.2f%s", t.moment_pearson_min, t.moment_rmse_max,
+                verdict(r.drive_moment.pearson >= t.moment_pearson_min && r.drive_moment.rmse <= t.moment_rmse_max));
   std::printf("\n  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
   std::printf("  drive moment     motor level (M / i); peak of the reference %.1f N·m\n", r.drive_moment_peak_nm);
   std::printf("  energy           %s %.4f kWh, bench %.4f kWh, difference %+.3f %%", ref, r.street_energy_j / 3.6e6,
               r.bench_energy_j / 3.6e6, r.energy_diff_pct);
-  if (targets) std::printf("   |diff| <= %.1f %%%s", t.energy_diff_pct_max, verdict(std::abs(r.energy_diff_pct) <= t.energy_diff_pct_max));
+  if (targets)
+    std::printf("   |diff| <= %.1f %%%s", t.energy_diff_pct_max,
+                verdict(std::abs(r.energy_diff_pct) <= t.energy_diff_pct_max));
   std::printf("\n  SOC              %s %.4f, bench %.4f at the end\n", ref, r.final_soc_street, r.final_soc_bench);
   if (pedal_log != nullptr) {
-    std::printf("  pedal log        %s: %zu frames, %d malformed lines", pedal_log->source.c_str(), pedal_log->frames.size(),
-                pedal_log->malformed_lines);
-    for (const auto& m : pedal_log->malformed) std::printf("%s line %d (%s)", &m == &pedal_log->malformed.front() ? ": " : ", ", m.line, m.reason.c_str());
+    std::printf("  pedal log        %s: %zu frames, %d malformed lines", pedal_log->source.c_str(),
+                pedal_log->frames.size(), pedal_log->malformed_lines);
+    for (const auto& m : pedal_log->malformed)
+      std::printf("%s line %d (%s)", &m == &pedal_log->malformed.front() ? ": " : ", ", m.line, m.reason.c_str());
     std::printf("\n");
     if (pedal_stats != nullptr && !pedal_stats->coverage_warning.empty()) {
       std::printf("  pedal log        WARNING: %s\n", pedal_stats->coverage_warning.c_str());
@@ -129,7 +151,8 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
 int WriteReport(const std::string& report, const std::string& csv, const nlohmann::json& summary) {
   namespace fs = std::filesystem;
   const char* env = std::getenv("VELBENCH_SCRIPTS_DIR");
-  const std::string script = std::string(env != nullptr && *env != '\0' ? env : VELBENCH_SCRIPTS_DIR) + "/replay_report.py";
+  const std::string script =
+      std::string(env != nullptr && *env != '\0' ? env : VELBENCH_SCRIPTS_DIR) + "/replay_report.py";
   if (!fs::exists(script)) throw std::runtime_error("--report: " + script + " not found (set VELBENCH_SCRIPTS_DIR)");
   const std::string json_path = report + ".summary.json";
   {
@@ -161,7 +184,8 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
 
 int RunBenchReplay(const ReplayOptions& o) {
   if (o.level < 1 || o.level > 3) throw std::invalid_argument("replay --bench vel: --level must be 1, 2 or 3");
-  if ((o.level == 3) != !o.narx.empty()) throw std::invalid_argument("replay --bench vel: --narx FILE goes with --level 3 (and only there)");
+  if ((o.level == 3) != !o.narx.empty())
+    throw std::invalid_argument("replay --bench vel: --narx FILE goes with --level 3 (and only there)");
   const double rate_hz = o.rate_hz == 0.0 ? 100.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
@@ -176,7 +200,8 @@ int RunBenchReplay(const ReplayOptions& o) {
   // The model's period must be the street model's load step: checked at load, naming the file.
   if (o.level == 3) narx.emplace(replay::LoadNarxMotorModel(o.narx, vehicle::StreetOptions{}.load_step_s));
   if (o.level >= 2) {
-    if (!o.maneuver.empty() || !o.pedal_log.empty()) throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
+    if (!o.maneuver.empty() || !o.pedal_log.empty())
+      throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
     const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
     TerminalProgress street_progress("street model (references) for " + cycle.name, o.quiet);
     street_progress.set_simulated_duration_s(cycle.duration_s());
@@ -187,10 +212,12 @@ int RunBenchReplay(const ReplayOptions& o) {
     io::Maneuver maneuver = io::LoadManeuverCsv(path);
     if (!o.pedal_log.empty()) {
       const auto dot = o.pedal_signal.find('.');
-      if (dot == std::string::npos) throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
+      if (dot == std::string::npos)
+        throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
       const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
       pedal_log = io::ReadCandumpLog(o.pedal_log);
-      pedal_stats = io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot), o.pedal_signal.substr(dot + 1));
+      pedal_stats = io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot),
+                                          o.pedal_signal.substr(dot + 1));
       if (!pedal_stats->coverage_warning.empty()) {
         std::fprintf(stderr, "velbench: WARNING: %s\n", pedal_stats->coverage_warning.c_str());
       }
@@ -215,7 +242,8 @@ int RunBenchReplay(const ReplayOptions& o) {
   const std::string controller = control::ToString(opt.controller);
   nlohmann::json summary = Json(r, controller, setup.step_s);
   summary["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(r.bench_energy);
-  const RunVerdict verdict = JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
+  const RunVerdict verdict =
+      JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
 
   // The CSV: asked for, or a temporary one for the report.
   std::string csv = o.csv;
@@ -234,16 +262,21 @@ int RunBenchReplay(const ReplayOptions& o) {
     if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
     if (!o.report.empty()) j["report"] = o.report;
     if (pedal_log) {
-      j["pedal_log"] = {{"path", o.pedal_log}, {"frames", pedal_log->frames.size()}, {"malformed_lines", pedal_log->malformed_lines},
-                        {"covered_from_s", pedal_stats->covered_from_s}, {"covered_to_s", pedal_stats->covered_to_s},
+      j["pedal_log"] = {{"path", o.pedal_log},
+                        {"frames", pedal_log->frames.size()},
+                        {"malformed_lines", pedal_log->malformed_lines},
+                        {"covered_from_s", pedal_stats->covered_from_s},
+                        {"covered_to_s", pedal_stats->covered_to_s},
                         {"coverage_warning", pedal_stats->coverage_warning}};
     }
     std::cout << j.dump(2) << "\n";
   } else {
     PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr, pedal_stats ? &*pedal_stats : nullptr);
-    if (!o.csv.empty()) std::printf("  time series      %s (%zu rows at %g Hz)\n", o.csv.c_str(), r.series.rows(), rate_hz);
+    if (!o.csv.empty())
+      std::printf("  time series      %s (%zu rows at %g Hz)\n", o.csv.c_str(), r.series.rows(), rate_hz);
     if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());
-    if (!o.report.empty()) std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");
+    if (!o.report.empty())
+      std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");
   }
   std::fflush(stdout);
   PrintVerdict(verdict);

@@ -77,8 +77,10 @@ class Pacer {
 }  // namespace
 
 int RunEcuSim(const EcuSimOptions& o) {
-  if (o.cycle.empty() == o.log.empty()) throw std::invalid_argument("ecu-sim: give --cycle NAME|FILE or --log CANDUMP (one)");
-  if (o.bus.empty()) throw std::invalid_argument("ecu-sim: --bus URL is required (e.g. udp:listen=127.0.0.1:5002,peer=127.0.0.1:5001)");
+  if (o.cycle.empty() == o.log.empty())
+    throw std::invalid_argument("ecu-sim: give --cycle NAME|FILE or --log CANDUMP (one)");
+  if (o.bus.empty())
+    throw std::invalid_argument("ecu-sim: --bus URL is required (e.g. udp:listen=127.0.0.1:5002,peer=127.0.0.1:5001)");
   const bool sim = o.clock == "sim";
   const double speed = o.speed > 0.0 ? o.speed : (sim ? 10.0 : 1.0);
   const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/vehicle.dbc") : o.dbc);
@@ -110,7 +112,8 @@ int RunEcuSim(const EcuSimOptions& o) {
     so.references = &trace;
     vehicle::StreetModel(v, so).Run(cycle);
     const double ratio = v.driveline.total_ratio(), eta = v.powertrain.gear_efficiency;
-    const double per_pa = 2.0 * (v.driveline.front_wheel_drive ? v.brake.front_torque_per_pa_nm : v.brake.rear_torque_per_pa_nm);
+    const double per_pa =
+        2.0 * (v.driveline.front_wheel_drive ? v.brake.front_torque_per_pa_nm : v.brake.rear_torque_per_pa_nm);
     const std::size_t every = static_cast<std::size_t>(std::llround(0.01 / trace.step_s));  // 100 Hz
     const std::size_t n = trace.pedal.size();
     for (std::size_t k = 0; k < n; k += every) {
@@ -125,7 +128,9 @@ int RunEcuSim(const EcuSimOptions& o) {
       const double torque = m >= 0.0 ? m / (ratio * eta) : m * eta / ratio;
       const double motor_rpm = trace.omega_driven_rad_s[k] * ratio * 60.0 / (2.0 * std::numbers::pi);
       if (!silent) {
-        send(pedal.Set("AccelPedalPos", 100.0 * trace.pedal[k]).Set("BrakePressure", trace.brake_moment_nm[k] / per_pa / 1e5).Take());
+        send(pedal.Set("AccelPedalPos", 100.0 * trace.pedal[k])
+                 .Set("BrakePressure", trace.brake_moment_nm[k] / per_pa / 1e5)
+                 .Take());
         send(motor.Set("MotorTorqueReq", torque).Set("MotorTorqueAct", torque).Set("MotorSpeed", motor_rpm).Take());
       }
       if ((k / every) % 2 == 0) send(car.Set("VehicleSpeed", trace.speed_m_s[k] * 3.6).Take());
@@ -154,7 +159,8 @@ int RunEcuSim(const EcuSimOptions& o) {
       played_s = t;
     }
     send_clock(std::max(next_clock, played_s), true);
-    if (log.malformed_lines > 0) std::fprintf(stderr, "ecu-sim: %s: %d malformed lines skipped\n", o.log.c_str(), log.malformed_lines);
+    if (log.malformed_lines > 0)
+      std::fprintf(stderr, "ecu-sim: %s: %d malformed lines skipped\n", o.log.c_str(), log.malformed_lines);
   }
   if (!o.quiet) {
     std::printf("ecu-sim: %lld frames to %s, %.2f s of %s (%s clock, %gx)%s\n", sent, o.bus.c_str(), played_s,
@@ -165,7 +171,8 @@ int RunEcuSim(const EcuSimOptions& o) {
 }
 
 CLI::App* AddEcuSimCommand(CLI::App& app, EcuSimOptions& o) {
-  CLI::App* cmd = app.add_subcommand("ecu-sim", "Play the car's CAN frames for velbenchd (a drive cycle or a candump log)");
+  CLI::App* cmd =
+      app.add_subcommand("ecu-sim", "Play the car's CAN frames for velbenchd (a drive cycle or a candump log)");
   cmd->add_option("--cycle", o.cycle, "drive cycle through the street model's driver (shipped name or CSV)");
   cmd->add_option("--log", o.log, "candump log to play instead")->check(CLI::ExistingFile);
   cmd->add_option("--bus", o.bus, "CAN transport URL (udp:listen=HOST:PORT,peer=HOST:PORT, socketcan:IFACE)");
@@ -175,7 +182,8 @@ CLI::App* AddEcuSimCommand(CLI::App& app, EcuSimOptions& o) {
       ->check(CLI::IsMember({"real", "sim"}));
   cmd->add_option("--speed", o.speed, "playback speed factor (default 1 real, 10 sim)");
   cmd->add_option("--duration", o.duration_s, "play only the first seconds");
-  cmd->add_option("--silence-after", o.silence_after_s, "stop the pedal/torque frames after this time (watchdog tests)");
+  cmd->add_option("--silence-after", o.silence_after_s,
+                  "stop the pedal/torque frames after this time (watchdog tests)");
   cmd->add_flag("--quiet", o.quiet, "no summary line");
   return cmd;
 }

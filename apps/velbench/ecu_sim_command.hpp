@@ -4,7 +4,9 @@
 
 #include "velbench/core/stop_token.hpp"
 
-namespace CLI { class App; }
+namespace CLI {
+class App;
+}
 
 namespace velbench::app {
 

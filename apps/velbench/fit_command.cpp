@@ -28,7 +28,10 @@ constexpr int kExitIllConditioned = core::kExitInvalidResult;  // the fit must n
 nlohmann::json ParametersJson(const std::vector<fit::FittedParameter>& ps) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& p : ps) {
-    out.push_back({{"name", p.name}, {"unit", p.unit}, {"value", p.value}, {"std", FiniteOrNull(p.std_dev)},
+    out.push_back({{"name", p.name},
+                   {"unit", p.unit},
+                   {"value", p.value},
+                   {"std", FiniteOrNull(p.std_dev)},
                    {"initial", p.initial}});
   }
   return out;
@@ -39,13 +42,15 @@ nlohmann::json QualityJson(const fit::FitQuality& q) {
 }
 
 nlohmann::json SolverJson(const fit::SolverReport& s) {
-  return {{"iterations", s.iterations}, {"wall_s", s.wall_s}, {"converged", s.converged},
+  return {{"iterations", s.iterations},     {"wall_s", s.wall_s},         {"converged", s.converged},
           {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}, {"message", s.message}};
 }
 
 nlohmann::json ConditioningJson(const fit::Conditioning& c) {
-  return {{"covariance_available", c.covariance_available}, {"condition_number", FiniteOrNull(c.condition_number)},
-          {"max_relative_std", FiniteOrNull(c.max_relative_std)}, {"ill_conditioned", c.ill_conditioned},
+  return {{"covariance_available", c.covariance_available},
+          {"condition_number", FiniteOrNull(c.condition_number)},
+          {"max_relative_std", FiniteOrNull(c.max_relative_std)},
+          {"ill_conditioned", c.ill_conditioned},
           {"warning", c.warning}};
 }
 
@@ -64,7 +69,8 @@ int Status(const fit::SolverReport& s, const fit::Conditioning& c) {
 int PrintVerdict(const fit::SolverReport& s, const fit::Conditioning& c) {
   std::printf("  solver      %d iterations, %.2f s, %s (%s)\n", s.iterations, s.wall_s,
               s.converged ? "converged" : "NOT CONVERGED", s.message.c_str());
-  std::printf("  conditioning  condition number %.3g, largest relative std %.3g\n", c.condition_number, c.max_relative_std);
+  std::printf("  conditioning  condition number %.3g, largest relative std %.3g\n", c.condition_number,
+              c.max_relative_std);
   if (c.ill_conditioned) std::printf("  WARNING: %s\n", c.warning.c_str());
   if (!s.converged) std::printf("  WARNING: the optimiser did not converge; the values are not a fit\n");
   return Status(s, c);
@@ -103,7 +109,8 @@ int FitPlantCommand(const FitCommandOptions& o) {
   std::printf("  machine speed  RMSE %.4g rad/s, fit %.3f %%; free run over the whole log RMSE %.4g rad/s\n",
               s.machine_speed.rmse, s.machine_speed.fit_percent, s.free_run_rmse_rad_s);
   if (hub) std::printf("  hub speed      RMSE %.4g rad/s, fit %.3f %%\n", s.hub_speed.rmse, s.hub_speed.fit_percent);
-  std::printf("  noise estimate %.4g rad/s; largest segment gap %.3g noise std\n", s.noise_estimate_rad_s, s.max_continuity_gap);
+  std::printf("  noise estimate %.4g rad/s; largest segment gap %.3g noise std\n", s.noise_estimate_rad_s,
+              s.max_continuity_gap);
   return PrintVerdict(s.solver, s.conditioning);
 }
 
@@ -126,11 +133,13 @@ int FitBatteryCommand(const FitCommandOptions& o) {
     std::cout << j.dump(2) << "\n";
     return Status(s.solver, s.conditioning);
   }
-  std::printf("fit battery: %s, %zu samples every %g s (%.0f s), 2-RC circuit, %zu OCV knots\n", o.log.c_str(), log.size(),
-              log.step_s, static_cast<double>(log.size()) * log.step_s, s.circuit.ocv_soc.size());
+  std::printf("fit battery: %s, %zu samples every %g s (%.0f s), 2-RC circuit, %zu OCV knots\n", o.log.c_str(),
+              log.size(), log.step_s, static_cast<double>(log.size()) * log.step_s, s.circuit.ocv_soc.size());
   PrintTable(s.parameters);
-  std::printf("  time constants  tau1 %.4g s, tau2 %.4g s\n", s.circuit.R1_ohm * s.circuit.C1_f, s.circuit.R2_ohm * s.circuit.C2_f);
-  std::printf("  voltage  RMSE %.4g V, fit %.3f %%; noise estimate %.4g V\n", s.voltage.rmse, s.voltage.fit_percent, s.noise_estimate_v);
+  std::printf("  time constants  tau1 %.4g s, tau2 %.4g s\n", s.circuit.R1_ohm * s.circuit.C1_f,
+              s.circuit.R2_ohm * s.circuit.C2_f);
+  std::printf("  voltage  RMSE %.4g V, fit %.3f %%; noise estimate %.4g V\n", s.voltage.rmse, s.voltage.fit_percent,
+              s.noise_estimate_v);
   return PrintVerdict(s.solver, s.conditioning);
 }
 
@@ -141,19 +150,20 @@ int FitCoastdownCommand(const FitCommandOptions& o) {
   options.rotational_mass_factor = o.rotational_mass_factor;
   const fit::CoastdownFitSummary s = fit::FitCoastdown(log, options);
   if (o.json) {
-    const nlohmann::json j = {{"fit", "coastdown"},
-                              {"log", o.log},
-                              {"samples", log.size()},
-                              {"step_s", log.step_s},
-                              {"mass_kg", s.mass_kg},
-                              {"rotational_mass_factor", s.rotational_mass_factor},
-                              {"parameters", ParametersJson(s.parameters)},
-                              {"regression", {s.regression.F0_n, s.regression.F1_n_per_m_s, s.regression.F2_n_per_m2_s2}},
-                              {"initial_speed_m_s", s.initial_speed_m_s},
-                              {"speed", QualityJson(s.speed)},
-                              {"noise_estimate_m_s", s.noise_estimate_m_s},
-                              {"solver", SolverJson(s.solver)},
-                              {"conditioning", ConditioningJson(s.conditioning)}};
+    const nlohmann::json j = {
+        {"fit", "coastdown"},
+        {"log", o.log},
+        {"samples", log.size()},
+        {"step_s", log.step_s},
+        {"mass_kg", s.mass_kg},
+        {"rotational_mass_factor", s.rotational_mass_factor},
+        {"parameters", ParametersJson(s.parameters)},
+        {"regression", {s.regression.F0_n, s.regression.F1_n_per_m_s, s.regression.F2_n_per_m2_s2}},
+        {"initial_speed_m_s", s.initial_speed_m_s},
+        {"speed", QualityJson(s.speed)},
+        {"noise_estimate_m_s", s.noise_estimate_m_s},
+        {"solver", SolverJson(s.solver)},
+        {"conditioning", ConditioningJson(s.conditioning)}};
     std::cout << j.dump(2) << "\n";
     return Status(s.solver, s.conditioning);
   }
@@ -162,7 +172,8 @@ int FitCoastdownCommand(const FitCommandOptions& o) {
   PrintTable(s.parameters);
   std::printf("  regression start  F0 %.5g, F1 %.5g, F2 %.5g\n", s.regression.F0_n, s.regression.F1_n_per_m_s,
               s.regression.F2_n_per_m2_s2);
-  std::printf("  speed  RMSE %.4g m/s, fit %.3f %%; noise estimate %.4g m/s\n", s.speed.rmse, s.speed.fit_percent, s.noise_estimate_m_s);
+  std::printf("  speed  RMSE %.4g m/s, fit %.3f %%; noise estimate %.4g m/s\n", s.speed.rmse, s.speed.fit_percent,
+              s.noise_estimate_m_s);
   return PrintVerdict(s.solver, s.conditioning);
 }
 
@@ -175,24 +186,28 @@ int SynthCommand(const FitCommandOptions& o) {
     so.seed = o.seed;
     if (o.noise) so.noise_rad_s = *o.noise;
     const fit::PlantLog log = fit::SynthesizePlantLog(bench::ThreeMassPlant<double>::FromTable(cfg.loop.plant), so);
-    fit::WritePlantLog(o.out, log, {"synthetic plant log (velbench fit synth plant), seed " + seed + ", noise " +
-                                        io::FormatShortest(so.noise_rad_s) + " rad/s, plant of " + config});
-    std::printf("wrote %s: %zu samples at %.0f Hz, noise %g rad/s\n", o.out.c_str(), log.size(), 1.0 / so.step_s, so.noise_rad_s);
+    fit::WritePlantLog(o.out, log,
+                       {"synthetic plant log (velbench fit synth plant), seed " + seed + ", noise " +
+                        io::FormatShortest(so.noise_rad_s) + " rad/s, plant of " + config});
+    std::printf("wrote %s: %zu samples at %.0f Hz, noise %g rad/s\n", o.out.c_str(), log.size(), 1.0 / so.step_s,
+                so.noise_rad_s);
   } else if (o.synth_kind == "battery") {
     fit::BatterySynthOptions so;
     so.seed = o.seed;
     if (o.noise) so.noise_v = *o.noise;
     const fit::BatteryLog log = fit::SynthesizeBatteryLog(fit::DefaultBatteryTruth(), so);
-    fit::WriteBatteryLog(o.out, log, {"synthetic battery log (velbench fit synth battery), seed " + seed + ", noise " +
-                                          io::FormatShortest(so.noise_v) + " V, docs/identification.md"});
+    fit::WriteBatteryLog(o.out, log,
+                         {"synthetic battery log (velbench fit synth battery), seed " + seed + ", noise " +
+                          io::FormatShortest(so.noise_v) + " V, docs/identification.md"});
     std::printf("wrote %s: %zu samples every %g s, noise %g V\n", o.out.c_str(), log.size(), so.step_s, so.noise_v);
   } else {
     fit::CoastdownSynthOptions so;
     so.seed = o.seed;
     if (o.noise) so.noise_m_s = *o.noise;
     const fit::CoastdownLog log = fit::SynthesizeCoastdownLog(fit::DefaultCoastdownTruth(), so);
-    fit::WriteCoastdownLog(o.out, log, {"synthetic coast-down log (velbench fit synth coastdown), seed " + seed +
-                                            ", noise " + io::FormatShortest(so.noise_m_s) + " m/s"});
+    fit::WriteCoastdownLog(o.out, log,
+                           {"synthetic coast-down log (velbench fit synth coastdown), seed " + seed + ", noise " +
+                            io::FormatShortest(so.noise_m_s) + " m/s"});
     std::printf("wrote %s: %zu samples every %g s, noise %g m/s\n", o.out.c_str(), log.size(), so.step_s, so.noise_m_s);
   }
   return 0;
@@ -229,7 +244,9 @@ CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions& o) {
     return sub;
   };
   CLI::App* plant = add_fit("plant", "three-mass plant J_T, J_W, J_Pt2W, K_S, D_S, K_Ax, D_Ax (eq. 4.3)");
-  plant->add_option("--config", o.config, "start values from this bench configuration's plant (default config/bench/default.yaml)")
+  plant
+      ->add_option("--config", o.config,
+                   "start values from this bench configuration's plant (default config/bench/default.yaml)")
       ->check(CLI::ExistingFile);
   plant->add_option("--segment", o.segment_s, "multiple-shooting segment length in s (default 0.05)");
   plant->add_flag("--no-hub", o.no_hub, "ignore omega_hub_rad_s even if logged");
@@ -240,11 +257,15 @@ CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions& o) {
   coast->add_option("--rotational-mass-factor", o.rotational_mass_factor, "lambda of eq. 2.5 (overrides the log)");
 
   CLI::App* synth = cmd->add_subcommand("synth", "write a synthetic log from known parameters");
-  synth->add_option("kind", o.synth_kind, "plant | battery | coastdown")->required()->check(CLI::IsMember({"plant", "battery", "coastdown"}));
+  synth->add_option("kind", o.synth_kind, "plant | battery | coastdown")
+      ->required()
+      ->check(CLI::IsMember({"plant", "battery", "coastdown"}));
   synth->add_option("--out", o.out, "the CSV log to write")->required();
   synth->add_option("--seed", o.seed, "random seed (default 1)");
-  synth->add_option("--noise", o.noise, "noise std: rad/s (plant, default 0.01), V (battery, 0.02), m/s (coastdown, 0.01)");
-  synth->add_option("--config", o.config, "plant: the true plant from this bench configuration")->check(CLI::ExistingFile);
+  synth->add_option("--noise", o.noise,
+                    "noise std: rad/s (plant, default 0.01), V (battery, 0.02), m/s (coastdown, 0.01)");
+  synth->add_option("--config", o.config, "plant: the true plant from this bench configuration")
+      ->check(CLI::ExistingFile);
   synth->callback([&o] { o.action = "synth"; });
   return cmd;
 }

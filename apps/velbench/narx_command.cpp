@@ -38,17 +38,21 @@ double MinOf(const std::vector<double>& v) {
 }
 
 void PrintData(const char* label, const narx::NarxData& d) {
-  std::printf("  %-11s %zu samples (%.1f s at %g Hz), pedal %.1f..%.1f %%, Vx max %.1f km/h, M_e %.1f..%.1f N*m\n", label, d.size(),
-              static_cast<double>(d.size()) * d.sample_period_s, 1.0 / d.sample_period_s, MinOf(d.pedal_pct), MaxOf(d.pedal_pct), 3.6 * MaxOf(d.vx_m_s),
-              MinOf(d.me_nm), MaxOf(d.me_nm));
+  std::printf("  %-11s %zu samples (%.1f s at %g Hz), pedal %.1f..%.1f %%, Vx max %.1f km/h, M_e %.1f..%.1f N*m\n",
+              label, d.size(), static_cast<double>(d.size()) * d.sample_period_s, 1.0 / d.sample_period_s,
+              MinOf(d.pedal_pct), MaxOf(d.pedal_pct), 3.6 * MaxOf(d.vx_m_s), MinOf(d.me_nm), MaxOf(d.me_nm));
 }
 
 nlohmann::json MetricsJson(const narx::NarxMetrics& m) {
-  return {{"fit_pct", FiniteOrNull(m.fit_pct)}, {"pearson", FiniteOrNull(m.pearson)}, {"rmse_nm", FiniteOrNull(m.rmse_nm)}};
+  return {
+      {"fit_pct", FiniteOrNull(m.fit_pct)}, {"pearson", FiniteOrNull(m.pearson)}, {"rmse_nm", FiniteOrNull(m.rmse_nm)}};
 }
 
 nlohmann::json StageJson(const narx::NarxStageSummary& s) {
-  return {{"iterations", s.iterations}, {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}, {"seconds", s.seconds},
+  return {{"iterations", s.iterations},
+          {"initial_cost", s.initial_cost},
+          {"final_cost", s.final_cost},
+          {"seconds", s.seconds},
           {"termination", s.termination}};
 }
 
@@ -66,8 +70,9 @@ int Generate(const NarxCommandOptions& o) {
   const std::string validation_path = (std::filesystem::path(o.out) / "validation.csv").string();
   narx::WriteNarxCsv(train, train_path);
   narx::WriteNarxCsv(validation, validation_path);
-  std::printf("narx generate (seed %llu): synthetic control unit (210 N*m, 68 kW, ratio 10, lag 50 ms, latency 20 ms, regen)\n",
-              static_cast<unsigned long long>(o.seed));
+  std::printf(
+      "narx generate (seed %llu): synthetic control unit (210 N*m, 68 kW, ratio 10, lag 50 ms, latency 20 ms, regen)\n",
+      static_cast<unsigned long long>(o.seed));
   PrintData("train", train);
   PrintData("validation", validation);
   std::printf("  wrote %s, %s\n", train_path.c_str(), validation_path.c_str());
@@ -105,7 +110,8 @@ int Train(const NarxCommandOptions& o) {
   const narx::NarxModel m = narx::TrainNarx(train, to, &s);
   narx::SaveNarxModel(m, o.out);
   const narx::NarxMetrics linear_validation = narx::EvaluateFreeRun(s.linear, validation);
-  const narx::NarxMetrics train_one_step = narx::EvaluateOneStep(m, train), train_free_run = narx::EvaluateFreeRun(m, train);
+  const narx::NarxMetrics train_one_step = narx::EvaluateOneStep(m, train),
+                          train_free_run = narx::EvaluateFreeRun(m, train);
   const narx::NarxMetrics validation_one_step = narx::EvaluateOneStep(m, validation);
   const narx::NarxMetrics validation_free_run = narx::EvaluateFreeRun(m, validation);
   if (o.json) {
@@ -122,11 +128,14 @@ int Train(const NarxCommandOptions& o) {
         {"train", DataJson(train)},
         {"validation", DataJson(validation)},
         {"linear",
-         {{"free_run_fit_pct", FiniteOrNull(s.linear_free_run_fit_pct)}, {"one_step_fit_pct", FiniteOrNull(s.linear_one_step_fit_pct)},
+         {{"free_run_fit_pct", FiniteOrNull(s.linear_free_run_fit_pct)},
+          {"one_step_fit_pct", FiniteOrNull(s.linear_one_step_fit_pct)},
           {"validation_fit_pct", FiniteOrNull(linear_validation.fit_pct)}}},
         {"narx",
-         {{"train", MetricsJson(train_free_run)}, {"train_one_step", MetricsJson(train_one_step)},
-          {"validation", MetricsJson(validation_free_run)}, {"validation_one_step", MetricsJson(validation_one_step)}}},
+         {{"train", MetricsJson(train_free_run)},
+          {"train_one_step", MetricsJson(train_one_step)},
+          {"validation", MetricsJson(validation_free_run)},
+          {"validation_one_step", MetricsJson(validation_one_step)}}},
         {"stages", {{"one_step", one_step}, {"free_run", free_run}}},
         {"training_s", s.seconds},
         {"coverage", CoverageComparisonJson(coverage)},
@@ -134,7 +143,8 @@ int Train(const NarxCommandOptions& o) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::printf("narx train: %d sigmoid units, %d parameters, sample period %g s\n", m.units(), m.parameter_count(), m.sample_period_s);
+  std::printf("narx train: %d sigmoid units, %d parameters, sample period %g s\n", m.units(), m.parameter_count(),
+              m.sample_period_s);
   PrintData("train", train);
   PrintData("validation", validation);
   std::fputs(s.Report().c_str(), stdout);
@@ -152,8 +162,9 @@ int Eval(const NarxCommandOptions& o) {
   const narx::NarxModel m = narx::LoadNarxModel(o.model);
   const narx::NarxData d = narx::LoadNarxCsv(o.data);
   if (std::abs(d.sample_period_s - m.sample_period_s) > 1e-6 * m.sample_period_s)
-    throw narx::NarxDataError(o.data, 0, "sample period " + std::to_string(d.sample_period_s) + " s differs from the model's " +
-                                             std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
+    throw narx::NarxDataError(o.data, 0,
+                              "sample period " + std::to_string(d.sample_period_s) + " s differs from the model's " +
+                                  std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
   const auto free_run = narx::SimulateFreeRun(m, d);
   const auto one_step = narx::SimulateOneStep(m, d);
   if (!o.out.empty()) {
@@ -161,9 +172,12 @@ int Eval(const NarxCommandOptions& o) {
     for (std::size_t k = 0; k < d.size(); ++k) csv.Row({d.t_s[k], d.me_nm[k], free_run[k], one_step[k]});
     csv.Commit();
   }
-  const narx::NarxMetrics free_run_metrics = narx::Metrics(d.me_nm, free_run), one_step_metrics = narx::Metrics(d.me_nm, one_step);
+  const narx::NarxMetrics free_run_metrics = narx::Metrics(d.me_nm, free_run),
+                          one_step_metrics = narx::Metrics(d.me_nm, one_step);
   if (o.json) {
-    nlohmann::json j = {{"model_file", o.model}, {"data", DataJson(d)}, {"free_run", MetricsJson(free_run_metrics)},
+    nlohmann::json j = {{"model_file", o.model},
+                        {"data", DataJson(d)},
+                        {"free_run", MetricsJson(free_run_metrics)},
                         {"one_step", MetricsJson(one_step_metrics)}};
     if (!o.out.empty()) j["predictions_file"] = o.out;
     std::cout << j.dump(2) << "\n";
@@ -201,22 +215,27 @@ int Coverage(const NarxCommandOptions& o) {
 }  // namespace
 
 CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
-  CLI::App* cmd = app.add_subcommand("narx", "NARX pedal-to-torque model (ch. 5.3): generate data, check coverage, train, evaluate");
+  CLI::App* cmd = app.add_subcommand(
+      "narx", "NARX pedal-to-torque model (ch. 5.3): generate data, check coverage, train, evaluate");
   cmd->require_subcommand(1);
-  CLI::App* gen = cmd->add_subcommand("generate", "write synthetic train.csv and validation.csv (virtual control unit)");
+  CLI::App* gen =
+      cmd->add_subcommand("generate", "write synthetic train.csv and validation.csv (virtual control unit)");
   gen->add_option("--out", o.out, "output directory")->required();
   gen->add_option("--seed", o.seed, "random seed (default 1)");
   gen->add_option("--train-duration", o.train_duration_s, "length of the training route in s (default 1200)")
       ->check(CLI::Range(60.0, 36000.0));
   gen->callback([&o] { o.action = "generate"; });
   CLI::App* train = cmd->add_subcommand("train", "identify the model (ARX, then NARX with Ceres LM) and save it");
-  train->add_option("--train", o.train, "training CSV (t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)")->required()->check(CLI::ExistingFile);
+  train->add_option("--train", o.train, "training CSV (t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)")
+      ->required()
+      ->check(CLI::ExistingFile);
   train->add_option("--validation", o.validation, "validation CSV")->required()->check(CLI::ExistingFile);
   train->add_option("--out", o.out, "model file to write")->required();
   train->add_option("--units", o.units, "sigmoid units (default 10)");
   train->add_option("--seed", o.seed, "seed of the initial sigmoid weights (default 1)");
   train->add_option("--one-step-iterations", o.one_step_iterations, "LM iterations on the one-step error (default 20)");
-  train->add_option("--free-run-iterations", o.free_run_iterations, "LM iterations on the free-run window error (default 100)");
+  train->add_option("--free-run-iterations", o.free_run_iterations,
+                    "LM iterations on the free-run window error (default 100)");
   train->add_option("--window", o.window_s, "free-run window length in s (default 5)");
   CLI::Option* verbose = train->add_flag("--verbose", o.verbose, "Ceres progress per iteration (on stdout)");
   train->add_flag("--json", o.json, "print the results as one JSON object on stdout (no text)")->excludes(verbose);
@@ -227,9 +246,11 @@ CLI::App* AddNarxCommand(CLI::App& app, NarxCommandOptions& o) {
   eval->add_option("--out", o.out, "write t_s, me_nm and the free-run and one-step predictions");
   eval->add_flag("--json", o.json, "print the metrics as JSON");
   eval->callback([&o] { o.action = "eval"; });
-  CLI::App* coverage = cmd->add_subcommand("coverage", "ranges, percentiles, histograms and SD-vs-M_e grid of the data (Fig. 5.21)");
+  CLI::App* coverage =
+      cmd->add_subcommand("coverage", "ranges, percentiles, histograms and SD-vs-M_e grid of the data (Fig. 5.21)");
   coverage->add_option("--train", o.train, "training CSV")->required()->check(CLI::ExistingFile);
-  coverage->add_option("--validation", o.validation, "validation CSV: compared with the training range")->check(CLI::ExistingFile);
+  coverage->add_option("--validation", o.validation, "validation CSV: compared with the training range")
+      ->check(CLI::ExistingFile);
   coverage->add_flag("--json", o.json, "print the report as JSON");
   coverage->callback([&o] { o.action = "coverage"; });
   return cmd;

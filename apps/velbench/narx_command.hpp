@@ -17,14 +17,16 @@
 #include <cstdint>
 #include <string>
 
-namespace CLI { class App; }
+namespace CLI {
+class App;
+}
 
 namespace velbench::app {
 
 struct NarxCommandOptions {
-  std::string action;       ///< "generate", "train", "eval" or "coverage" (set by the parser)
-  std::string out;          ///< generate: directory; train: model file; eval: predictions CSV
-  std::uint64_t seed = 1;   ///< generate: data seed; train: initial-weight seed
+  std::string action;      ///< "generate", "train", "eval" or "coverage" (set by the parser)
+  std::string out;         ///< generate: directory; train: model file; eval: predictions CSV
+  std::uint64_t seed = 1;  ///< generate: data seed; train: initial-weight seed
   std::string train, validation, model, data;
   int units = 10;
   int one_step_iterations = 20, free_run_iterations = 100;

@@ -13,9 +13,12 @@ std::string PercentileKey(double pct) {
   return buf;
 }
 
-double Percent(long long count, std::size_t total) { return 100.0 * static_cast<double>(count) / static_cast<double>(total); }
+double Percent(long long count, std::size_t total) {
+  return 100.0 * static_cast<double>(count) / static_cast<double>(total);
+}
 
-void PrintHistogram(std::FILE* out, const char* title, const char* unit, const narx::Histogram& h, std::size_t samples) {
+void PrintHistogram(std::FILE* out, const char* title, const char* unit, const narx::Histogram& h,
+                    std::size_t samples) {
   std::fprintf(out, "  %s histogram (%g %s bins)\n", title, h.axis.width, unit);
   for (int k = 0; k < h.axis.bins; ++k) {
     const double lo = h.axis.lower + k * h.axis.width;
@@ -28,8 +31,8 @@ void PrintHistogram(std::FILE* out, const char* title, const char* unit, const n
 // Rows: M_e from the top bin down (as in a scatter plot); columns: pedal bins.
 void PrintGrid(std::FILE* out, const narx::NarxCoverage& c, const narx::NarxCoverage* train) {
   const narx::OccupancyGrid& g = c.grid;
-  std::fprintf(out, "  SD-vs-M_e occupancy (samples per cell of %g %% x %g N*m; '.' empty%s)\n", g.pedal_pct.width, g.me_nm.width,
-               train ? ", '*' no training sample" : "");
+  std::fprintf(out, "  SD-vs-M_e occupancy (samples per cell of %g %% x %g N*m; '.' empty%s)\n", g.pedal_pct.width,
+               g.me_nm.width, train ? ", '*' no training sample" : "");
   std::fprintf(out, "    %-13s", "M_e \\ SD %");
   for (int i = 0; i < g.pedal_pct.bins; ++i) std::fprintf(out, " %6g ", g.pedal_pct.lower + i * g.pedal_pct.width);
   std::fprintf(out, "\n");
@@ -45,8 +48,10 @@ void PrintGrid(std::FILE* out, const narx::NarxCoverage& c, const narx::NarxCove
         const int tj = train->grid.me_nm.Index(me_lo + 0.5 * g.me_nm.width);
         unseen = ti < 0 || tj < 0 || train->grid.at(ti, tj) == 0;
       }
-      if (n == 0) std::fprintf(out, " %6s ", ".");
-      else std::fprintf(out, " %6lld%c", n, unseen ? '*' : ' ');
+      if (n == 0)
+        std::fprintf(out, " %6s ", ".");
+      else
+        std::fprintf(out, " %6lld%c", n, unseen ? '*' : ' ');
     }
     std::fprintf(out, "\n");
   }
@@ -92,11 +97,12 @@ void PrintCoverageReport(std::FILE* out, const narx::NarxCoverage& c, const narx
 void PrintCoverageComparison(std::FILE* out, const narx::NarxCoverageComparison& c) {
   std::fprintf(out, "  validation vs training range\n");
   for (const narx::RangeExcess& r : c.ranges) {
-    std::fprintf(out, "    %-12s training %9.3f .. %9.3f %-5s validation %9.3f .. %9.3f%s\n", r.signal.c_str(), r.train_min, r.train_max,
-                 r.unit.c_str(), r.validation_min, r.validation_max, r.below > 0.0 || r.above > 0.0 ? "   OUTSIDE" : "   inside");
+    std::fprintf(out, "    %-12s training %9.3f .. %9.3f %-5s validation %9.3f .. %9.3f%s\n", r.signal.c_str(),
+                 r.train_min, r.train_max, r.unit.c_str(), r.validation_min, r.validation_max,
+                 r.below > 0.0 || r.above > 0.0 ? "   OUTSIDE" : "   inside");
   }
-  std::fprintf(out, "    (SD, M_e) cells without training samples: %lld validation samples (%.2f %%)\n", c.unseen_cell_samples,
-               100.0 * c.unseen_cell_fraction);
+  std::fprintf(out, "    (SD, M_e) cells without training samples: %lld validation samples (%.2f %%)\n",
+               c.unseen_cell_samples, 100.0 * c.unseen_cell_fraction);
   if (c.warnings.empty()) std::fprintf(out, "    no coverage warnings\n");
   for (const std::string& w : c.warnings) std::fprintf(out, "    WARNING: %s\n", w.c_str());
 }
@@ -109,7 +115,8 @@ nlohmann::json CoverageJson(const narx::NarxCoverage& c) {
   nlohmann::json signals = nlohmann::json::object();
   for (const narx::SignalCoverage& s : c.signals) {
     nlohmann::json pct = nlohmann::json::object();
-    for (std::size_t k = 0; k < s.percentiles.size(); ++k) pct[PercentileKey(narx::kCoveragePercentiles[k])] = s.percentiles[k];
+    for (std::size_t k = 0; k < s.percentiles.size(); ++k)
+      pct[PercentileKey(narx::kCoveragePercentiles[k])] = s.percentiles[k];
     signals[s.signal] = {{"unit", s.unit}, {"min", s.min}, {"max", s.max}, {"mean", s.mean}, {"percentiles", pct}};
   }
   return {{"name", c.name},
@@ -118,17 +125,26 @@ nlohmann::json CoverageJson(const narx::NarxCoverage& c) {
           {"signals", signals},
           {"histograms", {{"pedal_pct", HistogramJson(c.pedal_histogram)}, {"me_nm", HistogramJson(c.me_histogram)}}},
           {"grid",
-           {{"pedal_pct", AxisJson(c.grid.pedal_pct)}, {"me_nm", AxisJson(c.grid.me_nm)}, {"counts", GridCountsJson(c.grid)},
+           {{"pedal_pct", AxisJson(c.grid.pedal_pct)},
+            {"me_nm", AxisJson(c.grid.me_nm)},
+            {"counts", GridCountsJson(c.grid)},
             {"occupied_cells", c.grid.occupied_cells()}}}};
 }
 
 nlohmann::json CoverageComparisonJson(const narx::NarxCoverageComparison& c) {
   nlohmann::json ranges = nlohmann::json::object();
   for (const narx::RangeExcess& r : c.ranges) {
-    ranges[r.signal] = {{"unit", r.unit}, {"train_min", r.train_min}, {"train_max", r.train_max}, {"validation_min", r.validation_min},
-                        {"validation_max", r.validation_max}, {"below", r.below}, {"above", r.above}};
+    ranges[r.signal] = {{"unit", r.unit},
+                        {"train_min", r.train_min},
+                        {"train_max", r.train_max},
+                        {"validation_min", r.validation_min},
+                        {"validation_max", r.validation_max},
+                        {"below", r.below},
+                        {"above", r.above}};
   }
-  return {{"ranges", ranges}, {"unseen_cell_samples", c.unseen_cell_samples}, {"unseen_cell_fraction", c.unseen_cell_fraction},
+  return {{"ranges", ranges},
+          {"unseen_cell_samples", c.unseen_cell_samples},
+          {"unseen_cell_fraction", c.unseen_cell_fraction},
           {"warnings", c.warnings}};
 }
 

@@ -42,8 +42,13 @@ nlohmann::json StreetJson(const vehicle::StreetSummary& s) {
           {"wheel_energy_j", e.wheel_j},
           {"wheel_traction_energy_j", e.wheel_traction_j},
           {"wheel_braking_energy_j", e.wheel_braking_j},
-          {"losses_j", {{"motor", e.loss_motor_j}, {"inverter", e.loss_inverter_j}, {"gear", e.loss_gear_j},
-                        {"battery", e.loss_battery_j}, {"brake", e.loss_brake_j}, {"aux", e.aux_j}}},
+          {"losses_j",
+           {{"motor", e.loss_motor_j},
+            {"inverter", e.loss_inverter_j},
+            {"gear", e.loss_gear_j},
+            {"battery", e.loss_battery_j},
+            {"brake", e.loss_brake_j},
+            {"aux", e.aux_j}}},
           {"friction_brake_energy_j", e.friction_brake_j},
           {"unserved_energy_j", e.unserved_j},
           {"energy_balance_residual", s.BalanceResidual()},
@@ -64,14 +69,19 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   std::printf("replay %s: street model, %s, %s mode, step %g s: %lld steps in %.3f s wall (%.0fx real time)\n",
               s.cycle.c_str(), s.vehicle.c_str(), s.mode.c_str(), s.step_s, s.steps, s.wall_s,
               s.wall_s > 0 ? s.duration_s / s.wall_s : 0.0);
-  std::printf("  distance                %.1f m (cycle %.1f m) in %.0f s\n", s.distance_m, s.cycle_distance_m, s.duration_s);
-  std::printf("  battery energy          %.4f kWh (at the terminals %.4f kWh)\n", e.battery_j * kwh, e.terminal_j * kwh);
+  std::printf("  distance                %.1f m (cycle %.1f m) in %.0f s\n", s.distance_m, s.cycle_distance_m,
+              s.duration_s);
+  std::printf("  battery energy          %.4f kWh (at the terminals %.4f kWh)\n", e.battery_j * kwh,
+              e.terminal_j * kwh);
   std::printf("  consumption             %.1f Wh/km\n", s.consumption_wh_per_km);
-  std::printf("  regenerated             %.4f kWh, %.1f %% of the braking energy at the wheels\n", e.regen_j * kwh, 100.0 * s.regen_share);
+  std::printf("  regenerated             %.4f kWh, %.1f %% of the braking energy at the wheels\n", e.regen_j * kwh,
+              100.0 * s.regen_share);
   std::printf("  SOC                     %.4f -> %.4f\n", s.initial_soc, s.final_soc);
-  std::printf("  wheel energy            %.4f kWh (traction %.4f, braking %.4f)\n", e.wheel_j * kwh, e.wheel_traction_j * kwh, e.wheel_braking_j * kwh);
+  std::printf("  wheel energy            %.4f kWh (traction %.4f, braking %.4f)\n", e.wheel_j * kwh,
+              e.wheel_traction_j * kwh, e.wheel_braking_j * kwh);
   std::printf("  losses                  motor %.4f, inverter %.4f, gear %.4f, battery %.4f, brakes %.4f kWh\n",
-              e.loss_motor_j * kwh, e.loss_inverter_j * kwh, e.loss_gear_j * kwh, e.loss_battery_j * kwh, e.loss_brake_j * kwh);
+              e.loss_motor_j * kwh, e.loss_inverter_j * kwh, e.loss_gear_j * kwh, e.loss_battery_j * kwh,
+              e.loss_brake_j * kwh);
   std::printf("  auxiliaries             %.4f kWh\n", e.aux_j * kwh);
   std::printf("  battery                 %.1f .. %.1f V, %.1f .. %.1f A%s\n", s.min_voltage_v, s.max_voltage_v,
               s.min_current_a, s.max_current_a, s.voltage_limited_steps ? " (VOLTAGE LIMITED)" : "");
@@ -84,7 +94,8 @@ void PrintStreet(const vehicle::StreetSummary& s) {
   if (s.friction_limit_steps && s.mode == "forward") {
     std::printf("  tires sliding           %lld steps (slip beyond the peak)\n", s.friction_limit_steps);
   }
-  if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
+  if (s.interrupted)
+    std::printf("  INTERRUPTED             after %.1f s of the cycle; the figures cover that part\n", s.duration_s);
 }
 
 }  // namespace
@@ -103,7 +114,8 @@ int RunReplay(const ReplayOptions& o) {
   vehicle::StreetOptions opt;
   if (o.mode != "backward" && o.mode != "forward") throw std::invalid_argument("--mode must be backward or forward");
   opt.mode = o.mode == "forward" ? vehicle::StreetOptions::Mode::kForward : vehicle::StreetOptions::Mode::kBackward;
-  if (o.integrator != "fixed" && o.integrator != "arkode") throw std::invalid_argument("--integrator must be fixed or arkode");
+  if (o.integrator != "fixed" && o.integrator != "arkode")
+    throw std::invalid_argument("--integrator must be fixed or arkode");
   opt.wheel_integrator = o.integrator == "arkode" ? vehicle::StreetOptions::WheelIntegrator::kArkode
                                                   : vehicle::StreetOptions::WheelIntegrator::kFixed;
   opt.step_s = o.step_s;
@@ -136,24 +148,33 @@ int RunReplay(const ReplayOptions& o) {
 CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions& o) {
   CLI::App* cmd = app.add_subcommand("replay", "Replay a drive cycle through a model (street: ch. 2)");
   cmd->add_option("--model", o.model, "street (default)");
-  cmd->add_option("--bench", o.bench, "vel: the simulated VEL bench (docs/replay.md); roller: the roller dynamometer (docs/roller.md)");
-  cmd->add_option("--level", o.level, "VEL model level: 2 (street model makes the references, default), 1 (maneuver file), 3 (street model with a NARX powertrain, --narx)");
-  cmd->add_option("--maneuver", o.maneuver, "level 1: maneuver CSV (docs/replay.md); --cycle FILE does the same")->check(CLI::ExistingFile);
-  cmd->add_option("--pedal-log", o.pedal_log, "level 1: candump log whose pedal signal replaces the file's pedal")->check(CLI::ExistingFile);
+  cmd->add_option("--bench", o.bench,
+                  "vel: the simulated VEL bench (docs/replay.md); roller: the roller dynamometer (docs/roller.md)");
+  cmd->add_option("--level", o.level,
+                  "VEL model level: 2 (street model makes the references, default), 1 (maneuver file), 3 (street model "
+                  "with a NARX powertrain, --narx)");
+  cmd->add_option("--maneuver", o.maneuver, "level 1: maneuver CSV (docs/replay.md); --cycle FILE does the same")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--pedal-log", o.pedal_log, "level 1: candump log whose pedal signal replaces the file's pedal")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--dbc", o.dbc, "DBC for --pedal-log (default config/can/velbench.dbc)")->check(CLI::ExistingFile);
-  cmd->add_option("--pedal-signal", o.pedal_signal, "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
+  cmd->add_option("--pedal-signal", o.pedal_signal,
+                  "MESSAGE.SIGNAL of the pedal in the DBC (default VCU_Pedal.AccelPedal)");
   cmd->add_option("--friction", o.friction, "roller: tire-roller friction lugre (default) or none")
       ->check(CLI::IsMember({"lugre", "none"}));
   AddRollerReplayOptions(*cmd, o);
-  cmd->add_option("--narx", o.narx, "level 3: NARX pedal-to-moment model (velbench narx train)")->check(CLI::ExistingFile);
+  cmd->add_option("--narx", o.narx, "level 3: NARX pedal-to-moment model (velbench narx train)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--lcm-log", o.lcm_log, "bench: write an LCM log (lcm-logplayer, lcm-spy; lcmtypes/velbench)");
   cmd->add_option("--report", o.report, "bench: write an HTML report with plots (python3 + matplotlib)");
   cmd->add_option("--config", o.config, "bench configuration for --bench vel")->check(CLI::ExistingFile);
   cmd->add_option("--cycle", o.cycle, "a shipped cycle (wltc_class1|2|2_3phase|3a|3b, nedc) or a CSV file");
-  cmd->add_option("--vehicle", o.vehicle, "vehicle name (config/vehicles/NAME.yaml) or file (default a_class_research_ev)");
+  cmd->add_option("--vehicle", o.vehicle,
+                  "vehicle name (config/vehicles/NAME.yaml) or file (default a_class_research_ev)");
   cmd->add_option("--mode", o.mode, "backward (speed -> moments, default) or forward (driver model)");
   cmd->add_option("--step", o.step_s, "model step in s (default 1e-3)");
-  cmd->add_option("--integrator", o.integrator, "wheel/tire states: fixed (linearly implicit Euler, default) or arkode");
+  cmd->add_option("--integrator", o.integrator,
+                  "wheel/tire states: fixed (linearly implicit Euler, default) or arkode");
   cmd->add_option("--csv", o.csv, "write the time series");
   cmd->add_option("--rate", o.rate_hz, "CSV (and LCM log) sample rate in Hz (default 10 street, 100 bench)");
   cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/street-model.md)");

@@ -71,7 +71,8 @@ CLI::Validator FiniteLength(bool zero_ok) {
 void AddRollerReplayOptions(CLI::App& cmd, ReplayOptions& o) {
   cmd.add_option(kRollerRadiusFlag, o.roller_radius_m, "roller: roller radius R_r in m (default 0.5; eq. 3.2, 3.11)")
       ->check(FiniteLength(false));
-  cmd.add_option(kRestraintHeightFlag, o.restraint_height_m, "roller: restraint height h_rest in m (default 0.3; eq. 3.3)")
+  cmd.add_option(kRestraintHeightFlag, o.restraint_height_m,
+                 "roller: restraint height h_rest in m (default 0.3; eq. 3.3)")
       ->check(FiniteLength(true));
   cmd.add_option(kRoadLoadFlag, o.road_load,
                  "roller: bench road load street-fit (default), dyno-set, or F0,F1,F2 in N, N/(m/s), N/(m/s)^2")
@@ -95,7 +96,8 @@ const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
 
 int RunRollerReplay(const ReplayOptions& o) {
   roller::RollerOptions opt;
-  opt.friction = o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
+  opt.friction =
+      o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
   if (o.roller_radius_m) opt.geometry.roller_radius_m = *o.roller_radius_m;
   if (o.restraint_height_m) opt.restraint_height_m = *o.restraint_height_m;
   if (const std::string error = ApplyRoadLoad(o.road_load, opt); !error.empty()) {
@@ -112,28 +114,58 @@ int RunRollerReplay(const ReplayOptions& o) {
   const roller::RollerSummary s = roller::RunRollerDyno(vehicle, cycle, opt, o.csv.empty() ? nullptr : &series);
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   const auto& e = s.energy;
-  nlohmann::json j = {
-      {"bench", "roller"}, {"vehicle", s.vehicle}, {"cycle", s.cycle}, {"friction", s.friction},
-      {"step_s", s.step_s}, {"steps", s.steps}, {"duration_s", s.duration_s}, {"distance_m", s.distance_m},
-      {"battery_energy_j", s.battery_j}, {"battery_energy_wh", s.battery_j / 3600.0},
-      {"mean_battery_power_w", s.mean_battery_power_w}, {"consumption_wh_per_km", s.consumption_wh_per_km},
-      {"final_soc", s.final_soc},
-      {"energy", {{"wheel_j", e.wheel_j}, {"wheel_traction_j", e.wheel_traction_j}, {"wheel_braking_j", e.wheel_braking_j},
-                  {"regen_j", e.regen_j}, {"loss_gear_j", e.loss_gear_j}, {"loss_motor_j", e.loss_motor_j},
-                  {"loss_inverter_j", e.loss_inverter_j}, {"loss_battery_j", e.loss_battery_j}, {"aux_j", e.aux_j}}},
-      {"roller", {{"radius_m", opt.geometry.roller_radius_m}, {"patch_length_m", s.roller_patch_length_m},
-                  {"rr_factor", s.roller_rr_factor}, {"rr_roller_j", s.rr_roller_j}, {"rr_flat_j", s.rr_flat_j},
-                  {"restraint_height_m", opt.restraint_height_m}, {"max_restraint_force_n", s.max_restraint_force_n},
-                  {"min_front_axle_load_n", s.min_front_axle_load_n}, {"traction_limit_steps", s.traction_limit_steps}}},
-      {"road_load", {{"source", s.road_load_source}, {"f0_n", s.road_load.f0_n}, {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
-                     {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
-      {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
-      {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
-      {"street", {{"compared", s.street_compared}, {"battery_energy_j", s.street_battery_j},
-                  {"mean_battery_power_w", s.street_mean_battery_power_w}, {"power_rmse_w", s.deviation.rmse_w},
-                  {"power_mean_diff_w", s.deviation.mean_w}, {"power_pearson", s.deviation.pearson},
-                  {"energy_diff_pct", s.deviation.energy_diff_pct}, {"samples", s.deviation.samples}}},
-      {"wall_s", s.wall_s}, {"street_wall_s", s.street_wall_s}, {"interrupted", s.interrupted}};
+  nlohmann::json j = {{"bench", "roller"},
+                      {"vehicle", s.vehicle},
+                      {"cycle", s.cycle},
+                      {"friction", s.friction},
+                      {"step_s", s.step_s},
+                      {"steps", s.steps},
+                      {"duration_s", s.duration_s},
+                      {"distance_m", s.distance_m},
+                      {"battery_energy_j", s.battery_j},
+                      {"battery_energy_wh", s.battery_j / 3600.0},
+                      {"mean_battery_power_w", s.mean_battery_power_w},
+                      {"consumption_wh_per_km", s.consumption_wh_per_km},
+                      {"final_soc", s.final_soc},
+                      {"energy",
+                       {{"wheel_j", e.wheel_j},
+                        {"wheel_traction_j", e.wheel_traction_j},
+                        {"wheel_braking_j", e.wheel_braking_j},
+                        {"regen_j", e.regen_j},
+                        {"loss_gear_j", e.loss_gear_j},
+                        {"loss_motor_j", e.loss_motor_j},
+                        {"loss_inverter_j", e.loss_inverter_j},
+                        {"loss_battery_j", e.loss_battery_j},
+                        {"aux_j", e.aux_j}}},
+                      {"roller",
+                       {{"radius_m", opt.geometry.roller_radius_m},
+                        {"patch_length_m", s.roller_patch_length_m},
+                        {"rr_factor", s.roller_rr_factor},
+                        {"rr_roller_j", s.rr_roller_j},
+                        {"rr_flat_j", s.rr_flat_j},
+                        {"restraint_height_m", opt.restraint_height_m},
+                        {"max_restraint_force_n", s.max_restraint_force_n},
+                        {"min_front_axle_load_n", s.min_front_axle_load_n},
+                        {"traction_limit_steps", s.traction_limit_steps}}},
+                      {"road_load",
+                       {{"source", s.road_load_source},
+                        {"f0_n", s.road_load.f0_n},
+                        {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
+                        {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
+                      {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
+                      {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
+                      {"street",
+                       {{"compared", s.street_compared},
+                        {"battery_energy_j", s.street_battery_j},
+                        {"mean_battery_power_w", s.street_mean_battery_power_w},
+                        {"power_rmse_w", s.deviation.rmse_w},
+                        {"power_mean_diff_w", s.deviation.mean_w},
+                        {"power_pearson", s.deviation.pearson},
+                        {"energy_diff_pct", s.deviation.energy_diff_pct},
+                        {"samples", s.deviation.samples}}},
+                      {"wall_s", s.wall_s},
+                      {"street_wall_s", s.street_wall_s},
+                      {"interrupted", s.interrupted}};
   j["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(e);
   const RunVerdict verdict = JudgeRun(j, roller::CheckRollerResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
@@ -144,14 +176,17 @@ int RunRollerReplay(const ReplayOptions& o) {
                 s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);
     std::printf("  battery energy          %.4f kWh, mean power %.0f W, %.1f Wh/km\n", s.battery_j / 3.6e6,
                 s.mean_battery_power_w, s.consumption_wh_per_km);
-    std::printf("  roller                  radius %g m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f m\n",
-                opt.geometry.roller_radius_m, s.roller_rr_factor, s.rr_roller_j / 1e3, s.rr_flat_j / 1e3, s.roller_patch_length_m);
-    std::printf("  restraint               height %g m: max force %.0f N, min front axle load %.0f N\n", opt.restraint_height_m,
-                s.max_restraint_force_n, s.min_front_axle_load_n);
-    std::printf("  slip                    max %.4f, min %.4f, rms %.5f; traction limit exceeded in %lld steps\n", s.max_slip,
-                s.min_slip, s.rms_slip, s.traction_limit_steps);
-    std::printf("  road-load simulation    %s: F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n", s.road_load_source.c_str(),
-                s.road_load.f0_n, s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
+    std::printf(
+        "  roller                  radius %g m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f "
+        "m\n",
+        opt.geometry.roller_radius_m, s.roller_rr_factor, s.rr_roller_j / 1e3, s.rr_flat_j / 1e3,
+        s.roller_patch_length_m);
+    std::printf("  restraint               height %g m: max force %.0f N, min front axle load %.0f N\n",
+                opt.restraint_height_m, s.max_restraint_force_n, s.min_front_axle_load_n);
+    std::printf("  slip                    max %.4f, min %.4f, rms %.5f; traction limit exceeded in %lld steps\n",
+                s.max_slip, s.min_slip, s.rms_slip, s.traction_limit_steps);
+    std::printf("  road-load simulation    %s: F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n",
+                s.road_load_source.c_str(), s.road_load.f0_n, s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
     if (s.street_compared) {
       std::printf("  vs street model         energy %+.2f %% (street %.4f kWh), battery power RMSE %.0f W, rho %.5f\n",
                   s.deviation.energy_diff_pct, s.street_battery_j / 3.6e6, s.deviation.rmse_w, s.deviation.pearson);

@@ -54,7 +54,9 @@ void PrintVerdict(const RunVerdict& v) {
     std::fprintf(stderr, "velbench: the figures above must not be used (exit %d; docs/exit-codes.md)\n", v.exit_code());
   }
   if (v.events.tripped) {
-    std::fprintf(stderr, "velbench: SAFETY TRIP: %s; the bench was in its safe state from the trip on, so the figures do not describe the maneuver (exit %d)\n",
+    std::fprintf(stderr,
+                 "velbench: SAFETY TRIP: %s; the bench was in its safe state from the trip on, so the figures do not "
+                 "describe the maneuver (exit %d)\n",
                  v.events.trip_reason.c_str(), v.exit_code());
   }
 }

@@ -60,20 +60,23 @@ void PrintSummary(const RunSummary& r) {
               r.peak_error_rad_s, r.peak_error_after_event_rad_s, r.rms_error_rad_s);
   std::printf("  steady offset               before event %+.4f rad/s, at end %+.4f rad/s\n",
               r.offset_before_event_rad_s, r.offset_end_rad_s);
-  if (r.recovery_time_s >= 0.0) std::printf("  recovery after event        %.3f s (|e - e_end| < 0.1 rad/s)\n", r.recovery_time_s);
+  if (r.recovery_time_s >= 0.0)
+    std::printf("  recovery after event        %.3f s (|e - e_end| < 0.1 rad/s)\n", r.recovery_time_s);
   std::printf("  controller effort           max |M_M| %.1f N·m, RMS %.1f N·m, max |u| %.1f N·m%s\n",
               r.max_machine_moment_nm, r.rms_machine_moment_nm, r.max_command_nm, r.saturated ? " (SATURATED)" : "");
   std::printf("  moment fluctuation at end   std(M_M) %.2f N·m; drive-moment error %.3f N·m\n",
               r.machine_moment_std_end_nm, r.drive_moment_error_end_nm);
-  if (r.interrupted) std::printf("  INTERRUPTED                 after %.3f s simulated; metrics cover that part\n", r.duration_s);
+  if (r.interrupted)
+    std::printf("  INTERRUPTED                 after %.3f s simulated; metrics cover that part\n", r.duration_s);
   std::printf("  result                      %s%s\n", r.stable ? "stable" : "UNSTABLE",
               r.tripped ? (std::string(", safety trip (") + bench::ToString(r.trip_reason) + ") at " +
-                           std::to_string(r.trip_time_s) + " s").c_str()
+                           std::to_string(r.trip_time_s) + " s")
+                              .c_str()
                         : "");
 }
 
-int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
-              const ScenarioCommandOptions& o, const scenario::RunOptions& run) {
+int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
+              const scenario::RunOptions& run) {
   scenario::TimeSeries series;
   const RunSummary r = scenario::RunScenario(setup, spec, run, o.csv.empty() ? nullptr : &series);
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
@@ -94,38 +97,48 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
   const int requested_draws = o.draws > 0 ? o.draws : 200;
   const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
   progress.Done();
-  const bool interrupted = static_cast<int>(result.size()) < requested_draws ||
-                           (!result.empty() && result.back().run.interrupted);
+  const bool interrupted =
+      static_cast<int>(result.size()) < requested_draws || (!result.empty() && result.back().run.interrupted);
   const int draws = static_cast<int>(result.size());
   double largest_stable = 0.0, smallest_unstable = std::numeric_limits<double>::infinity();
   int stable = 0;
   double wall = 0.0;
   for (const auto& d : result) {
     wall += d.run.wall_s;
-    if (d.run.stable) { ++stable; largest_stable = std::max(largest_stable, d.T_m_s); }
-    else smallest_unstable = std::min(smallest_unstable, d.T_m_s);
+    if (d.run.stable) {
+      ++stable;
+      largest_stable = std::max(largest_stable, d.T_m_s);
+    } else
+      smallest_unstable = std::min(smallest_unstable, d.T_m_s);
   }
   if (!o.csv.empty()) {
     io::CsvWriter csv(o.csv, {"draw", "T_m_s", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
                               "oscillation_early_rad_s", "oscillation_late_rad_s", "tripped"});
     for (std::size_t i = 0; i < result.size(); ++i) {
       const auto& r = result[i].run;
-      const double row[] = {static_cast<double>(i), result[i].T_m_s, r.stable ? 1.0 : 0.0, r.peak_error_after_event_rad_s,
-                            r.recovery_time_s, r.oscillation_early_rad_s, r.oscillation_late_rad_s, r.tripped ? 1.0 : 0.0};
+      const double row[] = {static_cast<double>(i),         result[i].T_m_s,      r.stable ? 1.0 : 0.0,
+                            r.peak_error_after_event_rad_s, r.recovery_time_s,    r.oscillation_early_rad_s,
+                            r.oscillation_late_rad_s,       r.tripped ? 1.0 : 0.0};
       csv.Row(row, 8);
     }
     csv.Commit();
   }
   if (o.json) {
     nlohmann::json j = {{"scenario", spec.name.empty() ? "delay-sweep" : "delay-sweep"},
-                        {"controller", control::ToString(run.controller)}, {"seed", run.seed},
-                        {"draws", draws}, {"stable_draws", stable},
-                        {"largest_stable_Tm_s", largest_stable}, {"interrupted", interrupted},
-                        {"smallest_unstable_Tm_s", std::isfinite(smallest_unstable) ? nlohmann::json(smallest_unstable) : nlohmann::json()},
+                        {"controller", control::ToString(run.controller)},
+                        {"seed", run.seed},
+                        {"draws", draws},
+                        {"stable_draws", stable},
+                        {"largest_stable_Tm_s", largest_stable},
+                        {"interrupted", interrupted},
+                        {"smallest_unstable_Tm_s",
+                         std::isfinite(smallest_unstable) ? nlohmann::json(smallest_unstable) : nlohmann::json()},
                         {"wall_s", wall}};
     nlohmann::json rows = nlohmann::json::array();
-    for (const auto& d : result) rows.push_back({{"T_m_s", d.T_m_s}, {"stable", d.run.stable},
-                                                 {"peak_error_after_event_rad_s", d.run.peak_error_after_event_rad_s}});
+    for (const auto& d : result)
+      rows.push_back({{"T_m_s", d.T_m_s},
+                      {"stable", d.run.stable},
+                      {"peak_error_after_event_rad_s", d.run.peak_error_after_event_rad_s}});
     j["runs"] = rows;
     std::cout << j.dump(2) << "\n";
   } else {
@@ -133,8 +146,10 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
                 control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws, wall);
     std::printf("  stable draws                %d of %d\n", stable, draws);
     std::printf("  largest stable T_m          %.3f ms\n", largest_stable * 1e3);
-    if (std::isfinite(smallest_unstable)) std::printf("  smallest unstable T_m       %.3f ms\n", smallest_unstable * 1e3);
-    else std::printf("  smallest unstable T_m       none (stable over the whole range)\n");
+    if (std::isfinite(smallest_unstable))
+      std::printf("  smallest unstable T_m       %.3f ms\n", smallest_unstable * 1e3);
+    else
+      std::printf("  smallest unstable T_m       none (stable over the whole range)\n");
     if (interrupted) std::printf("  INTERRUPTED                 %d of %d draws done\n", draws, requested_draws);
   }
   return interrupted ? kExitInterrupted : 0;
@@ -146,8 +161,9 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
   const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
   progress.Done();
   if (!o.csv.empty()) {
-    io::CsvWriter csv(o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s",
-                              "recovery_time_s", "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
+    io::CsvWriter csv(
+        o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
+                "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
     auto num = [](double v) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -156,15 +172,22 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
     for (const auto& d : result) {
       csv.TextRow({d.group, num(d.J_Pt2W_scale), num(d.K_Ax_scale), d.run.stable ? "1" : "0",
                    num(d.run.peak_error_after_event_rad_s), num(d.run.recovery_time_s),
-                   num(d.run.rms_error_after_event_rad_s), num(d.run.max_machine_moment_nm), d.over_rating ? "1" : "0"});
+                   num(d.run.rms_error_after_event_rad_s), num(d.run.max_machine_moment_nm),
+                   d.over_rating ? "1" : "0"});
     }
     csv.Commit();
   }
-  struct Group { int n = 0, stable = 0, saturated = 0; double worst_peak = 0, worst_recovery = 0, worst_rms = 0, max_moment = 0; };
+  struct Group {
+    int n = 0, stable = 0, saturated = 0;
+    double worst_peak = 0, worst_recovery = 0, worst_rms = 0, max_moment = 0;
+  };
   std::vector<std::pair<std::string, Group>> groups;
   for (const auto& d : result) {
     auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == d.group; });
-    if (it == groups.end()) { groups.push_back({d.group, {}}); it = groups.end() - 1; }
+    if (it == groups.end()) {
+      groups.push_back({d.group, {}});
+      it = groups.end() - 1;
+    }
     Group& g = it->second;
     ++g.n;
     g.stable += d.run.stable ? 1 : 0;
@@ -175,10 +198,14 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
     g.max_moment = std::max(g.max_moment, d.run.max_machine_moment_nm);
   }
   if (o.json) {
-    nlohmann::json j = {{"scenario", "param-uncertainty"}, {"controller", control::ToString(run.controller)},
-                        {"seed", run.seed}, {"draws_per_group", draws}};
+    nlohmann::json j = {{"scenario", "param-uncertainty"},
+                        {"controller", control::ToString(run.controller)},
+                        {"seed", run.seed},
+                        {"draws_per_group", draws}};
     for (const auto& [name, g] : groups) {
-      j["groups"][name] = {{"runs", g.n}, {"stable", g.stable}, {"over_rating", g.saturated},
+      j["groups"][name] = {{"runs", g.n},
+                           {"stable", g.stable},
+                           {"over_rating", g.saturated},
                            {"worst_peak_error_after_event_rad_s", g.worst_peak},
                            {"worst_recovery_time_s", g.worst_recovery},
                            {"worst_rms_error_after_event_rad_s", g.worst_rms},
@@ -194,11 +221,15 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
       std::printf("  %-8s %5d %7d %11d %12.3f %12.3f %13.4f %10.1f\n", name.c_str(), g.n, g.stable, g.saturated,
                   g.worst_peak, g.worst_recovery, g.worst_rms, g.max_moment);
     }
-    std::printf("  (worst case over each group's draws; no moment limits in this study, runs above the\n"
-                "   %.0f N·m machine rating are counted as over rating)\n", setup.limits.machine_moment_nm);
+    std::printf(
+        "  (worst case over each group's draws; no moment limits in this study, runs above the\n"
+        "   %.0f N·m machine rating are counted as over rating)\n",
+        setup.limits.machine_moment_nm);
   }
-  const bool interrupted = static_cast<int>(result.size()) < 1 + 3 * draws || (!result.empty() && result.back().run.interrupted);
-  if (interrupted && !o.json) std::printf("  INTERRUPTED                 %zu of %d runs done\n", result.size(), 1 + 3 * draws);
+  const bool interrupted =
+      static_cast<int>(result.size()) < 1 + 3 * draws || (!result.empty() && result.back().run.interrupted);
+  if (interrupted && !o.json)
+    std::printf("  INTERRUPTED                 %zu of %d runs done\n", result.size(), 1 + 3 * draws);
   return interrupted ? kExitInterrupted : 0;
 }
 
@@ -225,9 +256,12 @@ int RunScenarioCommand(const ScenarioCommandOptions& o) {
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   run.record_every = std::max(1, static_cast<int>(std::llround(1.0 / (o.rate_hz * setup.step_s))));
   switch (entry->kind) {
-    case scenario::ScenarioKind::kSingleRun: return RunSingle(setup, spec, o, run);
-    case scenario::ScenarioKind::kDelaySweep: return RunDelaySweep(setup, spec, o, run, progress);
-    case scenario::ScenarioKind::kParameterUncertainty: return RunUncertainty(setup, spec, o, run, progress);
+    case scenario::ScenarioKind::kSingleRun:
+      return RunSingle(setup, spec, o, run);
+    case scenario::ScenarioKind::kDelaySweep:
+      return RunDelaySweep(setup, spec, o, run, progress);
+    case scenario::ScenarioKind::kParameterUncertainty:
+      return RunUncertainty(setup, spec, o, run, progress);
   }
   return 0;
 }
@@ -241,7 +275,8 @@ CLI::App* AddScenarioCommand(CLI::App& app, ScenarioCommandOptions& o) {
   cmd->add_option("--csv", o.csv, "write the time series (Monte Carlo: one row per draw)");
   cmd->add_option("--rate", o.rate_hz, "CSV sample rate in Hz (default 1000)");
   cmd->add_option("--draws", o.draws, "Monte Carlo draws (delay-sweep 200, param-uncertainty 50 per group)");
-  cmd->add_option("--config", o.config, "bench configuration (default: config/bench/default.yaml)")->check(CLI::ExistingFile);
+  cmd->add_option("--config", o.config, "bench configuration (default: config/bench/default.yaml)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", o.json, "print the summary as JSON (keys: docs/scenarios.md)");
   cmd->add_flag("--quiet", o.quiet, "no progress bar on stderr");
   return cmd;

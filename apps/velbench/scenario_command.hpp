@@ -6,7 +6,9 @@
 #include "velbench/core/exit_codes.hpp"
 #include "velbench/core/stop_token.hpp"
 
-namespace CLI { class App; }
+namespace CLI {
+class App;
+}
 
 namespace velbench::app {
 
@@ -19,8 +21,8 @@ struct ScenarioCommandOptions {
   bool json = false;
   bool list = false;
   double rate_hz = 1000.0;
-  int draws = 0;  ///< Monte Carlo draws (0: the scenario's default)
-  bool quiet = false;  ///< no progress bar
+  int draws = 0;                         ///< Monte Carlo draws (0: the scenario's default)
+  bool quiet = false;                    ///< no progress bar
   const core::StopFlag* stop = nullptr;  ///< SIGINT/SIGTERM
 };
 

@@ -8,7 +8,9 @@
 namespace velbench::app {
 
 TerminalProgress::TerminalProgress(std::string label, bool quiet)
-    : label_(std::move(label)), enabled_(!quiet && isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+    : label_(std::move(label)),
+      enabled_(!quiet && isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()) {}
 
 TerminalProgress::~TerminalProgress() { Done(); }
 
@@ -30,8 +32,12 @@ void TerminalProgress::Update(double f) {
     const double total_s = elapsed / f;
     if (total_s > kLongRunNotice_s) {
       char rate[64] = "";
-      if (simulated_s_ > 0.0) std::snprintf(rate, sizeof rate, " (%.3g s simulated at %.0fx real time)", simulated_s_, simulated_s_ / total_s);
-      std::fprintf(stderr, "%svelbench: %s: expected wall time about %.1f %s%s; Ctrl-C stops it with complete outputs and a partial summary\n",
+      if (simulated_s_ > 0.0)
+        std::snprintf(rate, sizeof rate, " (%.3g s simulated at %.0fx real time)", simulated_s_,
+                      simulated_s_ / total_s);
+      std::fprintf(stderr,
+                   "%svelbench: %s: expected wall time about %.1f %s%s; Ctrl-C stops it with complete outputs and a "
+                   "partial summary\n",
                    shown_ ? "\n" : "", label_.c_str(), total_s >= 7200.0 ? total_s / 3600.0 : total_s / 60.0,
                    total_s >= 7200.0 ? "h" : "min", rate);
     }
@@ -45,7 +51,8 @@ void TerminalProgress::Update(double f) {
   const double eta = elapsed * (1.0 - f) / f;
   char rate[32] = "";
   if (simulated_s_ > 0.0) std::snprintf(rate, sizeof rate, ", %.0fx real time", f * simulated_s_ / elapsed);
-  std::fprintf(stderr, "\r%s [%s] %5.1f %%  %.0f s elapsed, ~%.0f s left%s ", label_.c_str(), bar, 100.0 * f, elapsed, eta, rate);
+  std::fprintf(stderr, "\r%s [%s] %5.1f %%  %.0f s elapsed, ~%.0f s left%s ", label_.c_str(), bar, 100.0 * f, elapsed,
+               eta, rate);
   std::fflush(stderr);
   shown_ = true;
 }

@@ -35,9 +35,9 @@ constexpr double kNever = daemon::CarInputs::kNever;
 
 // The signals the daemon reads, in mailbox order (config/can/vehicle.dbc).
 enum Signal { kPedal, kBrakePressure, kTorqueReq, kTorqueAct, kMotorSpeed, kVehicleSpeed, kSignalCount };
-const std::vector<can::SignalName> kSignals = {
-    {"VCU_Pedal", "AccelPedalPos"}, {"VCU_Pedal", "BrakePressure"}, {"VCU_Motor", "MotorTorqueReq"},
-    {"VCU_Motor", "MotorTorqueAct"}, {"VCU_Motor", "MotorSpeed"},   {"VCU_Vehicle", "VehicleSpeed"}};
+const std::vector<can::SignalName> kSignals = {{"VCU_Pedal", "AccelPedalPos"},  {"VCU_Pedal", "BrakePressure"},
+                                               {"VCU_Motor", "MotorTorqueReq"}, {"VCU_Motor", "MotorTorqueAct"},
+                                               {"VCU_Motor", "MotorSpeed"},     {"VCU_Vehicle", "VehicleSpeed"}};
 
 std::int64_t Micros(double t_s) { return std::llround(t_s * 1e6); }
 
@@ -48,7 +48,11 @@ class LockstepInput {
  public:
   LockstepInput(can::CanBus& bus, const io::DbcMessage* clock, const io::DbcSignal* clock_time,
                 const io::DbcSignal* clock_end, bool from_log, double idle_timeout_s)
-      : bus_(bus), clock_(clock), clock_time_(clock_time), clock_end_(clock_end), from_log_(from_log),
+      : bus_(bus),
+        clock_(clock),
+        clock_time_(clock_time),
+        clock_end_(clock_end),
+        from_log_(from_log),
         idle_timeout_s_(idle_timeout_s) {}
 
   /// Reads until the sender's time reaches t_s (or the input ends); then hands every frame due
@@ -145,10 +149,14 @@ const io::DbcSignal& RequireSignal(const io::DbcDatabase& db, const io::DbcMessa
 
 std::int8_t ControllerCode(control::AxleControllerKind k) {
   switch (k) {
-    case control::AxleControllerKind::kPi: return velbench::controller_status_t::PI;
-    case control::AxleControllerKind::kLq: return velbench::controller_status_t::LQ;
-    case control::AxleControllerKind::kLqi: return velbench::controller_status_t::LQI;
-    case control::AxleControllerKind::kLqiStar: return velbench::controller_status_t::LQI_STAR;
+    case control::AxleControllerKind::kPi:
+      return velbench::controller_status_t::PI;
+    case control::AxleControllerKind::kLq:
+      return velbench::controller_status_t::LQ;
+    case control::AxleControllerKind::kLqi:
+      return velbench::controller_status_t::LQI;
+    case control::AxleControllerKind::kLqiStar:
+      return velbench::controller_status_t::LQI_STAR;
   }
   return 0;
 }
@@ -197,7 +205,9 @@ int RunDaemon(const DaemonRunOptions& o) {
   po.log_path = o.lcm_log;
   rt::LcmPublisher publisher(po);
 
-  daemon::BenchCore core(setup, vehicle, {.controller = c.controller, .vehicle_step_s = c.vehicle_step_s, .input_timeout_s = c.input_timeout_s});
+  daemon::BenchCore core(
+      setup, vehicle,
+      {.controller = c.controller, .vehicle_step_s = c.vehicle_step_s, .input_timeout_s = c.input_timeout_s});
   const double h = c.realtime.period_s;
   auto every = [h](double hz) { return std::max<long long>(1, std::llround(1.0 / (hz * h))); };
   const long long state_every = every(c.state_rate_hz), stats_every = every(c.stats_rate_hz);
@@ -247,19 +257,23 @@ int RunDaemon(const DaemonRunOptions& o) {
       if (!lockstep->AdvanceTo(info.t_s, apply)) {
         input_ended = true;
         end_reason = lockstep->end_of_maneuver() ? "end of maneuver (SIM_Clock)"
-                     : lockstep->idle_timeout() ? "CAN input ended (no frames)"
-                                                : "end of the CAN log";
+                     : lockstep->idle_timeout()  ? "CAN input ended (no frames)"
+                                                 : "end of the CAN log";
         if (!core.stop_requested()) core.RequestSafeStop();
       }
     } else {
       now = can::MonotonicSeconds() - t0_mono;
       std::array<can::TimedFrame, 64> rx;
       for (int n = receiver->Drain(rx.data(), 64); n > 0; n = receiver->Drain(rx.data(), 64)) {
-        for (int i = 0; i < n; ++i) apply(rx[static_cast<std::size_t>(i)].frame, rx[static_cast<std::size_t>(i)].time_s - t0_mono);
+        for (int i = 0; i < n; ++i)
+          apply(rx[static_cast<std::size_t>(i)].frame, rx[static_cast<std::size_t>(i)].time_s - t0_mono);
       }
     }
-    auto age = [&](int s) { return mailbox[static_cast<std::size_t>(s)].valid || mailbox[static_cast<std::size_t>(s)].clamped
-                                       ? now - mailbox[static_cast<std::size_t>(s)].time_s : kNever; };
+    auto age = [&](int s) {
+      return mailbox[static_cast<std::size_t>(s)].valid || mailbox[static_cast<std::size_t>(s)].clamped
+                 ? now - mailbox[static_cast<std::size_t>(s)].time_s
+                 : kNever;
+    };
     daemon::CarInputs in;
     in.accel_pedal_pct = mailbox[kPedal].value;
     in.brake_pressure_bar = mailbox[kBrakePressure].value;
@@ -305,8 +319,10 @@ int RunDaemon(const DaemonRunOptions& o) {
       cs.controller = ControllerCode(core.controller().kind());
       for (int i = 0; i < 2; ++i) {
         cs.integrator_state[static_cast<std::size_t>(i)] = core.controller().speed_controller(i).integrator_state();
-        cs.observer_speed_rad_s[static_cast<std::size_t>(i)] = core.controller().speed_controller(i).observed_machine_speed_rad_s();
-        cs.saturated[static_cast<std::size_t>(i)] = std::abs(s.machine_moment_nm[static_cast<std::size_t>(i)]) >= setup.limits.machine_moment_nm;
+        cs.observer_speed_rad_s[static_cast<std::size_t>(i)] =
+            core.controller().speed_controller(i).observed_machine_speed_rad_s();
+        cs.saturated[static_cast<std::size_t>(i)] =
+            std::abs(s.machine_moment_nm[static_cast<std::size_t>(i)]) >= setup.limits.machine_moment_nm;
       }
       cs.moment_integral_nms = core.controller().moment_integral_nms();
       cs.tripped = s.tripped;
@@ -364,7 +380,8 @@ int RunDaemon(const DaemonRunOptions& o) {
   sum.duration_s = s.t_s;
   sum.steps = stats.steps;
   sum.overruns = stats.overruns;
-  sum.exit_reason.Set(tripped_by_fault ? (s.watchdog_tripped ? "safe state: CAN watchdog" : "safe state: safety trip") : end_reason);
+  sum.exit_reason.Set(tripped_by_fault ? (s.watchdog_tripped ? "safe state: CAN watchdog" : "safe state: safety trip")
+                                       : end_reason);
   sum.energy_j = s.energy_j;
   sum.speed_rmse_rad_s = {core.SpeedRmse(0), core.SpeedRmse(1)};
   sum.drive_moment_rmse_nm = core.MomentRmse();
@@ -374,8 +391,9 @@ int RunDaemon(const DaemonRunOptions& o) {
   rt::BenchStatus st;
   st.utime = sum.utime;
   st.state = tripped_by_fault ? velbench::bench_status_t::TRIPPED
-             : core.stop_requested() && !input_ended && std::string(end_reason) != "duration reached" ? velbench::bench_status_t::STOPPED
-                                                                                        : velbench::bench_status_t::FINISHED;
+             : core.stop_requested() && !input_ended && std::string(end_reason) != "duration reached"
+                 ? velbench::bench_status_t::STOPPED
+                 : velbench::bench_status_t::FINISHED;
   st.message.Set(sum.exit_reason.view());
   st.malformed_frames = mailbox.malformed() + bus->malformed();
   st.overruns = stats.overruns;
@@ -385,39 +403,59 @@ int RunDaemon(const DaemonRunOptions& o) {
 
   const auto& L = sum.latency;
   if (o.json) {
-    nlohmann::json j = {{"exit_reason", std::string(sum.exit_reason.view())}, {"clock", o.sim_clock ? "sim" : "real"},
-                        {"duration_s", s.t_s}, {"steps", stats.steps}, {"overruns", stats.overruns}, {"skipped", stats.skipped},
-                        {"wakeup_us", {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
-                        {"compute_us", {{"p50", L.compute_p50_us}, {"p99", L.compute_p99_us}, {"p999", L.compute_p999_us}, {"max", L.compute_max_us}}},
-                        {"can", {{"frames", frames}, {"malformed", mailbox.malformed() + bus->malformed()},
-                                 {"out_of_range", mailbox.out_of_range() + mailbox.nan_count()}, {"torque_commands_sent", torque_sent},
-                                 {"watchdog_tripped", s.watchdog_tripped}}},
-                        {"lcm", {{"published", ps.published}, {"dropped", ps.dropped}, {"errors", ps.errors}}},
-                        {"tracking", {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
-                                      {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
-                        {"energy_j", s.energy_j}, {"distance_m", s.distance_m}, {"tripped", s.tripped},
-                        {"loop_allocations", LoopAllocations()},
-                        {"trip_reason", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason)},
-                        {"warnings", loop.warnings()}};
+    nlohmann::json j = {
+        {"exit_reason", std::string(sum.exit_reason.view())},
+        {"clock", o.sim_clock ? "sim" : "real"},
+        {"duration_s", s.t_s},
+        {"steps", stats.steps},
+        {"overruns", stats.overruns},
+        {"skipped", stats.skipped},
+        {"wakeup_us",
+         {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
+        {"compute_us",
+         {{"p50", L.compute_p50_us},
+          {"p99", L.compute_p99_us},
+          {"p999", L.compute_p999_us},
+          {"max", L.compute_max_us}}},
+        {"can",
+         {{"frames", frames},
+          {"malformed", mailbox.malformed() + bus->malformed()},
+          {"out_of_range", mailbox.out_of_range() + mailbox.nan_count()},
+          {"torque_commands_sent", torque_sent},
+          {"watchdog_tripped", s.watchdog_tripped}}},
+        {"lcm", {{"published", ps.published}, {"dropped", ps.dropped}, {"errors", ps.errors}}},
+        {"tracking",
+         {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
+          {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
+        {"energy_j", s.energy_j},
+        {"distance_m", s.distance_m},
+        {"tripped", s.tripped},
+        {"loop_allocations", LoopAllocations()},
+        {"trip_reason", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason)},
+        {"warnings", loop.warnings()}};
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("velbenchd: %s after %.3f s (%s clock), %lld steps, %lld overruns\n", std::string(sum.exit_reason.view()).c_str(),
-                s.t_s, o.sim_clock ? "simulated" : "real", static_cast<long long>(stats.steps), static_cast<long long>(stats.overruns));
+    std::printf("velbenchd: %s after %.3f s (%s clock), %lld steps, %lld overruns\n",
+                std::string(sum.exit_reason.view()).c_str(), s.t_s, o.sim_clock ? "simulated" : "real",
+                static_cast<long long>(stats.steps), static_cast<long long>(stats.overruns));
     if (!o.sim_clock) {
       std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", L.wakeup_p50_us,
                   L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
     }
     std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us; %lld heap allocations in the loop\n",
                 L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
-    std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n", frames,
-                mailbox.malformed() + bus->malformed(), mailbox.out_of_range() + mailbox.nan_count(), torque_sent,
-                s.watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
-    std::printf("  LCM                 %lld messages published, %lld dropped, %lld errors (%s)\n", static_cast<long long>(ps.published),
-                static_cast<long long>(ps.dropped), static_cast<long long>(ps.errors), c.lcm_url.c_str());
-    std::printf("  tracking            wheel speed RMSE FL %.4f, FR %.4f rad/s; drive moment RMSE %.3f N·m (motor level)\n",
-                sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1], sum.drive_moment_rmse_nm);
+    std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n",
+                frames, mailbox.malformed() + bus->malformed(), mailbox.out_of_range() + mailbox.nan_count(),
+                torque_sent, s.watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
+    std::printf("  LCM                 %lld messages published, %lld dropped, %lld errors (%s)\n",
+                static_cast<long long>(ps.published), static_cast<long long>(ps.dropped),
+                static_cast<long long>(ps.errors), c.lcm_url.c_str());
+    std::printf(
+        "  tracking            wheel speed RMSE FL %.4f, FR %.4f rad/s; drive moment RMSE %.3f N·m (motor level)\n",
+        sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1], sum.drive_moment_rmse_nm);
     std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", s.distance_m, s.energy_j / 3.6e6, s.soc);
-    if (s.tripped) std::printf("  safe state          %s\n", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason));
+    if (s.tripped)
+      std::printf("  safe state          %s\n", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason));
   }
   return tripped_by_fault ? core::kExitSafetyTrip : core::kExitOk;  // a requested stop ramps down too, but is no fault
 }

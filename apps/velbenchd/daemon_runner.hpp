@@ -29,7 +29,7 @@ struct DaemonRunOptions {
   double sim_idle_timeout_s = 5.0;  ///< sim clock: wall seconds without any frame end the run
   std::string lcm_log;              ///< also write every published message here
   const core::StopFlag* stop = nullptr;
-  bool json = false;                ///< summary as JSON
+  bool json = false;  ///< summary as JSON
 };
 
 int RunDaemon(const DaemonRunOptions& options);

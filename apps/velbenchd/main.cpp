@@ -33,14 +33,18 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "velbenchd 0.1.0");
   std::string config = velbench::io::ConfigPath("daemon/default.yaml"), clock = "real", can_url, lcm_url, lcm_log;
   velbench::app::DaemonRunOptions o;
-  app.add_option("--config", config, "daemon configuration (default config/daemon/default.yaml)")->check(CLI::ExistingFile);
-  app.add_option("--clock", clock, "real (10 kHz on the wall clock, default) or sim (lockstep with the CAN sender's time)")
+  app.add_option("--config", config, "daemon configuration (default config/daemon/default.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--clock", clock,
+                 "real (10 kHz on the wall clock, default) or sim (lockstep with the CAN sender's time)")
       ->check(CLI::IsMember({"real", "sim"}));
   app.add_option("--duration", o.duration_s, "seconds to run (0: until SIGINT/SIGTERM or the end of the input)");
-  app.add_option("--can", can_url, "CAN transport URL, overrides can.url (socketcan:IFACE, udp:listen=..,peer=.., log:FILE)");
+  app.add_option("--can", can_url,
+                 "CAN transport URL, overrides can.url (socketcan:IFACE, udp:listen=..,peer=.., log:FILE)");
   app.add_option("--lcm-url", lcm_url, "LCM URL, overrides lcm.url");
   app.add_option("--lcm-log", lcm_log, "also write every published message to this LCM log");
-  app.add_option("--sim-idle-timeout", o.sim_idle_timeout_s, "sim clock: end after this many wall seconds without frames (5)");
+  app.add_option("--sim-idle-timeout", o.sim_idle_timeout_s,
+                 "sim clock: end after this many wall seconds without frames (5)");
   app.add_flag("--json", o.json, "print the summary as JSON");
   try {
     app.parse(argc, argv);

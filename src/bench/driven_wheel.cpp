@@ -7,8 +7,8 @@
 
 namespace velbench::bench {
 
-std::pair<Eigen::MatrixXd, Eigen::MatrixXd> DrivenWheel::ContinuousModel(
-    const ThreeMassPlant<double>& plant, const DriveLagParams& lag) {
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> DrivenWheel::ContinuousModel(const ThreeMassPlant<double>& plant,
+                                                                         const DriveLagParams& lag) {
   if (!(lag.alpha_t_rad_s > 0.0)) throw std::invalid_argument("drive lag alpha_t must be > 0");
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kStates, kStates);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(kStates, 3);
@@ -21,8 +21,7 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> DrivenWheel::ContinuousModel(
   return {a, b};
 }
 
-DrivenWheel::DrivenWheel(const ThreeMassPlant<double>& plant, const DriveLagParams& lag,
-                         double step_s)
+DrivenWheel::DrivenWheel(const ThreeMassPlant<double>& plant, const DriveLagParams& lag, double step_s)
     : plant_(plant), step_s_(step_s) {
   const auto [a, b] = ContinuousModel(plant, lag);
   const auto [phi, gamma] = control::ZohDiscretize(a, b, step_s);

@@ -6,8 +6,7 @@
 
 namespace velbench::bench {
 
-Encoder::Encoder(const EncoderParams& params, double step_s)
-    : counts_per_rev_(params.counts_per_rev), step_s_(step_s) {
+Encoder::Encoder(const EncoderParams& params, double step_s) : counts_per_rev_(params.counts_per_rev), step_s_(step_s) {
   if (params.counts_per_rev < 0) throw std::invalid_argument("encoder counts_per_rev must be >= 0");
   if (!(step_s > 0.0)) throw std::invalid_argument("encoder step must be positive");
   if (counts_per_rev_ > 0) rad_per_count_ = 2.0 * std::numbers::pi / static_cast<double>(counts_per_rev_);

@@ -8,12 +8,18 @@ namespace velbench::bench {
 
 const char* ToString(TripReason reason) {
   switch (reason) {
-    case TripReason::kNone: return "none";
-    case TripReason::kOverspeed: return "overspeed";
-    case TripReason::kDivergence: return "divergence";
-    case TripReason::kSaturation: return "saturation";
-    case TripReason::kNonFinite: return "non-finite";
-    case TripReason::kExternal: return "external";
+    case TripReason::kNone:
+      return "none";
+    case TripReason::kOverspeed:
+      return "overspeed";
+    case TripReason::kDivergence:
+      return "divergence";
+    case TripReason::kSaturation:
+      return "saturation";
+    case TripReason::kNonFinite:
+      return "non-finite";
+    case TripReason::kExternal:
+      return "external";
   }
   return "?";
 }
@@ -29,8 +35,7 @@ void SafetyMonitor::Trip(TripReason reason, std::int64_t step) {
   trip_step_ = step;
 }
 
-AxleCommands SafetyMonitor::Apply(const AxleCommands& proposed, const AxleSignals& signals,
-                                  std::int64_t step) {
+AxleCommands SafetyMonitor::Apply(const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step) {
   if (!tripped()) {
     for (int s = 0; s < 2 && !tripped(); ++s) {
       const double w = signals.omega_meas_rad_s[s];

@@ -34,7 +34,7 @@ void SleepUntil(double until_s);
 bool WaitReadable(const std::string& url, int fd, double deadline_s);
 
 // --- cannelloni UDP format, version 2 (docs/can.md) ------------------------------------------
-inline constexpr std::size_t kCannelloniHeaderSize = 5;  // version, op code, seq no, count (BE)
+inline constexpr std::size_t kCannelloniHeaderSize = 5;       // version, op code, seq no, count (BE)
 inline constexpr std::size_t kCannelloniFrameHeaderSize = 5;  // can_id (BE), len
 inline constexpr uint8_t kCannelloniVersion = 2;
 inline constexpr uint8_t kCannelloniOpData = 0;
@@ -43,17 +43,19 @@ inline constexpr std::size_t kCannelloniMaxFdLen = 64;
 /// The largest UDP payload over IPv4.
 inline constexpr std::size_t kMaxDatagram = 65507;
 /// The most frames a datagram can hold (5-byte frames without data).
-inline constexpr std::size_t kMaxFramesPerDatagram = (kMaxDatagram - kCannelloniHeaderSize) / kCannelloniFrameHeaderSize;
+inline constexpr std::size_t kMaxFramesPerDatagram =
+    (kMaxDatagram - kCannelloniHeaderSize) / kCannelloniFrameHeaderSize;
 /// One classic frame in a datagram of its own.
-inline constexpr std::size_t kMaxSingleFrameDatagram = kCannelloniHeaderSize + kCannelloniFrameHeaderSize + CAN_MAX_DLEN;
+inline constexpr std::size_t kMaxSingleFrameDatagram =
+    kCannelloniHeaderSize + kCannelloniFrameHeaderSize + CAN_MAX_DLEN;
 
 /// Writes `frame` as a one-frame DATA datagram into `out` (kMaxSingleFrameDatagram bytes);
 /// returns its size. The frame must have passed CheckClassicFrame.
 std::size_t EncodeCannelloni(const can_frame& frame, uint8_t seq_no, uint8_t* out);
 
 struct CannelloniParse {
-  int frames = 0;          ///< classic frames written to `out`
-  int fd_frames = 0;       ///< well-formed CAN FD frames, skipped (the bus is classic)
+  int frames = 0;               ///< classic frames written to `out`
+  int fd_frames = 0;            ///< well-formed CAN FD frames, skipped (the bus is classic)
   const char* error = nullptr;  ///< set: the datagram is malformed and `frames` is 0
 };
 

@@ -96,7 +96,8 @@ class SocketCanBus final : public CanBus {
       const int err = errno;
       ::close(fd_);
       std::string reason = "no network interface '" + iface + "' (SIOCGIFINDEX: " + ErrnoText(err) + ")";
-      if (err == ENODEV) reason += "; a virtual one: ip link add dev " + iface + " type vcan && ip link set up " + iface;
+      if (err == ENODEV)
+        reason += "; a virtual one: ip link add dev " + iface + " type vcan && ip link set up " + iface;
       throw CanBusError(url, reason);
     }
     sockaddr_can addr{};
@@ -165,8 +166,8 @@ class SocketCanBus final : public CanBus {
 std::unique_ptr<CanBus> OpenSocketCanBus(const std::string& url, std::string_view rest) {
   if (rest.empty()) throw CanBusError(url, "no interface given (socketcan:IFACE, e.g. socketcan:vcan0)");
   if (rest.size() >= IFNAMSIZ) {
-    throw CanBusError(url, "interface name '" + std::string(rest) + "' is longer than " +
-                               std::to_string(IFNAMSIZ - 1) + " characters");
+    throw CanBusError(url, "interface name '" + std::string(rest) + "' is longer than " + std::to_string(IFNAMSIZ - 1) +
+                               " characters");
   }
   return std::make_unique<SocketCanBus>(url, std::string(rest));
 }

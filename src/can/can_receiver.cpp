@@ -70,15 +70,15 @@ SignalMailbox::SignalMailbox(const io::DbcDatabase& db, const std::vector<Signal
   for (const SignalName& name : names) {
     const io::DbcMessage* msg = db.FindMessage(name.message);
     if (msg == nullptr) {
-      throw SignalLookupError(db.source, name,
-                              "no message '" + name.message + "' for signal '" + name.signal +
-                                  "' (messages: " + Names(db.messages) + ")");
+      throw SignalLookupError(
+          db.source, name,
+          "no message '" + name.message + "' for signal '" + name.signal + "' (messages: " + Names(db.messages) + ")");
     }
     const io::DbcSignal* sig = msg->FindSignal(name.signal);
     if (sig == nullptr) {
-      throw SignalLookupError(db.source, name,
-                              "message '" + name.message + "' has no signal '" + name.signal +
-                                  "' (signals: " + Names(msg->signals) + ")");
+      throw SignalLookupError(
+          db.source, name,
+          "message '" + name.message + "' has no signal '" + name.signal + "' (signals: " + Names(msg->signals) + ")");
     }
     Slot slot;
     slot.name = name;

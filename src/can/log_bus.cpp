@@ -79,10 +79,12 @@ std::string Unreplayable(const std::string& path, const io::CandumpReadResult& l
     std::string why = "no frame to replay";
     if (!iface.empty() && log.other_interface_frames > 0) {
       why = "no frame of interface '" + iface + "'";
-      for (std::size_t i = 0; i < log.interfaces.size(); ++i) why += (i == 0 ? " (the log has: " : ", ") + log.interfaces[i];
+      for (std::size_t i = 0; i < log.interfaces.size(); ++i)
+        why += (i == 0 ? " (the log has: " : ", ") + log.interfaces[i];
       why += ")";
     }
-    if (log.fd_frames > 0) why += "; " + std::to_string(log.fd_frames) + " CAN FD frames, which a classic bus cannot replay";
+    if (log.fd_frames > 0)
+      why += "; " + std::to_string(log.fd_frames) + " CAN FD frames, which a classic bus cannot replay";
     if (log.malformed_lines > 0) {
       why += "; " + std::to_string(log.malformed_lines) + " malformed lines, the first " +
              io::ErrorText(path, log.malformed.front().line, log.malformed.front().reason);
@@ -94,8 +96,10 @@ std::string Unreplayable(const std::string& path, const io::CandumpReadResult& l
   const io::CandumpTimeReversal& r = log.time_reversal;
   if (r.line == 0) return {};
   char text[160];
-  std::snprintf(text, sizeof text, "time %.6f s goes back from %.6f s (line %d): a log bus replays frames in time order; "
-                "sort the log by its timestamps", r.time_s, r.previous_time_s, r.previous_line);
+  std::snprintf(text, sizeof text,
+                "time %.6f s goes back from %.6f s (line %d): a log bus replays frames in time order; "
+                "sort the log by its timestamps",
+                r.time_s, r.previous_time_s, r.previous_line);
   return io::ErrorText(path, r.line, text);
 }
 

@@ -85,7 +85,8 @@ class UdpBus final : public CanBus {
     for (;;) {
       // Not connect()ed on purpose: a connected socket would report the peer's ICMP "port
       // unreachable" (peer not started yet) as ECONNREFUSED on the next receive.
-      const ssize_t r = ::sendto(fd_, buffer, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
+      const ssize_t r =
+          ::sendto(fd_, buffer, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
       if (r == static_cast<ssize_t>(size)) return;
       if (r < 0 && errno == EINTR) continue;
       // EBADF, EINVAL, ENOTSOCK...: this bus is broken. Everything else (queue full, network

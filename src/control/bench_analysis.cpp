@@ -11,8 +11,7 @@ bool BenchAnalysis::all_stable() const {
   return true;
 }
 
-BenchAnalysis AnalyzeBench(const PlantModel& plant, const BenchControllers& controllers,
-                           const LoopDelays& delays) {
+BenchAnalysis AnalyzeBench(const PlantModel& plant, const BenchControllers& controllers, const LoopDelays& delays) {
   BenchAnalysis a;
   a.plant_poles = SortedEigenvalues(plant.A);
   a.delays = delays;

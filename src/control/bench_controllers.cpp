@@ -5,9 +5,12 @@ namespace velbench::control {
 
 LoopController BenchControllers::Loop(ControllerKind kind) const {
   switch (kind) {
-    case ControllerKind::kPi: return LoopController::Pi(pi);
-    case ControllerKind::kLq: return LoopController::Lq(lq, model);
-    case ControllerKind::kLqi: return LoopController::Lqi(lqi, model);
+    case ControllerKind::kPi:
+      return LoopController::Pi(pi);
+    case ControllerKind::kLq:
+      return LoopController::Lq(lq, model);
+    case ControllerKind::kLqi:
+      return LoopController::Lqi(lqi, model);
   }
   return LoopController::Pi(pi);
 }

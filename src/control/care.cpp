@@ -44,9 +44,8 @@ MatL SolveLyapunov(const MatL& acl, const MatL& w) {
 
 }  // namespace
 
-Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                          const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                          CareSummary* summary) {
+Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                          const Eigen::MatrixXd& R, CareSummary* summary) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n || Q.rows() != n || Q.cols() != n || R.rows() != B.cols() ||
       R.cols() != B.cols()) {
@@ -66,8 +65,9 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   for (Eigen::Index i = 0; i < 2 * n; ++i)
     if (eig.eigenvalues()(i).real() < 0) stable.push_back(i);
   if (static_cast<Eigen::Index>(stable.size()) != n) {
-    throw std::runtime_error("SolveCare: Hamiltonian has eigenvalues on the imaginary axis "
-                             "(is (A, B) stabilisable and (A, Q) detectable?)");
+    throw std::runtime_error(
+        "SolveCare: Hamiltonian has eigenvalues on the imaginary axis "
+        "(is (A, B) stabilisable and (A, Q) detectable?)");
   }
   CMatL x1(n, n), x2(n, n);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -96,9 +96,8 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return p.cast<double>();
 }
 
-Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                        CareSummary* summary) {
+Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                        const Eigen::MatrixXd& R, CareSummary* summary) {
   const Eigen::MatrixXd p = SolveCare(A, B, Q, R, summary);
   return R.inverse() * B.transpose() * p;
 }

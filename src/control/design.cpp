@@ -11,8 +11,7 @@ namespace {
 
 // Places eig(A - L C) at `poles` and reports the relative placement error.
 Vector5d PlaceObserver(const PlantModel& m, const Eigen::VectorXcd& poles, double* error) {
-  const Eigen::RowVectorXd lt =
-      PlaceSingleInput(m.A.transpose(), m.C.transpose(), poles);
+  const Eigen::RowVectorXd lt = PlaceSingleInput(m.A.transpose(), m.C.transpose(), poles);
   Vector5d l = lt.transpose();
   if (error != nullptr) {
     const Eigen::VectorXcd got = SortedEigenvalues(m.A - l * m.C);

@@ -97,7 +97,12 @@ double Refine(const std::function<double(double)>& f, double a, double b) {
   for (int i = 0; i < 60; ++i) {
     const double mid = std::sqrt(a * b);
     const double fm = f(mid);
-    if ((fm > 0) == (fa > 0)) { a = mid; fa = fm; } else { b = mid; }
+    if ((fm > 0) == (fa > 0)) {
+      a = mid;
+      fa = fm;
+    } else {
+      b = mid;
+    }
   }
   return std::sqrt(a * b);
 }
@@ -108,7 +113,10 @@ double Maximise(const std::function<double(double)>& g, double a, double b) {
   double la = std::log(a), lb = std::log(b);
   for (int i = 0; i < 80; ++i) {
     const double l1 = lb - r * (lb - la), l2 = la + r * (lb - la);
-    if (g(std::exp(l1)) > g(std::exp(l2))) lb = l2; else la = l1;
+    if (g(std::exp(l1)) > g(std::exp(l2)))
+      lb = l2;
+    else
+      la = l1;
   }
   return std::exp((la + lb) / 2.0);
 }
@@ -121,9 +129,8 @@ cd LoopFrequencyResponse::Residues::operator()(cd s) const {
   return sum;
 }
 
-LoopFrequencyResponse::Residues LoopFrequencyResponse::Decompose(const Eigen::MatrixXd& a,
-                                                                const Eigen::VectorXd& b,
-                                                                const Eigen::RowVectorXd& c) {
+LoopFrequencyResponse::Residues LoopFrequencyResponse::Decompose(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                                                 const Eigen::RowVectorXd& c) {
   Eigen::EigenSolver<Eigen::MatrixXd> eig(a);
   if (eig.info() != Eigen::Success) throw std::runtime_error("loop analysis: eigen-decomposition failed");
   const Eigen::MatrixXcd v = eig.eigenvectors();
@@ -135,8 +142,7 @@ LoopFrequencyResponse::Residues LoopFrequencyResponse::Decompose(const Eigen::Ma
   return r;
 }
 
-LoopFrequencyResponse::LoopFrequencyResponse(const PlantModel& plant,
-                                             const LoopController& controller,
+LoopFrequencyResponse::LoopFrequencyResponse(const PlantModel& plant, const LoopController& controller,
                                              const LoopDelays& delays)
     : controller_(controller), delays_(delays) {
   plant_ = Decompose(plant.A, plant.B1, plant.C);
@@ -162,9 +168,12 @@ cd LoopFrequencyResponse::Actuator(double omega) const {
 cd LoopFrequencyResponse::FeedbackPart(double omega) const {
   const cd s = kJ * omega;
   switch (controller_.kind) {
-    case ControllerKind::kPi: return controller_.pi.kp + controller_.pi.ki / s;
-    case ControllerKind::kLq: return observer_y_(s);
-    case ControllerKind::kLqi: return observer_y_(s) + controller_.lqi.K_xi / s;
+    case ControllerKind::kPi:
+      return controller_.pi.kp + controller_.pi.ki / s;
+    case ControllerKind::kLq:
+      return observer_y_(s);
+    case ControllerKind::kLqi:
+      return observer_y_(s) + controller_.lqi.K_xi / s;
   }
   return 0.0;
 }
@@ -174,8 +183,10 @@ cd LoopFrequencyResponse::LoopGain(double omega) const {
   const cd measurement = delays_.ideal ? cd(1.0) : std::exp(-s * delays_.T_m_s);
   const cd g = Plant(omega) * Actuator(omega) * measurement;
   switch (controller_.kind) {
-    case ControllerKind::kPi: return g * (controller_.pi.kp + controller_.pi.ki / s);
-    case ControllerKind::kLq: return observer_y_(s) * g + observer_u_(s);
+    case ControllerKind::kPi:
+      return g * (controller_.pi.kp + controller_.pi.ki / s);
+    case ControllerKind::kLq:
+      return observer_y_(s) * g + observer_u_(s);
     case ControllerKind::kLqi:
       return observer_y_(s) * g + observer_u_(s) + controller_.lqi.K_xi / s * g;
   }
@@ -186,9 +197,15 @@ cd LoopFrequencyResponse::ReferenceToSpeed(double omega) const {
   const cd s = kJ * omega;
   cd forward = 0.0;
   switch (controller_.kind) {
-    case ControllerKind::kPi: forward = controller_.pi.kp + controller_.pi.ki / s; break;
-    case ControllerKind::kLq: forward = controller_.lq.F; break;
-    case ControllerKind::kLqi: forward = controller_.lqi.F + controller_.lqi.K_xi / s; break;
+    case ControllerKind::kPi:
+      forward = controller_.pi.kp + controller_.pi.ki / s;
+      break;
+    case ControllerKind::kLq:
+      forward = controller_.lq.F;
+      break;
+    case ControllerKind::kLqi:
+      forward = controller_.lqi.F + controller_.lqi.K_xi / s;
+      break;
   }
   return Plant(omega) * Actuator(omega) * forward / (1.0 + LoopGain(omega));
 }
@@ -196,8 +213,10 @@ cd LoopFrequencyResponse::ReferenceToSpeed(double omega) const {
 cd LoopFrequencyResponse::NoiseToMomentPrinted(double omega) const {
   const cd s = kJ * omega;
   switch (controller_.kind) {
-    case ControllerKind::kPi: return -Actuator(omega) * (controller_.pi.kp + controller_.pi.ki / s);
-    case ControllerKind::kLq: return -Actuator(omega) * open_observer_y_(s);
+    case ControllerKind::kPi:
+      return -Actuator(omega) * (controller_.pi.kp + controller_.pi.ki / s);
+    case ControllerKind::kLq:
+      return -Actuator(omega) * open_observer_y_(s);
     case ControllerKind::kLqi:
       return -Actuator(omega) * (open_observer_y_(s) + controller_.lqi.K_xi / s);
   }
@@ -208,10 +227,9 @@ cd LoopFrequencyResponse::NoiseToMoment(double omega) const {
   return -Actuator(omega) * FeedbackPart(omega) / (1.0 + LoopGain(omega));
 }
 
-FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& controller,
-                                 const LoopDelays& delays, const FrequencyOptions& options) {
-  if (!(options.omega_min_rad_s > 0.0) || !(options.omega_max_rad_s > options.omega_min_rad_s) ||
-      options.points < 10) {
+FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays,
+                                 const FrequencyOptions& options) {
+  if (!(options.omega_min_rad_s > 0.0) || !(options.omega_max_rad_s > options.omega_min_rad_s) || options.points < 10) {
     throw std::invalid_argument("AnalyzeFrequency: bad frequency grid");
   }
   const LoopFrequencyResponse f(plant, controller, delays);
@@ -238,8 +256,7 @@ FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& 
       const double wc = Refine(mag_minus_one, omega_at(i - 1), w);
       // Phase margin as the angular distance of H(j w_c) from -1: 180 - |arg H| (a crossover
       // with phase lead counts by its distance too, as in ch4a §7.2's table).
-      r.gain_crossovers.push_back(
-          {wc, 180.0 - std::abs(std::arg(f.LoopGain(wc))) * 180.0 / std::numbers::pi});
+      r.gain_crossovers.push_back({wc, 180.0 - std::abs(std::arg(f.LoopGain(wc))) * 180.0 / std::numbers::pi});
     }
     if ((h.imag() > 0.0) != (h_prev.imag() > 0.0) && (h.real() < 0.0 || h_prev.real() < 0.0)) {
       const double wp = Refine(imag_h, omega_at(i - 1), w);
@@ -247,17 +264,25 @@ FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& 
       if (hp.real() < 0.0) r.phase_crossovers.push_back({wp, -20.0 * std::log10(std::abs(hp))});
     }
     const double s_abs = 1.0 / std::abs(1.0 + h);
-    if (s_abs > ms) { ms = s_abs; ms_i = i; }
+    if (s_abs > ms) {
+      ms = s_abs;
+      ms_i = i;
+    }
     const double t_abs = abs_t(w);
-    if (t_abs > tp) { tp = t_abs; t_i = i; }
+    if (t_abs > tp) {
+      tp = t_abs;
+      t_i = i;
+    }
     if (!bandwidth_found && t_abs < t_dc / std::sqrt(2.0) && t_prev >= t_dc / std::sqrt(2.0)) {
-      r.bandwidth_rad_s = Refine([&](double x) { return abs_t(x) - t_dc / std::sqrt(2.0); },
-                                 omega_at(i - 1), w);
+      r.bandwidth_rad_s = Refine([&](double x) { return abs_t(x) - t_dc / std::sqrt(2.0); }, omega_at(i - 1), w);
       bandwidth_found = true;
     }
     t_prev = t_abs;
     const double n_abs = abs_n(w);
-    if (n_abs > np) { np = n_abs; n_i = i; }
+    if (n_abs > np) {
+      np = n_abs;
+      n_i = i;
+    }
     h_prev = h;
   }
   auto peak = [&](const std::function<double(double)>& g, int i, double* value, double* where) {
@@ -269,10 +294,16 @@ FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& 
   peak(abs_t, t_i, &r.T_peak, &r.T_peak_omega_rad_s);
   peak(abs_n, n_i, &r.noise_cl_peak, &r.noise_cl_peak_omega_rad_s);
   for (const auto& c : r.gain_crossovers) {
-    if (c.margin < r.phase_margin_deg) { r.phase_margin_deg = c.margin; r.phase_margin_omega_rad_s = c.omega_rad_s; }
+    if (c.margin < r.phase_margin_deg) {
+      r.phase_margin_deg = c.margin;
+      r.phase_margin_omega_rad_s = c.omega_rad_s;
+    }
   }
   for (const auto& c : r.phase_crossovers) {
-    if (c.margin < r.gain_margin_db) { r.gain_margin_db = c.margin; r.gain_margin_omega_rad_s = c.omega_rad_s; }
+    if (c.margin < r.gain_margin_db) {
+      r.gain_margin_db = c.margin;
+      r.gain_margin_omega_rad_s = c.omega_rad_s;
+    }
   }
   r.noise_gain_at_1e5 = std::abs(f.NoiseToMomentPrinted(1e5));
   return r;
@@ -283,8 +314,8 @@ Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant_model, const LoopContro
   Siso plant{plant_model.A, plant_model.B1, plant_model.C, 0.0};
   Siso path = plant;
   if (!delays.ideal) {
-    Siso lag{Eigen::MatrixXd::Constant(1, 1, -delays.alpha_t_rad_s),
-             Eigen::VectorXd::Constant(1, delays.alpha_t_rad_s), Eigen::RowVectorXd::Ones(1), 0.0};
+    Siso lag{Eigen::MatrixXd::Constant(1, 1, -delays.alpha_t_rad_s), Eigen::VectorXd::Constant(1, delays.alpha_t_rad_s),
+             Eigen::RowVectorXd::Ones(1), 0.0};
     path = Series(Series(Series(PadeDelay(delays.T_d_s, pade_section_s), lag), plant),
                   PadeDelay(delays.T_m_s, pade_section_s));
   }
@@ -304,14 +335,13 @@ Eigen::VectorXcd DelayFreeClosedLoopPoles(const PlantModel& plant, const LoopCon
   return SortedEigenvalues(ClosedLoopMatrix(plant, controller, LoopDelays::Ideal()));
 }
 
-double ClosedLoopSpectralAbscissa(const PlantModel& plant, const LoopController& controller,
-                                  const LoopDelays& delays) {
+double ClosedLoopSpectralAbscissa(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays) {
   Eigen::EigenSolver<Eigen::MatrixXd> eig(ClosedLoopMatrix(plant, controller, delays), false);
   return eig.eigenvalues().real().maxCoeff();
 }
 
-double MaxStableMeasurementDelay(const PlantModel& plant, const LoopController& controller,
-                                 const LoopDelays& delays, double limit_s) {
+double MaxStableMeasurementDelay(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays,
+                                 double limit_s) {
   auto stable = [&](double tm) {
     LoopDelays d = delays;
     d.ideal = false;

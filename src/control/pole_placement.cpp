@@ -9,8 +9,7 @@
 
 namespace velbench::control {
 
-Eigen::RowVectorXd PlaceSingleInput(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                                    const Eigen::VectorXcd& poles) {
+Eigen::RowVectorXd PlaceSingleInput(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXcd& poles) {
   using CL = std::complex<long double>;
   using CMatL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
   using CVecL = Eigen::Matrix<CL, Eigen::Dynamic, 1>;

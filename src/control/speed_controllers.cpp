@@ -12,9 +12,12 @@ namespace velbench::control {
 
 const char* ToString(ControllerKind kind) {
   switch (kind) {
-    case ControllerKind::kPi: return "PI";
-    case ControllerKind::kLq: return "LQ";
-    case ControllerKind::kLqi: return "LQI";
+    case ControllerKind::kPi:
+      return "PI";
+    case ControllerKind::kLq:
+      return "LQ";
+    case ControllerKind::kLqi:
+      return "LQI";
   }
   return "?";
 }
@@ -55,26 +58,24 @@ DiscreteObserver::DiscreteObserver(const PlantModel& model, const Vector5d& L, d
   gamma_y_ = gamma.col(1);
 }
 
-LqSpeedController::LqSpeedController(const PlantModel& model, const LqDesign& design,
-                                     double step_s, MomentLimit limit)
+LqSpeedController::LqSpeedController(const PlantModel& model, const LqDesign& design, double step_s, MomentLimit limit)
     : design_(design), limit_(limit), observer_(model, design.L, step_s) {}
 
 double LqSpeedController::Update(double omega_ref_rad_s, double omega_meas_rad_s) {
-  const double u =
-      limit_.Clamp(-(design_.K * observer_.estimate())(0, 0) + design_.F * omega_ref_rad_s);
+  const double u = limit_.Clamp(-(design_.K * observer_.estimate())(0, 0) + design_.F * omega_ref_rad_s);
   observer_.Update(u, omega_meas_rad_s);
   return u;
 }
 
-LqiSpeedController::LqiSpeedController(const PlantModel& model, const LqiDesign& design,
-                                       double step_s, MomentLimit limit)
+LqiSpeedController::LqiSpeedController(const PlantModel& model, const LqiDesign& design, double step_s,
+                                       MomentLimit limit)
     : design_(design), step_s_(step_s), limit_(limit), observer_(model, design.L, step_s) {
   if (!(step_s > 0.0)) throw std::invalid_argument("controller step must be positive");
 }
 
 double LqiSpeedController::Update(double omega_ref_rad_s, double omega_meas_rad_s) {
-  const double unlimited = -(design_.K_x * observer_.estimate())(0, 0) - design_.K_xi * xi_ +
-                           design_.F * omega_ref_rad_s;
+  const double unlimited =
+      -(design_.K_x * observer_.estimate())(0, 0) - design_.K_xi * xi_ + design_.F * omega_ref_rad_s;
   const double u = limit_.Clamp(unlimited);
   const double e = omega_meas_rad_s - omega_ref_rad_s;  // xi' = y - w_ref; u grows with -xi
   const bool saturated = u != unlimited;

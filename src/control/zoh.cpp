@@ -6,8 +6,8 @@
 
 namespace velbench::control {
 
-std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A,
-                                                          const Eigen::MatrixXd& B, double step_s) {
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                          double step_s) {
   if (A.rows() != A.cols() || B.rows() != A.rows()) {
     throw std::invalid_argument("ZohDiscretize: A must be square and B must have as many rows");
   }

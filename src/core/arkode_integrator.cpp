@@ -37,7 +37,8 @@ struct ArkodeIntegrator::Impl {
   }
 
   void Check(int flag, const char* what) const {
-    if (flag < 0) throw std::runtime_error(std::string("ARKODE ") + what + " failed (flag " + std::to_string(flag) + ")");
+    if (flag < 0)
+      throw std::runtime_error(std::string("ARKODE ") + what + " failed (flag " + std::to_string(flag) + ")");
   }
 
   ~Impl() {
@@ -49,8 +50,7 @@ struct ArkodeIntegrator::Impl {
   }
 };
 
-ArkodeIntegrator::ArkodeIntegrator(int states, Rhs rhs, ArkodeOptions options)
-    : impl_(std::make_unique<Impl>()) {
+ArkodeIntegrator::ArkodeIntegrator(int states, Rhs rhs, ArkodeOptions options) : impl_(std::make_unique<Impl>()) {
   if (states <= 0) throw std::invalid_argument("ArkodeIntegrator: need at least one state");
   impl_->n = states;
   impl_->rhs = std::move(rhs);

@@ -6,7 +6,8 @@
 
 namespace velbench::daemon {
 
-BenchCore::BenchCore(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& o)
+BenchCore::BenchCore(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
+                     const BenchCoreOptions& o)
     : setup_(setup),
       vehicle_(vehicle),
       o_(o),
@@ -56,7 +57,8 @@ void BenchCore::Step(const CarInputs& in) {
   s_.drive_moment_ref_nm = car_.drive_moment_nm();
   const double m_brake = bench_.brake_moment_nm(car_.brake_moment_nm());
   const control::AxleReferences refs{{w_ref, w_ref}, s_.drive_moment_ref_nm - j_behind_hubs_ * domega_ref_};
-  const std::array<double, 2> y{bench_.side(bench::kLeft).measured_speed_rad_s(), bench_.side(bench::kRight).measured_speed_rad_s()};
+  const std::array<double, 2> y{bench_.side(bench::kLeft).measured_speed_rad_s(),
+                                bench_.side(bench::kRight).measured_speed_rad_s()};
   const double m_hub = bench_.hub_moment_sum_nm();
   const bench::AxleCommands cmd = monitor_.Apply(ctl_.Update(refs, y, m_hub + m_brake), {refs.omega_ref_rad_s, y}, k);
 
@@ -71,7 +73,8 @@ void BenchCore::Step(const CarInputs& in) {
   s_.omega_hub_rad_s = {left.omega_hub_rad_s(), right.omega_hub_rad_s()};
   s_.omega_machine_rad_s = {left.omega_machine_rad_s(), right.omega_machine_rad_s()};
   s_.machine_moment_nm = cmd.machine_moment_nm;
-  s_.hub_moment_nm = {bench_.side(bench::kLeft).hub_drive_moment_nm(), bench_.side(bench::kRight).hub_drive_moment_nm()};
+  s_.hub_moment_nm = {bench_.side(bench::kLeft).hub_drive_moment_nm(),
+                      bench_.side(bench::kRight).hub_drive_moment_nm()};
   s_.drive_moment_nm = cmd.drive_moment_nm;
   s_.tripped = monitor_.tripped();
   s_.trip_reason = monitor_.reason();

@@ -18,7 +18,8 @@ fs::path Resolve(const io::ConfigNode& n, const fs::path& given) {
 
 // A file the configuration names (`what`: "file", "CAN log"...); one that does not exist is an
 // error at the key that names it.
-std::string ExistingFile(const io::ConfigNode& n, const std::string& key, const fs::path& given, const std::string& what) {
+std::string ExistingFile(const io::ConfigNode& n, const std::string& key, const fs::path& given,
+                         const std::string& what) {
   const fs::path path = Resolve(n, given);
   if (!fs::is_regular_file(path)) {
     n.Fail(key, "no such " + what + " '" + path.string() + "'" +

@@ -99,7 +99,8 @@ std::vector<double> EquivalentCircuit::Simulate(const BatteryLog& log, double v1
 BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = log.size();
-  if (log.current_a.size() != n || log.soc.size() != n) throw IdentificationError(log.source + ": battery log columns have different lengths");
+  if (log.current_a.size() != n || log.soc.size() != n)
+    throw IdentificationError(log.source + ": battery log columns have different lengths");
   const double duration = static_cast<double>(n) * log.step_s;
   if (duration < options.min_duration_s) {
     throw IdentificationError(log.source + ": log too short to identify the battery: " + std::to_string(duration) +
@@ -113,7 +114,8 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
   const auto [s_lo, s_hi] = std::minmax_element(log.soc.begin(), log.soc.end());
   if (*s_hi - *s_lo < 0.5 * options.ocv_knot_spacing) {
     throw IdentificationError(log.source + ": SOC range " + std::to_string(*s_hi - *s_lo) +
-                              " is too small for an OCV curve with knots every " + std::to_string(options.ocv_knot_spacing));
+                              " is too small for an OCV curve with knots every " +
+                              std::to_string(options.ocv_knot_spacing));
   }
 
   // Knots: the multiples of ocv_knot_spacing that bracket the logged SOC range (OCV at round
@@ -138,7 +140,9 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
       if (std::abs(di) > big) jumps.push_back(-(log.voltage_v[k] - log.voltage_v[k - 1]) / di);
     }
     init.R0_ohm = jumps.empty() ? 0.0 : MedianOf(jumps);
-    if (!(init.R0_ohm > 0.0)) throw IdentificationError(log.source + ": no current steps with a voltage response; cannot start the battery fit");
+    if (!(init.R0_ohm > 0.0))
+      throw IdentificationError(log.source +
+                                ": no current steps with a voltage response; cannot start the battery fit");
     init.R1_ohm = init.R2_ohm = init.R0_ohm;
     init.C1_f = kTau1Start_s / init.R1_ohm;
     init.C2_f = kTau2Start_s / init.R2_ohm;
@@ -158,7 +162,8 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
     wsum[j + 1] += interp[k].weight;
   }
   for (std::size_t j = 0; j < ocv.size(); ++j) {
-    if (!(wsum[j] > 0.0)) throw IdentificationError(log.source + ": an OCV knot has no data; use a larger ocv_knot_spacing");
+    if (!(wsum[j] > 0.0))
+      throw IdentificationError(log.source + ": an OCV knot has no data; use a larger ocv_knot_spacing");
     ocv[j] /= wsum[j];
   }
   const std::vector<double> ocv_start = ocv;
@@ -179,7 +184,8 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
 
   BatteryFitSummary out;
   internal::CopySolverSummary(summary, out.solver);
-  if (summary.termination_type == ceres::FAILURE) throw IdentificationError(log.source + ": the battery fit failed: " + summary.message);
+  if (summary.termination_type == ceres::FAILURE)
+    throw IdentificationError(log.source + ": the battery fit failed: " + summary.message);
 
   c.R0_ohm = scale[0] * std::exp(theta[0]);
   c.R1_ohm = scale[1] * std::exp(theta[1]);
@@ -193,13 +199,15 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
   const std::vector<double> pred = c.Simulate(log, v0[0], v0[1]);
   out.voltage = Quality(log.voltage_v, pred);
   const std::size_t n_params = kRc + 2 + ocv.size();
-  out.noise_estimate_v = out.voltage.rmse * std::sqrt(static_cast<double>(n) / std::max<double>(1.0, static_cast<double>(n - n_params)));
+  out.noise_estimate_v =
+      out.voltage.rmse * std::sqrt(static_cast<double>(n) / std::max<double>(1.0, static_cast<double>(n - n_params)));
   const double s2 = out.noise_estimate_v * out.noise_estimate_v;
 
   const double rc[kRc] = {c.R0_ohm, c.R1_ohm, c.C1_f, c.R2_ohm, c.C2_f};
   const char* names[kRc] = {"R0", "R1", "C1", "R2", "C2"};
   const char* units[kRc] = {"ohm", "ohm", "F", "ohm", "F"};
-  for (int k = 0; k < kRc; ++k) out.parameters.push_back({names[k], units[k], rc[k], std::numeric_limits<double>::quiet_NaN(), scale[k]});
+  for (int k = 0; k < kRc; ++k)
+    out.parameters.push_back({names[k], units[k], rc[k], std::numeric_limits<double>::quiet_NaN(), scale[k]});
   for (std::size_t j = 0; j < ocv.size(); ++j) {
     char name[32];
     std::snprintf(name, sizeof name, "OCV@%.3f", c.ocv_soc[j]);
@@ -223,7 +231,8 @@ BatteryFitSummary FitBattery(const BatteryLog& log, const BatteryFitOptions& opt
     const Eigen::MatrixXd rel = s2 * to_rel.asDiagonal() * cov * to_rel.asDiagonal();
     for (int k = 0; k < m; ++k) {
       const double sd = std::sqrt(std::max(rel(k, k), 0.0));
-      out.parameters[static_cast<std::size_t>(k)].std_dev = sd * std::abs(out.parameters[static_cast<std::size_t>(k)].value);
+      out.parameters[static_cast<std::size_t>(k)].std_dev =
+          sd * std::abs(out.parameters[static_cast<std::size_t>(k)].value);
     }
     out.conditioning = JudgeCovariance(rel, out.parameters, options.conditioning);
   } else {

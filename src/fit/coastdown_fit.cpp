@@ -70,10 +70,13 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
   const auto start = std::chrono::steady_clock::now();
   CoastdownFitSummary out;
   const std::optional<double> mass = options.mass_kg ? options.mass_kg : log.mass_kg;
-  const std::optional<double> lambda = options.rotational_mass_factor ? options.rotational_mass_factor : log.rotational_mass_factor;
-  if (!mass) throw IdentificationError(log.source + ": the test mass is unknown: give '# mass_kg: M' in the log or --mass-kg");
+  const std::optional<double> lambda =
+      options.rotational_mass_factor ? options.rotational_mass_factor : log.rotational_mass_factor;
+  if (!mass)
+    throw IdentificationError(log.source + ": the test mass is unknown: give '# mass_kg: M' in the log or --mass-kg");
   if (!lambda) {
-    throw IdentificationError(log.source + ": the rotational mass factor is unknown: give '# rotational_mass_factor: L' in the log "
+    throw IdentificationError(log.source +
+                              ": the rotational mass factor is unknown: give '# rotational_mass_factor: L' in the log "
                               "or --rotational-mass-factor");
   }
   if (!(*mass > 0.0)) throw IdentificationError(log.source + ": mass_kg must be positive");
@@ -108,7 +111,8 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
     const std::size_t k = r + half;
     const double v = log.speed_m_s[k];
     a.row(static_cast<Eigen::Index>(r)) << 1.0, v, v * v;
-    b[static_cast<Eigen::Index>(r)] = -m_eff * (log.speed_m_s[k + half] - log.speed_m_s[k - half]) / (2.0 * static_cast<double>(half) * h);
+    b[static_cast<Eigen::Index>(r)] =
+        -m_eff * (log.speed_m_s[k + half] - log.speed_m_s[k - half]) / (2.0 * static_cast<double>(half) * h);
   }
   const Eigen::Vector3d reg = a.colPivHouseholderQr().solve(b);
   out.regression = {reg[0], reg[1], reg[2]};
@@ -129,13 +133,15 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   internal::CopySolverSummary(summary, out.solver);
-  if (summary.termination_type == ceres::FAILURE) throw IdentificationError(log.source + ": the coast-down fit failed: " + summary.message);
+  if (summary.termination_type == ceres::FAILURE)
+    throw IdentificationError(log.source + ": the coast-down fit failed: " + summary.message);
 
   out.coefficients = {c[0] * unit[0], c[1] * unit[1], c[2] * unit[2]};
   out.initial_speed_m_s = v0;
   const std::vector<double> pred = SimulateCoastdown(out.coefficients, *mass, *lambda, v0, h, n);
   out.speed = Quality(log.speed_m_s, pred);
-  out.noise_estimate_m_s = out.speed.rmse * std::sqrt(static_cast<double>(n) / std::max(1.0, static_cast<double>(n) - 4.0));
+  out.noise_estimate_m_s =
+      out.speed.rmse * std::sqrt(static_cast<double>(n) / std::max(1.0, static_cast<double>(n) - 4.0));
   const double s2 = out.noise_estimate_m_s * out.noise_estimate_m_s;
   const double value[3] = {out.coefficients.F0_n, out.coefficients.F1_n_per_m_s, out.coefficients.F2_n_per_m2_s2};
   const char* names[3] = {"F0", "F1", "F2"};
@@ -152,7 +158,9 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
     Eigen::Matrix3d cov;
     covariance.GetCovarianceBlock(c.data(), c.data(), cov.data());  // symmetric: layout irrelevant
     cov *= s2;
-    for (int i = 0; i < 3; ++i) out.parameters[static_cast<std::size_t>(i)].std_dev = std::sqrt(std::max(cov(i, i), 0.0)) * unit[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i)
+      out.parameters[static_cast<std::size_t>(i)].std_dev =
+          std::sqrt(std::max(cov(i, i), 0.0)) * unit[static_cast<std::size_t>(i)];
     out.conditioning = JudgeCovariance(cov, out.parameters, options.conditioning);
   } else {
     out.conditioning = RankDeficient("ceres::Covariance, dense SVD");

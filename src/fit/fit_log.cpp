@@ -134,13 +134,15 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
       if (!io::ParseNumber(cells[c], value)) {
         throw error("column " + log.columns[c] + ": " + io::Quote(cells[c]) + " is not a number");
       }
-      if (!std::isfinite(value)) throw error("column " + log.columns[c] + ": value is not finite (" + io::Shorten(cells[c]) + ")");
+      if (!std::isfinite(value))
+        throw error("column " + log.columns[c] + ": value is not finite (" + io::Shorten(cells[c]) + ")");
       log.values[c].push_back(value);
     }
     log.lines.push_back(line_no);
   }
   if (!header_done) throw FitLogError(path, 0, "empty log: no header row");
-  if (log.rows() < 3) throw FitLogError(path, 0, "only " + std::to_string(log.rows()) + " data rows; a fit needs many more");
+  if (log.rows() < 3)
+    throw FitLogError(path, 0, "only " + std::to_string(log.rows()) + " data rows; a fit needs many more");
 
   // Time: strictly increasing, then uniform within kStepTolerance of the median step.
   const auto& t = log.Column("time_s");
@@ -148,9 +150,9 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
   for (std::size_t i = 1; i < t.size(); ++i) {
     steps[i - 1] = t[i] - t[i - 1];
     if (!(steps[i - 1] > 0.0)) {
-      throw FitLogError(path, log.lines[i], "time_s not increasing (" + io::FormatShortest(t[i]) + " after " +
-                                                io::FormatShortest(t[i - 1]) + " on line " +
-                                                std::to_string(log.lines[i - 1]) + ")");
+      throw FitLogError(path, log.lines[i],
+                        "time_s not increasing (" + io::FormatShortest(t[i]) + " after " +
+                            io::FormatShortest(t[i - 1]) + " on line " + std::to_string(log.lines[i - 1]) + ")");
     }
   }
   std::vector<double> sorted = steps;
@@ -168,7 +170,8 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
 }
 
 PlantLog ReadPlantLog(const std::string& path) {
-  const CsvLog csv = ReadCsvLog(path, {"machine_moment_nm", "side_moment_nm", "omega_machine_rad_s"}, {"omega_hub_rad_s"});
+  const CsvLog csv =
+      ReadCsvLog(path, {"machine_moment_nm", "side_moment_nm", "omega_machine_rad_s"}, {"omega_hub_rad_s"});
   PlantLog log;
   log.source = path;
   log.step_s = csv.step_s();
@@ -189,7 +192,8 @@ BatteryLog ReadBatteryLog(const std::string& path) {
   log.soc = csv.Column("soc");
   for (std::size_t i = 0; i < log.soc.size(); ++i) {
     if (log.soc[i] < 0.0 || log.soc[i] > 1.0) {
-      throw FitLogError(path, csv.lines[i], "soc " + io::FormatShortest(log.soc[i]) + " outside [0, 1] (a fraction, not %)");
+      throw FitLogError(path, csv.lines[i],
+                        "soc " + io::FormatShortest(log.soc[i]) + " outside [0, 1] (a fraction, not %)");
     }
   }
   return log;
@@ -202,7 +206,8 @@ CoastdownLog ReadCoastdownLog(const std::string& path) {
   log.step_s = csv.step_s();
   log.speed_m_s = csv.Column("speed_m_s");
   if (auto it = csv.metadata.find("mass_kg"); it != csv.metadata.end()) log.mass_kg = it->second;
-  if (auto it = csv.metadata.find("rotational_mass_factor"); it != csv.metadata.end()) log.rotational_mass_factor = it->second;
+  if (auto it = csv.metadata.find("rotational_mass_factor"); it != csv.metadata.end())
+    log.rotational_mass_factor = it->second;
   return log;
 }
 
@@ -217,7 +222,8 @@ std::vector<double> TimeAxis(std::size_t n, double step_s) {
 void WritePlantLog(const std::string& path, const PlantLog& log, const std::vector<std::string>& comments) {
   const auto t = TimeAxis(log.size(), log.step_s);
   std::vector<std::string> cols = {"time_s", "machine_moment_nm", "side_moment_nm", "omega_machine_rad_s"};
-  std::vector<const std::vector<double>*> data = {&t, &log.machine_moment_nm, &log.side_moment_nm, &log.omega_machine_rad_s};
+  std::vector<const std::vector<double>*> data = {&t, &log.machine_moment_nm, &log.side_moment_nm,
+                                                  &log.omega_machine_rad_s};
   if (!log.omega_hub_rad_s.empty()) {
     cols.push_back("omega_hub_rad_s");
     data.push_back(&log.omega_hub_rad_s);
@@ -234,7 +240,8 @@ void WriteCoastdownLog(const std::string& path, const CoastdownLog& log, const s
   const auto t = TimeAxis(log.size(), log.step_s);
   std::vector<std::string> all = comments;
   if (log.mass_kg) all.push_back("mass_kg: " + io::FormatShortest(*log.mass_kg));
-  if (log.rotational_mass_factor) all.push_back("rotational_mass_factor: " + io::FormatShortest(*log.rotational_mass_factor));
+  if (log.rotational_mass_factor)
+    all.push_back("rotational_mass_factor: " + io::FormatShortest(*log.rotational_mass_factor));
   WriteLog(path, all, {"time_s", "speed_m_s"}, {&t, &log.speed_m_s});
 }
 

@@ -37,7 +37,8 @@ Conditioning JudgeCovariance(const Eigen::MatrixXd& scaled_covariance, const std
                   c.max_relative_std, options.max_relative_std);
     c.warning += (c.warning.empty() ? "" : "; ") + std::string(buf);
   }
-  if (c.ill_conditioned) c.warning = "ILL-CONDITIONED: " + c.warning + ": the log does not excite these parameters enough";
+  if (c.ill_conditioned)
+    c.warning = "ILL-CONDITIONED: " + c.warning + ": the log does not excite these parameters enough";
   return c;
 }
 

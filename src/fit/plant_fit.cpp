@@ -91,8 +91,10 @@ class SegmentCost final : public ceres::CostFunction {
     const int n = num_residuals();
     for (int i = 0; i < n; ++i) {
       residuals[i] = r[i].a;
-      if (jacobians[0]) for (int j = 0; j < kParams; ++j) jacobians[0][i * kParams + j] = r[i].v[j];
-      if (jacobians[1]) for (int j = 0; j < kStates; ++j) jacobians[1][i * kStates + j] = r[i].v[kParams + j];
+      if (jacobians[0])
+        for (int j = 0; j < kParams; ++j) jacobians[0][i * kParams + j] = r[i].v[j];
+      if (jacobians[1])
+        for (int j = 0; j < kStates; ++j) jacobians[1][i * kStates + j] = r[i].v[kParams + j];
     }
     if (seg_.has_next && jacobians[2]) {
       std::fill(jacobians[2], jacobians[2] + n * kStates, 0.0);
@@ -148,7 +150,8 @@ void CheckLog(const PlantLog& log, const PlantFitOptions& o, bool hub) {
   if (log.machine_moment_nm.size() != n || log.side_moment_nm.size() != n || (hub && log.omega_hub_rad_s.size() != n)) {
     throw IdentificationError(log.source + ": plant log columns have different lengths");
   }
-  if (!(log.step_s > 0.0) || !std::isfinite(log.step_s)) throw IdentificationError(log.source + ": step_s must be positive");
+  if (!(log.step_s > 0.0) || !std::isfinite(log.step_s))
+    throw IdentificationError(log.source + ": step_s must be positive");
   const double duration = static_cast<double>(n) * log.step_s;
   if (duration < o.min_duration_s) {
     throw IdentificationError(log.source + ": log too short to identify the plant: " + std::to_string(duration) +
@@ -190,7 +193,8 @@ std::vector<FittedParameter> PlantParameters(const ThreeMassPlant<double>& plant
   const char* names[kParams] = {"J_T", "J_W", "J_Pt2W", "K_S", "D_S", "K_Ax", "D_Ax"};
   const char* units[kParams] = {"kg·m²", "kg·m²", "kg·m²", "N·m/rad", "N·m·s/rad", "N·m/rad", "N·m·s/rad"};
   std::vector<FittedParameter> out;
-  for (int i = 0; i < kParams; ++i) out.push_back({names[i], units[i], v[i], std::numeric_limits<double>::quiet_NaN(), v[i]});
+  for (int i = 0; i < kParams; ++i)
+    out.push_back({names[i], units[i], v[i], std::numeric_limits<double>::quiet_NaN(), v[i]});
   return out;
 }
 

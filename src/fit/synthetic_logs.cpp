@@ -44,7 +44,8 @@ PlantLog SynthesizePlantLog(const bench::ThreeMassPlant<double>& truth, const Pl
 
   if (o.low_frequency_only_nm > 0.0) {
     for (std::size_t k = 0; k < n; ++k) {
-      log.machine_moment_nm[k] = o.low_frequency_only_nm * std::sin(2.0 * std::numbers::pi * static_cast<double>(k) * o.step_s);
+      log.machine_moment_nm[k] =
+          o.low_frequency_only_nm * std::sin(2.0 * std::numbers::pi * static_cast<double>(k) * o.step_s);
     }
   } else {
     constexpr int kTones = 60;

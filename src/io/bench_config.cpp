@@ -36,8 +36,8 @@ constexpr PlantKey kPlantKeys[] = {
     {"D_Ax_nms_per_rad", &bench::ThreeMassParams::D_Ax_nms_per_rad, {0.0, 1e5}},
 };
 constexpr Range kDeadTimeS{0.0, 0.1};
-constexpr Range kWeight{1e-9, 1e15};     // LQ/LQI Q and R
-constexpr Range kFixedGain{-1e9, 1e9};   // K, L, F of `gains: fixed`
+constexpr Range kWeight{1e-9, 1e15};    // LQ/LQI Q and R
+constexpr Range kFixedGain{-1e9, 1e9};  // K, L, F of `gains: fixed`
 
 // Reads the plant map. With `base`, every key is optional and defaults to base's value (used
 // for control.design_plant, the model the fixed gains were designed on).
@@ -65,8 +65,8 @@ control::ControlConfig ReadControl(const ConfigNode& n, const bench::ThreeMassPa
     (void)n.NumberOr("design_plant", 0.0);  // optional: marks the key as known
     *design_plant = plant;
   }
-  c.source = n.Text("gains", {"design", "fixed"}) == "design" ? control::GainSource::kDesign
-                                                              : control::GainSource::kFixed;
+  c.source =
+      n.Text("gains", {"design", "fixed"}) == "design" ? control::GainSource::kDesign : control::GainSource::kFixed;
   const ConfigNode lq = n.Child("lq");
   c.lq_weights.Q_diag = ReadVector<5>(lq, "Q_diag", kWeight);
   c.lq_weights.R = lq.InRange("R", kWeight);

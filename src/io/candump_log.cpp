@@ -231,8 +231,11 @@ std::string FormatCandumpLine(const CanFrame& frame, const std::string& iface) {
   if (frame.id > (frame.extended ? kMaxExtendedId : kMaxStandardId)) {
     char id[16];
     std::snprintf(id, sizeof id, "0x%X", static_cast<unsigned>(frame.id));
-    throw std::invalid_argument(std::string("candump: id ").append(id).append(" does not fit in ").append(
-        frame.extended ? "29" : "11").append(" bits"));
+    throw std::invalid_argument(std::string("candump: id ")
+                                    .append(id)
+                                    .append(" does not fit in ")
+                                    .append(frame.extended ? "29" : "11")
+                                    .append(" bits"));
   }
   if (!(frame.time_s >= 0.0) || !std::isfinite(frame.time_s)) {
     throw std::invalid_argument("candump: time " + std::to_string(frame.time_s) + " is not a time >= 0");

@@ -68,7 +68,8 @@ struct KeyChecker {
       const std::string key_path = path.empty() ? key : path + "." + key;
       const auto [it, inserted] = first_line.emplace(key, line);
       if (!inserted) {
-        throw ConfigError(file, line, key_path, "duplicate key (first given on line " + std::to_string(it->second) + ")");
+        throw ConfigError(file, line, key_path,
+                          "duplicate key (first given on line " + std::to_string(it->second) + ")");
       }
       Check(kv.second, key_path, depth + 1);
     }
@@ -77,10 +78,8 @@ struct KeyChecker {
 
 }  // namespace
 
-ConfigError::ConfigError(const std::string& file, int line, const std::string& key,
-                         const std::string& message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + (key.empty() ? "" : key + ": ") +
-                         message),
+ConfigError::ConfigError(const std::string& file, int line, const std::string& key, const std::string& message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": " + (key.empty() ? "" : key + ": ") + message),
       file_(file),
       line_(line),
       key_(key) {}
@@ -93,9 +92,7 @@ ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const 
 
 int ConfigNode::line() const { return node_.Mark().line + 1; }
 
-std::string ConfigNode::KeyPath(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string ConfigNode::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 int ConfigNode::LineOf(const std::string& key) const {
   if (node_.IsMap()) {
@@ -121,8 +118,8 @@ YAML::Node ConfigNode::Get(const std::string& key) const {
   read_->insert(key);
   const YAML::Node child = node_[key];
   if (!child.IsDefined() || child.IsNull()) {
-    throw ConfigError(*file_, line(), KeyPath(key), "missing key '" + key + "'" +
-                                                        (path_.empty() ? "" : " in '" + path_ + "'"));
+    throw ConfigError(*file_, line(), KeyPath(key),
+                      "missing key '" + key + "'" + (path_.empty() ? "" : " in '" + path_ + "'"));
   }
   return child;
 }
@@ -180,8 +177,8 @@ long long ConfigNode::Integer(const std::string& key, long long min_value, long 
   const YAML::Node v = Get(key);
   long long out = 0;
   if (!v.IsScalar() || !YAML::convert<long long>::decode(v, out)) {
-    Fail(key, "expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) +
-                  "], got " + ValueText(v));
+    Fail(key, "expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "], got " +
+                  ValueText(v));
   }
   if (out < min_value || out > max_value) {
     Fail(key, "must be in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "] (got " +

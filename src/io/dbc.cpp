@@ -236,8 +236,9 @@ class Parser {
       skipping_ = false;
       // Inside NS_ the keyword stands alone on its line; only the statement has arguments.
       if (keyword == "SIG_VALTYPE_" && !Trim(text.substr(end)).empty()) {
-        throw Error("SIG_VALTYPE_ (IEEE float or double signals) is not supported: the signal would "
-                    "decode as an integer");
+        throw Error(
+            "SIG_VALTYPE_ (IEEE float or double signals) is not supported: the signal would "
+            "decode as an integer");
       }
       in_string_ = EndsInsideString(text, false);
       if (in_string_) open_string_line_ = line_no_;
@@ -294,8 +295,8 @@ class Parser {
         throw Error("duplicate message name '" + m.name + "' (first defined on line " + std::to_string(m.line) + ")");
       }
       if (m.id == id && m.extended == extended) {
-        throw Error("duplicate message id " + Hex(id) + ": '" + std::string(name) + "' and '" + m.name +
-                    "' (line " + std::to_string(m.line) + ")");
+        throw Error("duplicate message id " + Hex(id) + ": '" + std::string(name) + "' and '" + m.name + "' (line " +
+                    std::to_string(m.line) + ")");
       }
     }
     DbcMessage m;
@@ -312,8 +313,9 @@ class Parser {
   void Signal(std::string_view text) {
     if (skipping_) return;
     if (current_ < 0) {
-      throw Error("SG_ outside a message: a signal must follow its BO_ line (or another of the message's "
-                  "SG_ lines)");
+      throw Error(
+          "SG_ outside a message: a signal must follow its BO_ line (or another of the message's "
+          "SG_ lines)");
     }
     DbcMessage& msg = db_.messages[static_cast<std::size_t>(current_)];
     Cursor c(text);
@@ -396,8 +398,8 @@ class Parser {
     if (s.BytesNeeded() > msg.dlc) {
       throw Error("signal '" + s.name + "' (" + std::to_string(s.length) + " bits from bit " +
                   std::to_string(s.start_bit) + (s.byte_order == ByteOrder::kIntel ? ", Intel" : ", Motorola") +
-                  ") needs " + std::to_string(s.BytesNeeded()) + " bytes but message '" + msg.name +
-                  "' has DLC " + std::to_string(msg.dlc));
+                  ") needs " + std::to_string(s.BytesNeeded()) + " bytes but message '" + msg.name + "' has DLC " +
+                  std::to_string(msg.dlc));
     }
     if (msg.FindSignal(s.name) != nullptr) {
       throw Error("duplicate signal name '" + s.name + "' in message '" + msg.name + "' (first on line " +
@@ -408,9 +410,9 @@ class Parser {
 
   DbcDatabase db_;
   int line_no_ = 0;
-  int current_ = -1;        ///< index of the message whose SG_ lines may follow; -1: none
-  bool skipping_ = false;   ///< inside VECTOR__INDEPENDENT_SIG_MSG
-  bool in_string_ = false;  ///< a skipped statement's string runs on into the next line
+  int current_ = -1;          ///< index of the message whose SG_ lines may follow; -1: none
+  bool skipping_ = false;     ///< inside VECTOR__INDEPENDENT_SIG_MSG
+  bool in_string_ = false;    ///< a skipped statement's string runs on into the next line
   int open_string_line_ = 0;  ///< where that string opened, for the error at the end of the file
 };
 
@@ -421,15 +423,15 @@ DbcError::DbcError(const std::string& file, int line, const std::string& message
 
 std::size_t DbcSignal::BytesNeeded() const {
   if (!ValidShape(*this)) return std::numeric_limits<std::size_t>::max();
-  const int last = byte_order == ByteOrder::kIntel ? start_bit + length - 1
-                                                   : MotorolaMsbPosition(start_bit) + length - 1;
+  const int last =
+      byte_order == ByteOrder::kIntel ? start_bit + length - 1 : MotorolaMsbPosition(start_bit) + length - 1;
   return static_cast<std::size_t>(last / 8 + 1);
 }
 
 double DbcSignal::Decode(const uint8_t* data, std::size_t len) const {
   if (len < BytesNeeded()) return std::numeric_limits<double>::quiet_NaN();
-  uint64_t raw = byte_order == ByteOrder::kIntel ? ReadIntel(data, start_bit, length)
-                                                 : ReadMotorola(data, start_bit, length);
+  uint64_t raw =
+      byte_order == ByteOrder::kIntel ? ReadIntel(data, start_bit, length) : ReadMotorola(data, start_bit, length);
   double r = 0.0;
   if (is_signed) {
     if (length < 64 && ((raw >> (length - 1)) & 1u) != 0) raw |= ~uint64_t{0} << length;  // sign-extend
@@ -472,9 +474,10 @@ void DbcSignal::Encode(double value, uint8_t* data) const {
 }
 
 std::string DbcSignal::Definition() const {
-  return std::to_string(start_bit) + "|" + std::to_string(length) + "@" + (byte_order == ByteOrder::kIntel ? "1" : "0") +
-         (is_signed ? "-" : "+") + " (" + FormatShortest(factor) + "," + FormatShortest(offset) + ") [" +
-         FormatShortest(minimum) + "|" + FormatShortest(maximum) + "] \"" + unit + "\"";
+  return std::to_string(start_bit) + "|" + std::to_string(length) + "@" +
+         (byte_order == ByteOrder::kIntel ? "1" : "0") + (is_signed ? "-" : "+") + " (" + FormatShortest(factor) + "," +
+         FormatShortest(offset) + ") [" + FormatShortest(minimum) + "|" + FormatShortest(maximum) + "] \"" + unit +
+         "\"";
 }
 
 const DbcSignal* DbcMessage::FindSignal(std::string_view signal_name) const {

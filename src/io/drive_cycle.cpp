@@ -27,7 +27,9 @@ constexpr const char* kClass2ThreePhase = "wltc_class2_3phase";
 // Physical limits of a drive cycle: io/physical_limits.hpp (docs/drive-cycles.md).
 const double kMaxSlope_rad = std::atan(kMaxGradePct / 100.0);
 
-std::string GradeText(double slope_rad) { return FormatShortest(std::round(1000.0 * std::tan(slope_rad)) / 10.0) + " %"; }
+std::string GradeText(double slope_rad) {
+  return FormatShortest(std::round(1000.0 * std::tan(slope_rad)) / 10.0) + " %";
+}
 
 enum class Quantity { kTime, kSpeed, kRoad };
 enum class Road { kNone, kSlopePct, kSlopeRad, kElevation };
@@ -95,8 +97,9 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 // rule as DistanceM). Where the vehicle stands (zero distance) the gradient is undefined: 0 there.
 // Each interval's slope is stored at the sample that starts it; the last sample repeats the last
 // interval's slope. A grade beyond kMaxGradePct is an error naming the row that ends the interval.
-std::vector<double> SlopeFromElevation(const std::string& path, const std::vector<int>& lines, const std::vector<double>& t,
-                                       const std::vector<double>& v, const std::vector<double>& h) {
+std::vector<double> SlopeFromElevation(const std::string& path, const std::vector<int>& lines,
+                                       const std::vector<double>& t, const std::vector<double>& v,
+                                       const std::vector<double>& h) {
   std::vector<double> slope(t.size(), 0.0);
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const double ds = 0.5 * (v[i] + v[i + 1]) * (t[i + 1] - t[i]);
@@ -117,13 +120,9 @@ std::vector<double> SlopeFromElevation(const std::string& path, const std::vecto
 }  // namespace
 
 DriveCycleError::DriveCycleError(const std::string& file, int line, const std::string& message)
-    : std::runtime_error(ErrorText(file, line, message)),
-      file_(file),
-      line_(line) {}
+    : std::runtime_error(ErrorText(file, line, message)), file_(file), line_(line) {}
 
-double DriveCycle::duration_s() const {
-  return time_s.size() < 2 ? 0.0 : time_s.back() - time_s.front();
-}
+double DriveCycle::duration_s() const { return time_s.size() < 2 ? 0.0 : time_s.back() - time_s.front(); }
 
 double DriveCycle::DistanceM() const {
   double d = 0.0;
@@ -145,11 +144,10 @@ double DriveCycle::AccelerationAt(double t_s) const {
 double DriveCycle::SlopeAt(double t_s) const { return Interpolate(time_s, slope_rad, t_s); }
 
 DriveCycle DriveCycle::Truncated(double end_s, const std::string& new_name) const {
-  const auto keep = static_cast<std::size_t>(std::upper_bound(time_s.begin(), time_s.end(), end_s) -
-                                             time_s.begin());
+  const auto keep = static_cast<std::size_t>(std::upper_bound(time_s.begin(), time_s.end(), end_s) - time_s.begin());
   if (keep < 2) {
-    throw DriveCycleError(source, 0, "'" + name + "' truncated at " + FormatShortest(end_s) +
-                                         " s keeps fewer than two samples");
+    throw DriveCycleError(source, 0,
+                          "'" + name + "' truncated at " + FormatShortest(end_s) + " s keeps fewer than two samples");
   }
   DriveCycle out;
   out.name = new_name;
@@ -176,7 +174,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   // Everything is read into locals and only returned once the whole file has passed, so a
   // caller never sees a half-read cycle.
   std::vector<std::string_view> header;
-  std::string header_line;  // owns the text `header` points into
+  std::string header_line;               // owns the text `header` points into
   std::vector<const ColumnKind*> kinds;  // per header column
   int time_col = -1, speed_col = -1, road_col = -1;
   std::vector<double> t, v, road;
@@ -196,14 +194,16 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
       header = SplitCells(header_line);
       double dummy = 0.0;
       if (ParseNumber(header.front(), dummy)) {
-        throw error("no header row: the first line is data; expected column names, e.g. time_s,speed_kmh "
-                    "(accepted: " + AllAccepted() + ")");
+        throw error(
+            "no header row: the first line is data; expected column names, e.g. time_s,speed_kmh "
+            "(accepted: " +
+            AllAccepted() + ")");
       }
       std::vector<std::string_view> unknown;
       for (std::size_t i = 0; i < header.size(); ++i) {
         const std::string name = Lower(header[i]);
-        const auto kind = std::find_if(std::begin(kColumns), std::end(kColumns),
-                                       [&](const ColumnKind& c) { return c.name == name; });
+        const auto kind =
+            std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnKind& c) { return c.name == name; });
         kinds.push_back(kind == std::end(kColumns) ? nullptr : kind);
         if (kind == std::end(kColumns)) {
           unknown.push_back(header[i]);
@@ -259,13 +259,15 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
         }
         speed = x * kind.to_si;
         if (!(speed <= kMaxVehicleSpeed_m_s)) {
-          throw error(column + ": " + Shorten(cells[i]) + " is above 540 km/h (150 m/s), more than a road vehicle drives");
+          throw error(column + ": " + Shorten(cells[i]) +
+                      " is above 540 km/h (150 m/s), more than a road vehicle drives");
         }
       } else if (kind.road == Road::kSlopePct || kind.road == Road::kSlopeRad) {
         road_value = kind.road == Road::kSlopePct ? std::atan(x / 100.0) : x;
         if (!(std::abs(road_value) <= kMaxSlope_rad)) {
           throw error(column + ": " + Shorten(cells[i]) + " is a grade of " +
-                      (std::abs(x) < std::numbers::pi / 2 || kind.road == Road::kSlopePct ? GradeText(road_value) : "over 100 %") +
+                      (std::abs(x) < std::numbers::pi / 2 || kind.road == Road::kSlopePct ? GradeText(road_value)
+                                                                                          : "over 100 %") +
                       "; grades beyond " + FormatShortest(kMaxGradePct) + " % are more than a car climbs");
         }
       } else {
@@ -288,8 +290,7 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   if (in.bad()) throw error("read error");
   if (header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
   if (t.size() < 2) {
-    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " +
-                                       std::to_string(t.size()));
+    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " + std::to_string(t.size()));
   }
 
   DriveCycle c;
@@ -308,8 +309,7 @@ DriveCycle LoadDriveCycle(const std::string& name_or_path) {
   const auto shipped = ShippedDriveCycles();
   if (name_or_path == kClass2ThreePhase) {
     // Derived, not shipped as a file: one copy of the class 2 data, no second file to drift.
-    return LoadDriveCycleCsv(ConfigPath("cycles/wltc_class2.csv"))
-        .Truncated(kClass2ThreePhaseEnd_s, kClass2ThreePhase);
+    return LoadDriveCycleCsv(ConfigPath("cycles/wltc_class2.csv")).Truncated(kClass2ThreePhaseEnd_s, kClass2ThreePhase);
   }
   if (std::find(shipped.begin(), shipped.end(), name_or_path) != shipped.end()) {
     DriveCycle c = LoadDriveCycleCsv(ConfigPath("cycles/" + name_or_path + ".csv"));
@@ -320,8 +320,7 @@ DriveCycle LoadDriveCycle(const std::string& name_or_path) {
   if (fs::exists(name_or_path, ec)) return LoadDriveCycleCsv(name_or_path);
   std::string names;
   for (const auto& n : shipped) names += (names.empty() ? "" : ", ") + n;
-  throw DriveCycleError(name_or_path, 0,
-                        "neither a shipped drive cycle (" + names + ") nor an existing file");
+  throw DriveCycleError(name_or_path, 0, "neither a shipped drive cycle (" + names + ") nor an existing file");
 }
 
 }  // namespace velbench::io

@@ -28,8 +28,10 @@ struct ColumnSpec {
 
 constexpr ColumnSpec kColumns[] = {
     {"t_s", Column::kTime, true, -kManeuverMaxAbsTime_s, kManeuverMaxAbsTime_s, "s"},
-    {"omega_ref_fl_rad_s", Column::kOmegaFl, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s, "rad/s"},
-    {"omega_ref_fr_rad_s", Column::kOmegaFr, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s, "rad/s"},
+    {"omega_ref_fl_rad_s", Column::kOmegaFl, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s,
+     "rad/s"},
+    {"omega_ref_fr_rad_s", Column::kOmegaFr, true, -kManeuverMaxWheelSpeed_rad_s, kManeuverMaxWheelSpeed_rad_s,
+     "rad/s"},
     {"drive_moment_ref_nm", Column::kDriveMoment, false, -kManeuverMaxMoment_nm, kManeuverMaxMoment_nm, "N*m"},
     {"pedal_pct", Column::kPedal, false, 0.0, 100.0, "%"},
     {"brake_moment_nm", Column::kBrake, false, 0.0, kManeuverMaxMoment_nm, "N*m"},
@@ -60,10 +62,12 @@ std::string CellProblem(const ColumnSpec& spec, std::string_view header_name, st
   if (cell.empty()) return column + ": empty cell (a gap in the data)";
   if (!ParseNumber(cell, x)) return column + ": " + Quote(cell) + " is not a number";
   if (!std::isfinite(x)) return column + ": " + Quote(cell) + " is not finite";
-  if (spec.column == Column::kBrake && x < 0.0) return column + ": " + Shorten(cell) + " is negative; a brake moment is >= 0";
+  if (spec.column == Column::kBrake && x < 0.0)
+    return column + ": " + Shorten(cell) + " is negative; a brake moment is >= 0";
   if (x >= spec.min && x <= spec.max) return {};
-  return column + ": " + Shorten(cell) + " is outside " + FormatShortest(spec.min) + ".." + FormatShortest(spec.max) + " " +
-         std::string(spec.unit) + (spec.column == Column::kPedal ? "" : " (the limit for any car: a typo or a unit slip?)");
+  return column + ": " + Shorten(cell) + " is outside " + FormatShortest(spec.min) + ".." + FormatShortest(spec.max) +
+         " " + std::string(spec.unit) +
+         (spec.column == Column::kPedal ? "" : " (the limit for any car: a typo or a unit slip?)");
 }
 
 std::string Accepted() {
@@ -95,9 +99,9 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
   // Read into locals, returned only once the whole file has passed.
   std::string header_line;  // owns the text `header` points into
   std::vector<std::string_view> header;
-  std::vector<Column> kind;                       // per header cell
-  std::vector<double> values[kColumnCount];       // per Column, in kColumns order
-  int present[kColumnCount];                      // header index of each column, -1: absent
+  std::vector<Column> kind;                  // per header cell
+  std::vector<double> values[kColumnCount];  // per Column, in kColumns order
+  int present[kColumnCount];                 // header index of each column, -1: absent
   std::fill(std::begin(present), std::end(present), -1);
   std::string prev_time_text;
   int prev_line = 0;
@@ -114,13 +118,15 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
       header = SplitCells(header_line);
       double dummy = 0.0;
       if (ParseNumber(header.front(), dummy)) {
-        throw error("no header row: the first line is data; expected column names, e.g. "
-                    "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm (accepted: " + Accepted() + ")");
+        throw error(
+            "no header row: the first line is data; expected column names, e.g. "
+            "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm (accepted: " +
+            Accepted() + ")");
       }
       for (std::size_t i = 0; i < header.size(); ++i) {
         const std::string name = Lower(header[i]);
-        const auto spec = std::find_if(std::begin(kColumns), std::end(kColumns),
-                                       [&](const ColumnSpec& c) { return c.name == name; });
+        const auto spec =
+            std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnSpec& c) { return c.name == name; });
         if (spec == std::end(kColumns)) {
           throw error("unknown column " + Quote(header[i]) + "; accepted: " + Accepted());
         }
@@ -158,7 +164,8 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
       }
     }
     const double time = row[static_cast<std::size_t>(Column::kTime)];
-    const std::string time_text = Shorten(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
+    const std::string time_text =
+        Shorten(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
     std::vector<double>& t = values[static_cast<std::size_t>(Column::kTime)];
     if (!t.empty()) {
       const std::string previous = " (line " + std::to_string(prev_line) + ")";
@@ -229,8 +236,9 @@ const DbcSignal& PedalSignal(const DbcDatabase& dbc, const std::string& message,
   }
   // The unit is the one check that a wrong signal name (a torque, a counter) cannot pass.
   if (sig->unit != "%") {
-    throw ManeuverFileError(dbc.source, sig->line, "pedal signal '" + message + "." + signal + "' has unit '" +
-                                                       sig->unit + "'; a pedal signal in % is expected");
+    throw ManeuverFileError(
+        dbc.source, sig->line,
+        "pedal signal '" + message + "." + signal + "' has unit '" + sig->unit + "'; a pedal signal in % is expected");
   }
   return *sig;
 }

@@ -54,7 +54,8 @@ void ReadPowertrain(const ConfigNode& n, vehicle::PowertrainParams& p) {
   p.aux_power_w = n.InRange("aux_power_w", {0.0, 1e5});
   p.regen_speed_low_m_s = n.InRangeOr("regen_speed_low_m_s", p.regen_speed_low_m_s, {0.0, 50.0});
   p.regen_speed_high_m_s = n.InRangeOr("regen_speed_high_m_s", p.regen_speed_high_m_s, {0.01, 50.0});
-  if (p.regen_speed_high_m_s <= p.regen_speed_low_m_s) n.Fail("regen_speed_high_m_s", "must be above regen_speed_low_m_s");
+  if (p.regen_speed_high_m_s <= p.regen_speed_low_m_s)
+    n.Fail("regen_speed_high_m_s", "must be above regen_speed_low_m_s");
   n.RejectUnknownKeys();
 }
 
@@ -137,7 +138,8 @@ std::string DefaultVehiclePath() { return ConfigPath("vehicles/a_class_research_
 
 vehicle::VehicleParams LoadVehicle(const std::string& name_or_path) {
   const std::string shipped = ConfigPath("vehicles/" + name_or_path + ".yaml");
-  if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped)) return LoadVehicleConfig(shipped);
+  if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped))
+    return LoadVehicleConfig(shipped);
   return LoadVehicleConfig(name_or_path);
 }
 

@@ -47,7 +47,8 @@ SignalCoverage Describe(const char* signal, const char* unit, const std::vector<
   s.min = sorted.front();
   s.max = sorted.back();
   s.mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k) s.percentiles[k] = PercentileOfSorted(sorted, kCoveragePercentiles[k]);
+  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k)
+    s.percentiles[k] = PercentileOfSorted(sorted, kCoveragePercentiles[k]);
   return s;
 }
 
@@ -74,8 +75,8 @@ constexpr std::array<Column, 4> kColumns = {{{"pedal_pct", "%", &NarxData::pedal
 std::string RangeWarning(const RangeExcess& r, bool below) {
   const char* bound = below ? "min" : "max";
   char buf[256];
-  std::snprintf(buf, sizeof buf, "validation %s %s %.4g %s is %s the training %s %.4g %s by %.4g %s", r.signal.c_str(), bound,
-                below ? r.validation_min : r.validation_max, r.unit.c_str(), below ? "below" : "above", bound,
+  std::snprintf(buf, sizeof buf, "validation %s %s %.4g %s is %s the training %s %.4g %s by %.4g %s", r.signal.c_str(),
+                bound, below ? r.validation_min : r.validation_max, r.unit.c_str(), below ? "below" : "above", bound,
                 below ? r.train_min : r.train_max, r.unit.c_str(), below ? r.below : r.above, r.unit.c_str());
   return buf;
 }
@@ -89,7 +90,8 @@ NarxCoverage ComputeCoverage(const NarxData& data, const NarxCoverageOptions& op
   c.samples = data.size();
   c.duration_s = static_cast<double>(data.size()) * data.sample_period_s;
   c.options = options;
-  for (std::size_t k = 0; k < kColumns.size(); ++k) c.signals[k] = Describe(kColumns[k].signal, kColumns[k].unit, data.*kColumns[k].values);
+  for (std::size_t k = 0; k < kColumns.size(); ++k)
+    c.signals[k] = Describe(kColumns[k].signal, kColumns[k].unit, data.*kColumns[k].values);
   const SignalCoverage& pedal = c.signals[0];
   const SignalCoverage& me = c.signals[1];
   c.pedal_histogram = Count(data.pedal_pct, pedal.min, pedal.max, options.histogram_pedal_pct);
@@ -99,12 +101,14 @@ NarxCoverage ComputeCoverage(const NarxData& data, const NarxCoverageOptions& op
   g.me_nm = BinAxis::Covering(me.min, me.max, options.grid_me_nm);
   g.counts.assign(static_cast<std::size_t>(g.pedal_pct.bins * g.me_nm.bins), 0);
   for (std::size_t t = 0; t < data.size(); ++t)
-    ++g.counts[static_cast<std::size_t>(g.pedal_pct.Index(data.pedal_pct[t]) * g.me_nm.bins + g.me_nm.Index(data.me_nm[t]))];
+    ++g.counts[static_cast<std::size_t>(g.pedal_pct.Index(data.pedal_pct[t]) * g.me_nm.bins +
+                                        g.me_nm.Index(data.me_nm[t]))];
   return c;
 }
 
 NarxCoverageComparison CompareCoverage(const NarxCoverage& train, const NarxData& validation) {
-  if (validation.size() == 0) throw std::invalid_argument("coverage: the validation record '" + validation.name + "' has no samples");
+  if (validation.size() == 0)
+    throw std::invalid_argument("coverage: the validation record '" + validation.name + "' has no samples");
   NarxCoverageComparison out;
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
     const std::vector<double>& v = validation.*kColumns[k].values;
@@ -131,8 +135,11 @@ NarxCoverageComparison CompareCoverage(const NarxCoverage& train, const NarxData
   out.unseen_cell_fraction = static_cast<double>(out.unseen_cell_samples) / static_cast<double>(validation.size());
   if (out.unseen_cell_samples > 0 && out.unseen_cell_fraction > train.options.max_unseen_cell_fraction) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%.2f %% of the validation samples (%lld) lie in (pedal_pct, me_nm) cells of %g %% x %g N*m without a training sample",
-                  100.0 * out.unseen_cell_fraction, out.unseen_cell_samples, train.options.grid_pedal_pct, train.options.grid_me_nm);
+    std::snprintf(buf, sizeof buf,
+                  "%.2f %% of the validation samples (%lld) lie in (pedal_pct, me_nm) cells of %g %% x %g N*m without "
+                  "a training sample",
+                  100.0 * out.unseen_cell_fraction, out.unseen_cell_samples, train.options.grid_pedal_pct,
+                  train.options.grid_me_nm);
     out.warnings.push_back(buf);
   }
   return out;

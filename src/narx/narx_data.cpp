@@ -110,14 +110,22 @@ Segment NextSegment(const NarxDataOptions& o, core::Random& rng, double t0, doub
   double duration;
   if (o.maneuver == NarxDataOptions::Maneuver::kRoute) {
     // Urban / suburban / motorway mix with stops (the "RWD-like" route).
-    if (u < 0.12) kmh = 0.0;
-    else if (u < 0.22) kmh = 30.0;
-    else if (u < 0.45) kmh = 50.0;
-    else if (u < 0.60) kmh = 70.0;
-    else if (u < 0.70) kmh = 80.0;
-    else if (u < 0.80) kmh = 100.0;
-    else if (u < 0.91) kmh = 120.0;
-    else kmh = 130.0;
+    if (u < 0.12)
+      kmh = 0.0;
+    else if (u < 0.22)
+      kmh = 30.0;
+    else if (u < 0.45)
+      kmh = 50.0;
+    else if (u < 0.60)
+      kmh = 70.0;
+    else if (u < 0.70)
+      kmh = 80.0;
+    else if (u < 0.80)
+      kmh = 100.0;
+    else if (u < 0.91)
+      kmh = 120.0;
+    else
+      kmh = 130.0;
     duration = kmh == 0.0 ? rng.Uniform(4.0, 12.0) : rng.Uniform(15.0, 55.0);
     s.a_up = rng.Uniform(0.4, 3.5);
     s.a_down = rng.Uniform(0.5, 3.0);
@@ -127,11 +135,16 @@ Segment NextSegment(const NarxDataOptions& o, core::Random& rng, double t0, doub
     }
   } else {
     // Motorway-like: mostly 80..130 km/h, a few slower sections, stop at the end.
-    if (u < 0.10) kmh = 60.0;
-    else if (u < 0.30) kmh = 90.0;
-    else if (u < 0.50) kmh = 110.0;
-    else if (u < 0.75) kmh = 120.0;
-    else kmh = 130.0;
+    if (u < 0.10)
+      kmh = 60.0;
+    else if (u < 0.30)
+      kmh = 90.0;
+    else if (u < 0.50)
+      kmh = 110.0;
+    else if (u < 0.75)
+      kmh = 120.0;
+    else
+      kmh = 130.0;
     duration = rng.Uniform(20.0, 60.0);
     s.a_up = rng.Uniform(0.5, 2.5);
     s.a_down = rng.Uniform(0.4, 2.0);
@@ -148,7 +161,8 @@ Segment NextSegment(const NarxDataOptions& o, core::Random& rng, double t0, doub
 }  // namespace
 
 NarxData GenerateNarxData(const NarxDataOptions& o) {
-  if (!(o.sample_period_s > 0.0) || !(o.duration_s > 0.0)) throw std::invalid_argument("GenerateNarxData: period and duration must be > 0");
+  if (!(o.sample_period_s > 0.0) || !(o.duration_s > 0.0))
+    throw std::invalid_argument("GenerateNarxData: period and duration must be > 0");
   core::Random rng(o.seed);
   const vehicle::BodyParams body;
   vehicle::DrivelineParams driveline;
@@ -166,7 +180,8 @@ NarxData GenerateNarxData(const NarxDataOptions& o) {
   const double l1 = rng.Uniform(6000.0, 9000.0), l2 = rng.Uniform(1200.0, 2500.0);
   const double ph1 = rng.Uniform(0.0, 2 * std::numbers::pi), ph2 = rng.Uniform(0.0, 2 * std::numbers::pi);
   auto slope_at = [&](double x) {
-    return std::atan(g1 * std::sin(2 * std::numbers::pi * x / l1 + ph1) + g2 * std::sin(2 * std::numbers::pi * x / l2 + ph2));
+    return std::atan(g1 * std::sin(2 * std::numbers::pi * x / l1 + ph1) +
+                     g2 * std::sin(2 * std::numbers::pi * x / l2 + ph2));
   };
 
   VirtualControlUnit vcu(o);
@@ -179,13 +194,16 @@ NarxData GenerateNarxData(const NarxDataOptions& o) {
   Segment seg = NextSegment(o, rng, 0.0, o.duration_s);
   const double noise_tau = 0.5, pedal_tau = 0.12;
   const double noise_a = std::exp(-dt / noise_tau);
-  const double noise_b = o.pedal_noise_pct * std::sqrt(1.0 - noise_a * noise_a) * std::sqrt(3.0);  // uniform: std = b/sqrt(3)
+  const double noise_b =
+      o.pedal_noise_pct * std::sqrt(1.0 - noise_a * noise_a) * std::sqrt(3.0);  // uniform: std = b/sqrt(3)
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * dt;
     while (t >= seg.end_s) seg = NextSegment(o, rng, seg.end_s, o.duration_s);
     // Target speed ramps to the limit with the segment's aggressiveness.
-    if (v_target < seg.limit_mps) v_target = std::min(seg.limit_mps, v_target + seg.a_up * dt);
-    else v_target = std::max(seg.limit_mps, v_target - seg.a_down * dt);
+    if (v_target < seg.limit_mps)
+      v_target = std::min(seg.limit_mps, v_target + seg.a_up * dt);
+    else
+      v_target = std::max(seg.limit_mps, v_target - seg.a_down * dt);
 
     // PI driver: u > 0 pedal, u < 0 friction brake.
     const double e = v_target - v;
@@ -231,7 +249,8 @@ void ValidateNarxData(const NarxData& d, const std::string& file) {
   if (d.vx_m_s.size() != n || d.pedal_pct.size() != n || d.omega_rad_s.size() != n || d.me_nm.size() != n)
     throw NarxDataError(file, 0, "columns of different lengths");
   if (n < kMinSamples)
-    throw NarxDataError(file, 0, "too short: " + std::to_string(n) + " samples, at least " + std::to_string(kMinSamples) + " needed");
+    throw NarxDataError(
+        file, 0, "too short: " + std::to_string(n) + " samples, at least " + std::to_string(kMinSamples) + " needed");
   const double dt = d.t_s[1] - d.t_s[0];
   if (!(dt > 0.0)) throw NarxDataError(file, 3, "time must increase");
   for (std::size_t k = 0; k < n; ++k) {
@@ -243,8 +262,10 @@ void ValidateNarxData(const NarxData& d, const std::string& file) {
     if (k > 0) {
       const double step = d.t_s[k] - d.t_s[k - 1];
       if (std::abs(step - dt) > 1e-6 * dt + 1e-9 * std::abs(d.t_s[k]))
-        throw NarxDataError(file, line, "time step " + io::FormatShortest(step) + " s differs from the first step " + io::FormatShortest(dt) +
-                                            " s (a gap or an unsorted time: the NARX lags need uniform sampling)");
+        throw NarxDataError(file, line,
+                            "time step " + io::FormatShortest(step) + " s differs from the first step " +
+                                io::FormatShortest(dt) +
+                                " s (a gap or an unsorted time: the NARX lags need uniform sampling)");
     }
     if (d.pedal_pct[k] < -1e-9 || d.pedal_pct[k] > 100.0 + 1e-9)
       throw NarxDataError(file, line, "pedal_pct " + io::FormatShortest(d.pedal_pct[k]) + " outside 0..100 %");
@@ -266,29 +287,37 @@ NarxData LoadNarxCsv(const std::string& path) {
       if (header[c] == names[k]) col[k] = static_cast<int>(c);
   for (int k = 0; k < 5; ++k)
     if (col[k] < 0)
-      throw NarxDataError(path, header_line, std::string("missing column '") + names[k] + "' (need t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)");
+      throw NarxDataError(
+          path, header_line,
+          std::string("missing column '") + names[k] + "' (need t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm)");
   NarxData d;
   d.name = path;
   std::vector<int> line_of;
   while (lines.Next(text)) {
     const auto cells = io::SplitCells(text);
     if (cells.size() != header.size())
-      throw NarxDataError(path, lines.line(), std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
+      throw NarxDataError(path, lines.line(),
+                          std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
     double v[5];
     for (int k = 0; k < 5; ++k) {
-      if (!io::ParseNumber(cells[col[k]], v[k])) throw NarxDataError(path, lines.line(), std::string("bad number in ") + names[k] + ": " + io::Quote(cells[col[k]]));
+      if (!io::ParseNumber(cells[col[k]], v[k]))
+        throw NarxDataError(path, lines.line(),
+                            std::string("bad number in ") + names[k] + ": " + io::Quote(cells[col[k]]));
       if (!std::isfinite(v[k])) throw NarxDataError(path, lines.line(), std::string(names[k]) + " is not finite");
     }
     d.Push(v[0], v[1], v[2], v[3], v[4]);
     line_of.push_back(lines.line());
   }
   if (d.size() < kMinSamples)
-    throw NarxDataError(path, 0, "too short: " + std::to_string(d.size()) + " samples, at least " + std::to_string(kMinSamples) + " needed");
+    throw NarxDataError(
+        path, 0,
+        "too short: " + std::to_string(d.size()) + " samples, at least " + std::to_string(kMinSamples) + " needed");
   // Uniform sampling, with the file's own line numbers in the message.
   try {
     ValidateNarxData(d, path);
   } catch (const NarxDataError& e) {
-    const int line = e.line() >= 2 && static_cast<std::size_t>(e.line() - 2) < line_of.size() ? line_of[e.line() - 2] : e.line();
+    const int line =
+        e.line() >= 2 && static_cast<std::size_t>(e.line() - 2) < line_of.size() ? line_of[e.line() - 2] : e.line();
     std::string msg = e.what();
     const std::string prefix = io::ErrorText(path, e.line(), "");
     msg = msg.substr(std::min(msg.size(), prefix.size()));

@@ -32,16 +32,19 @@ NarxModel NarxModel::Zero(int units) {
 
 void NarxModel::Validate() const {
   auto finite = [](double x) { return std::isfinite(x); };
-  if (!(sample_period_s > 0.0) || !finite(sample_period_s)) throw std::invalid_argument("NARX model: sample period must be > 0");
+  if (!(sample_period_s > 0.0) || !finite(sample_period_s))
+    throw std::invalid_argument("NARX model: sample period must be > 0");
   if (dilation.size() != output_weight.size() || translation.size() != output_weight.size())
     throw std::invalid_argument("NARX model: unit arrays of different sizes");
   for (int j = 0; j < kRegressors; ++j) {
     if (!finite(mean[j]) || !finite(linear[j])) throw std::invalid_argument("NARX model: non-finite parameter");
-    if (!(scale[j] > 0.0) || !finite(scale[j])) throw std::invalid_argument("NARX model: scale of " + RegressorName(j) + " must be > 0");
+    if (!(scale[j] > 0.0) || !finite(scale[j]))
+      throw std::invalid_argument("NARX model: scale of " + RegressorName(j) + " must be > 0");
   }
   if (!finite(y0)) throw std::invalid_argument("NARX model: non-finite y0");
   for (int i = 0; i < units(); ++i) {
-    if (!finite(translation[i]) || !finite(output_weight[i])) throw std::invalid_argument("NARX model: non-finite unit parameter");
+    if (!finite(translation[i]) || !finite(output_weight[i]))
+      throw std::invalid_argument("NARX model: non-finite unit parameter");
     for (double s : dilation[i])
       if (!finite(s)) throw std::invalid_argument("NARX model: non-finite dilation");
   }
@@ -133,7 +136,8 @@ std::string FormatNarxModel(const NarxModel& m) {
   AppendNumbers(out, m.linear.data(), kRegressors);
   out += "\nunits " + std::to_string(m.units()) + "\n";
   for (int i = 0; i < m.units(); ++i) {
-    out += "unit " + std::to_string(i) + " " + io::FormatShortest(m.translation[i]) + " " + io::FormatShortest(m.output_weight[i]);
+    out += "unit " + std::to_string(i) + " " + io::FormatShortest(m.translation[i]) + " " +
+           io::FormatShortest(m.output_weight[i]);
     AppendNumbers(out, m.dilation[i].data(), kRegressors);
     out += "\n";
   }
@@ -190,7 +194,8 @@ std::string RegressorUnit(int j) {
 // "<what> = <v> <unit> is outside <lo>..<hi> <unit>" for a number beyond its limit.
 std::string Outside(const std::string& what, double v, double lo, double hi, const std::string& unit) {
   const std::string u = unit.empty() ? "" : " " + unit;
-  return what + " = " + io::FormatShortest(v) + u + " is outside " + io::FormatShortest(lo) + ".." + io::FormatShortest(hi) + u;
+  return what + " = " + io::FormatShortest(v) + u + " is outside " + io::FormatShortest(lo) + ".." +
+         io::FormatShortest(hi) + u;
 }
 
 // The largest |pole| of the output feedback of the model's linear part,
@@ -207,11 +212,18 @@ void CheckRegressorNumbers(const NarxModel& m, const ModelLines& at, const std::
   for (int j = 0; j < kRegressors; ++j) {
     const double limit = RegressorLimit(j);
     if (!(std::abs(m.mean[j]) <= limit))
-      throw NarxFileError(file, at.mean, Outside("mean of " + RegressorName(j), m.mean[j], -limit, limit, RegressorUnit(j)) + kLimitWhy);
+      throw NarxFileError(
+          file, at.mean,
+          Outside("mean of " + RegressorName(j), m.mean[j], -limit, limit, RegressorUnit(j)) + kLimitWhy);
     if (!(m.scale[j] >= kNarxMinScale && m.scale[j] <= limit))
-      throw NarxFileError(file, at.scale, Outside("scale of " + RegressorName(j), m.scale[j], kNarxMinScale, limit, RegressorUnit(j)) + kLimitWhy);
+      throw NarxFileError(
+          file, at.scale,
+          Outside("scale of " + RegressorName(j), m.scale[j], kNarxMinScale, limit, RegressorUnit(j)) + kLimitWhy);
     if (!(std::abs(m.linear[j]) <= kNarxMaxMoment_nm))
-      throw NarxFileError(file, at.linear, Outside("linear weight of " + RegressorName(j), m.linear[j], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
+      throw NarxFileError(
+          file, at.linear,
+          Outside("linear weight of " + RegressorName(j), m.linear[j], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") +
+              kLimitWhy);
   }
   if (!(std::abs(m.y0) <= kNarxMaxMoment_nm))
     throw NarxFileError(file, at.y0, Outside("y0", m.y0, -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
@@ -223,18 +235,28 @@ void CheckUnitNumbers(const NarxModel& m, const ModelLines& at, const std::strin
     const int line = at.unit[static_cast<std::size_t>(i)];
     const std::string unit = "unit " + std::to_string(i);
     if (!(std::abs(m.translation[i]) <= kNarxMaxUnitWeight))
-      throw NarxFileError(file, line, Outside(unit + " translation", m.translation[i], -kNarxMaxUnitWeight, kNarxMaxUnitWeight, "") + kLimitWhy);
+      throw NarxFileError(
+          file, line,
+          Outside(unit + " translation", m.translation[i], -kNarxMaxUnitWeight, kNarxMaxUnitWeight, "") + kLimitWhy);
     if (!(std::abs(m.output_weight[i]) <= kNarxMaxMoment_nm))
-      throw NarxFileError(file, line, Outside(unit + " output weight", m.output_weight[i], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") + kLimitWhy);
+      throw NarxFileError(
+          file, line,
+          Outside(unit + " output weight", m.output_weight[i], -kNarxMaxMoment_nm, kNarxMaxMoment_nm, "N*m") +
+              kLimitWhy);
     for (int j = 0; j < kRegressors; ++j) {
       if (!(std::abs(m.dilation[i][j]) <= kNarxMaxUnitWeight))
-        throw NarxFileError(file, line, Outside(unit + " dilation of " + RegressorName(j), m.dilation[i][j], -kNarxMaxUnitWeight, kNarxMaxUnitWeight, "") + kLimitWhy);
+        throw NarxFileError(file, line,
+                            Outside(unit + " dilation of " + RegressorName(j), m.dilation[i][j], -kNarxMaxUnitWeight,
+                                    kNarxMaxUnitWeight, "") +
+                                kLimitWhy);
     }
     reach += std::abs(m.output_weight[i]);
   }
   if (!(reach <= 2.0 * kNarxMaxMoment_nm))
-    throw NarxFileError(file, at.units, "the sigmoid units' output weights add up to " + io::FormatShortest(reach) +
-                                            " N*m, more than the whole moment range " + io::FormatShortest(2.0 * kNarxMaxMoment_nm) + " N*m" + kLimitWhy);
+    throw NarxFileError(file, at.units,
+                        "the sigmoid units' output weights add up to " + io::FormatShortest(reach) +
+                            " N*m, more than the whole moment range " + io::FormatShortest(2.0 * kNarxMaxMoment_nm) +
+                            " N*m" + kLimitWhy);
 }
 
 // The numbers of a model that parsed: within the limits of narx_model.hpp, and a free run that
@@ -246,9 +268,12 @@ void CheckModelNumbers(const NarxModel& m, const ModelLines& at, const std::stri
   if (!(radius < 1.0)) {
     char magnitude[32];
     std::snprintf(magnitude, sizeof magnitude, "%.4g", radius);
-    throw NarxFileError(file, at.linear, "the free run is unstable: the output feedback of the linear part (me_nm[t-1..4] "
-                                         "weights / scales) has a pole of magnitude " + std::string(magnitude) +
-                                         " >= 1, so the motor moment grows without bound (the bounded sigmoid units cannot stop it)");
+    throw NarxFileError(
+        file, at.linear,
+        "the free run is unstable: the output feedback of the linear part (me_nm[t-1..4] "
+        "weights / scales) has a pole of magnitude " +
+            std::string(magnitude) +
+            " >= 1, so the motor moment grows without bound (the bounded sigmoid units cannot stop it)");
   }
 }
 
@@ -271,9 +296,12 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   {
     const auto w = Words(lines[0].text);
     if (w.size() != 2 || w[0] != kMagic)
-      throw NarxFileError(file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
+      throw NarxFileError(
+          file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
     if (w[1] != std::to_string(kVersion))
-      throw NarxFileError(file, 1, "version mismatch: file is version " + io::Shorten(w[1]) + ", this build reads version " + std::to_string(kVersion));
+      throw NarxFileError(file, 1,
+                          "version mismatch: file is version " + io::Shorten(w[1]) + ", this build reads version " +
+                              std::to_string(kVersion));
   }
 
   NarxModel m;
@@ -284,12 +312,16 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   bool have_checksum = false;
   ModelLines at;  // where each group of numbers is, for CheckModelNumbers
 
-  auto numbers = [&](const Line& l, const std::vector<std::string_view>& w, std::size_t first, std::size_t count, double* out) {
+  auto numbers = [&](const Line& l, const std::vector<std::string_view>& w, std::size_t first, std::size_t count,
+                     double* out) {
     if (w.size() - first != count)
-      throw NarxFileError(file, l.number, "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " + std::to_string(w.size() - first));
+      throw NarxFileError(file, l.number,
+                          "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " +
+                              std::to_string(w.size() - first));
     for (std::size_t k = 0; k < count; ++k) {
       double v;
-      if (!io::ParseNumber(w[first + k], v)) throw NarxFileError(file, l.number, "bad number " + io::Quote(w[first + k]));
+      if (!io::ParseNumber(w[first + k], v))
+        throw NarxFileError(file, l.number, "bad number " + io::Quote(w[first + k]));
       if (!std::isfinite(v)) throw NarxFileError(file, l.number, "number is not finite: " + io::Quote(w[first + k]));
       out[k] = v;
     }
@@ -311,18 +343,22 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
       const char* const expected[] = {kInputVx, kInputPedal, kInputOmega};
       if (inputs_seen >= 3) throw NarxFileError(file, l.number, "more than 3 'input' lines");
       if (r != expected[inputs_seen])
-        throw NarxFileError(file, l.number, "input " + std::to_string(inputs_seen + 1) + " is " + io::Quote(r) + ", this build needs '" +
-                                                expected[inputs_seen] + "' (units and the wheel-speed definition must match)");
+        throw NarxFileError(file, l.number,
+                            "input " + std::to_string(inputs_seen + 1) + " is " + io::Quote(r) +
+                                ", this build needs '" + expected[inputs_seen] +
+                                "' (units and the wheel-speed definition must match)");
       ++inputs_seen;
     } else if (key == "output") {
       if (rest(l, key) != kOutput) throw NarxFileError(file, l.number, "output must be '" + std::string(kOutput) + "'");
       have_output = true;
     } else if (key == "initial_history") {
-      if (rest(l, key) != kInitial) throw NarxFileError(file, l.number, "initial_history must be '" + std::string(kInitial) + "'");
+      if (rest(l, key) != kInitial)
+        throw NarxFileError(file, l.number, "initial_history must be '" + std::string(kInitial) + "'");
       have_initial = true;
     } else if (key == "regressors") {
       if (rest(l, key) != RegressorList())
-        throw NarxFileError(file, l.number, "regressor list differs from this build's 19 regressors (" + RegressorList() + ")");
+        throw NarxFileError(file, l.number,
+                            "regressor list differs from this build's 19 regressors (" + RegressorList() + ")");
       have_regressors = true;
     } else if (key == "description") {
       m.description = std::string(rest(l, key));
@@ -355,10 +391,12 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
     } else if (key == "unit") {
       if (declared_units < 0) throw NarxFileError(file, l.number, "'unit' before 'units'");
       const int i = m.units();
-      if (i >= declared_units) throw NarxFileError(file, l.number, "more 'unit' lines than units " + std::to_string(declared_units));
+      if (i >= declared_units)
+        throw NarxFileError(file, l.number, "more 'unit' lines than units " + std::to_string(declared_units));
       double values[2 + kRegressors + 1];
       numbers(l, w, 1, 3 + kRegressors, values);
-      if (values[0] != i) throw NarxFileError(file, l.number, "unit lines out of order: expected unit " + std::to_string(i));
+      if (values[0] != i)
+        throw NarxFileError(file, l.number, "unit lines out of order: expected unit " + std::to_string(i));
       m.translation.push_back(values[1]);
       m.output_weight.push_back(values[2]);
       Regressors s;
@@ -370,12 +408,15 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
         throw NarxFileError(file, l.number, "checksum line must be 'checksum fnv1a64 <16 hex digits>'");
       std::uint64_t stored = 0;
       const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
-      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size()) throw NarxFileError(file, l.number, "bad checksum " + io::Quote(w[2]));
+      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size())
+        throw NarxFileError(file, l.number, "bad checksum " + io::Quote(w[2]));
       const std::uint64_t actual = Fnv1a64(text.data(), l.begin);
       if (actual != stored) {
         char hex[17];
         std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(actual));
-        throw NarxFileError(file, l.number, "checksum mismatch (file says " + std::string(w[2]) + ", content hashes to " + hex + "): the file was changed or corrupted");
+        throw NarxFileError(file, l.number,
+                            "checksum mismatch (file says " + std::string(w[2]) + ", content hashes to " + hex +
+                                "): the file was changed or corrupted");
       }
       have_checksum = true;
     } else {
@@ -397,7 +438,9 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
   require(have_linear, "'linear'");
   require(declared_units >= 0, "'units'");
   if (m.units() != declared_units)
-    throw NarxFileError(file, last, "truncated file: " + std::to_string(m.units()) + " 'unit' lines, 'units' says " + std::to_string(declared_units));
+    throw NarxFileError(file, last,
+                        "truncated file: " + std::to_string(m.units()) + " 'unit' lines, 'units' says " +
+                            std::to_string(declared_units));
   require(have_checksum, "the final 'checksum' line");
   CheckModelNumbers(m, at, file);
   return m;
@@ -414,7 +457,8 @@ void SaveNarxModel(const NarxModel& model, const std::string& path) {
     out.close();
     if (!out) throw std::runtime_error("write error on " + partial);
   }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + partial + " to " + path);
+  if (std::rename(partial.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + partial + " to " + path);
 }
 
 NarxModel LoadNarxModel(const std::string& path) {

@@ -20,7 +20,8 @@ namespace velbench::narx {
 
 namespace {
 void RequireSameSize(const std::vector<double>& y, const std::vector<double>& yhat) {
-  if (y.size() != yhat.size() || y.empty()) throw std::invalid_argument("metrics: signals must have the same, non-zero length");
+  if (y.size() != yhat.size() || y.empty())
+    throw std::invalid_argument("metrics: signals must have the same, non-zero length");
 }
 double Mean(const std::vector<double>& v) {
   double s = 0.0;
@@ -69,7 +70,8 @@ std::vector<double> SimulateFreeRun(const NarxModel& model, const NarxData& data
   NarxEvaluator ev(model);
   ev.Reset(data.me_nm.empty() ? 0.0 : data.me_nm[0]);
   std::vector<double> out(data.size());
-  for (std::size_t k = 0; k < data.size(); ++k) out[k] = ev.Step(data.vx_m_s[k], data.pedal_pct[k], data.omega_rad_s[k]);
+  for (std::size_t k = 0; k < data.size(); ++k)
+    out[k] = ev.Step(data.vx_m_s[k], data.pedal_pct[k], data.omega_rad_s[k]);
   return out;
 }
 
@@ -82,8 +84,12 @@ std::vector<double> SimulateOneStep(const NarxModel& model, const NarxData& data
   return out;
 }
 
-NarxMetrics EvaluateFreeRun(const NarxModel& model, const NarxData& data) { return Metrics(data.me_nm, SimulateFreeRun(model, data)); }
-NarxMetrics EvaluateOneStep(const NarxModel& model, const NarxData& data) { return Metrics(data.me_nm, SimulateOneStep(model, data)); }
+NarxMetrics EvaluateFreeRun(const NarxModel& model, const NarxData& data) {
+  return Metrics(data.me_nm, SimulateFreeRun(model, data));
+}
+NarxMetrics EvaluateOneStep(const NarxModel& model, const NarxData& data) {
+  return Metrics(data.me_nm, SimulateOneStep(model, data));
+}
 
 Regressors DataRegressors(const NarxData& d, std::size_t t) {
   Regressors r;
@@ -132,12 +138,14 @@ void Unpack(const double* p, NarxModel& m) {
 // The training data, normalised once: input regressors of every sample and the normalised moment.
 struct Normalised {
   int units = 0;
-  double y_mean = 0.0, y_scale = 1.0;   // output scaling of the residuals only
-  std::vector<double> inputs;           // 15 per sample: z of Vx, SD, w lags
-  std::vector<double> me;               // raw M_e
+  double y_mean = 0.0, y_scale = 1.0;  // output scaling of the residuals only
+  std::vector<double> inputs;          // 15 per sample: z of Vx, SD, w lags
+  std::vector<double> me;              // raw M_e
   Regressors mean{}, inv_scale{};
   std::size_t size() const { return me.size(); }
-  double MomentZ(double me_raw, int lag) const { return (me_raw - mean[MomentIndex(lag)]) * inv_scale[MomentIndex(lag)]; }
+  double MomentZ(double me_raw, int lag) const {
+    return (me_raw - mean[MomentIndex(lag)]) * inv_scale[MomentIndex(lag)];
+  }
 };
 
 constexpr int kInputRegressors = 3 * kInputLags;
@@ -395,7 +403,8 @@ NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTra
     // s_i'z has a spread of about a (z has unit variance): the units start in their active range;
     // d_i is small, so the starting model is the ARX model. The M_e-lag entries start at zero
     // (see the one-step stage).
-    for (int j = 0; j < kInputRegressors; ++j) m.dilation[i][j] = rng.Uniform(-a, a) * std::sqrt(3.0 / kInputRegressors);
+    for (int j = 0; j < kInputRegressors; ++j)
+      m.dilation[i][j] = rng.Uniform(-a, a) * std::sqrt(3.0 / kInputRegressors);
     m.translation[i] = rng.Uniform(-a, a);
     m.output_weight[i] = rng.Uniform(-0.01, 0.01) * y_scale;
   }
@@ -405,7 +414,8 @@ NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTra
   if (o.units > 0 && o.one_step_iterations > 0) {
     ceres::Problem problem;
     const std::size_t usable = train.size() - kOutputLags;
-    const std::size_t stride = std::max<std::size_t>(1, (usable + o.max_one_step_samples - 1) / std::max(1, o.max_one_step_samples));
+    const std::size_t stride =
+        std::max<std::size_t>(1, (usable + o.max_one_step_samples - 1) / std::max(1, o.max_one_step_samples));
     std::vector<std::size_t> chunk;
     for (std::size_t t = kOutputLags; t < train.size(); t += stride) {
       chunk.push_back(t);
@@ -452,14 +462,17 @@ NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTra
       // Windows are a proxy for the whole record: keep the stage only if the full free run agrees.
       if (!(fit_after >= fit_before) && std::isfinite(fit_before)) {
         p = before;
-        s.free_run.termination += " [rejected: full-record free-run fit fell from " + std::to_string(fit_before) + " to " + std::to_string(fit_after) + "]";
+        s.free_run.termination += " [rejected: full-record free-run fit fell from " + std::to_string(fit_before) +
+                                  " to " + std::to_string(fit_after) + "]";
       }
     }
   }
   Unpack(p.data(), m);
   char desc[256];
-  std::snprintf(desc, sizeof desc, "NARX %d units; trained by velbench (LM one-step %d it, free-run %d windows x %g s, %d it) on %d samples",
-                o.units, s.one_step.iterations, s.windows, o.window_s, s.free_run.iterations, s.samples);
+  std::snprintf(
+      desc, sizeof desc,
+      "NARX %d units; trained by velbench (LM one-step %d it, free-run %d windows x %g s, %d it) on %d samples",
+      o.units, s.one_step.iterations, s.windows, o.window_s, s.free_run.iterations, s.samples);
   m.description = desc;
   m.Validate();
   s.one_step_fit_pct = EvaluateOneStep(m, train).fit_pct;
@@ -474,12 +487,14 @@ std::string NarxTrainingSummary::Report() const {
   std::snprintf(buf, sizeof buf,
                 "  linear ARX (19 regressors)  fit %.2f %% free run, %.2f %% one step\n"
                 "  NARX one-step stage         %d iterations, %d rows, cost %.4g -> %.4g, %.1f s (%s)\n"
-                "  NARX free-run stage         %d iterations, %d windows (every %d. sample a residual), cost %.4g -> %.4g, %.1f s (%s)\n"
+                "  NARX free-run stage         %d iterations, %d windows (every %d. sample a residual), cost %.4g -> "
+                "%.4g, %.1f s (%s)\n"
                 "  NARX on training data       fit %.2f %% free run, %.2f %% one step\n"
                 "  training time               %.1f s for %d samples\n",
-                linear_free_run_fit_pct, linear_one_step_fit_pct, one_step.iterations, one_step_rows, one_step.initial_cost,
-                one_step.final_cost, one_step.seconds, one_step.termination.c_str(), free_run.iterations, windows, free_run_stride, free_run.initial_cost,
-                free_run.final_cost, free_run.seconds, free_run.termination.c_str(), free_run_fit_pct, one_step_fit_pct, seconds, samples);
+                linear_free_run_fit_pct, linear_one_step_fit_pct, one_step.iterations, one_step_rows,
+                one_step.initial_cost, one_step.final_cost, one_step.seconds, one_step.termination.c_str(),
+                free_run.iterations, windows, free_run_stride, free_run.initial_cost, free_run.final_cost,
+                free_run.seconds, free_run.termination.c_str(), free_run_fit_pct, one_step_fit_pct, seconds, samples);
   return buf;
 }
 

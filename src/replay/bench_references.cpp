@@ -63,7 +63,8 @@ BenchReferences ManeuverReferences(const vehicle::VehicleParams& vehicle, const 
   r.duration_s = m.t_s.back() - m.t_s.front();
   const double t0 = m.t_s.front();
   const auto steps = static_cast<std::size_t>(std::floor((m.t_s.back() - t0) / step_s + 1e-9)) + 1;
-  for (auto* v : {&r.omega_fl_rad_s, &r.omega_fr_rad_s, &r.drive_moment_nm, &r.brake_moment_nm, &r.speed_m_s, &r.pedal}) {
+  for (auto* v :
+       {&r.omega_fl_rad_s, &r.omega_fr_rad_s, &r.drive_moment_nm, &r.brake_moment_nm, &r.speed_m_s, &r.pedal}) {
     v->reserve(steps);
   }
   const auto& pt = vehicle.powertrain;

@@ -37,10 +37,23 @@ long long EverySteps(double rate_hz, double step_s) {
 }  // namespace
 
 const std::vector<std::string>& ReplaySeriesColumns() {
-  static const std::vector<std::string> columns = {
-      "t_s", "speed_m_s", "pedal", "w_ref_fl_rad_s", "w_ref_fr_rad_s", "w_hub_fl_rad_s", "w_hub_fr_rad_s",
-      "M_drive_ref_nm", "M_drive_bench_nm", "M_hub_sum_nm", "M_brake_nm", "M_machine_fl_nm", "M_machine_fr_nm",
-      "P_street_w", "P_bench_w", "soc_street", "soc_bench"};
+  static const std::vector<std::string> columns = {"t_s",
+                                                   "speed_m_s",
+                                                   "pedal",
+                                                   "w_ref_fl_rad_s",
+                                                   "w_ref_fr_rad_s",
+                                                   "w_hub_fl_rad_s",
+                                                   "w_hub_fr_rad_s",
+                                                   "M_drive_ref_nm",
+                                                   "M_drive_bench_nm",
+                                                   "M_hub_sum_nm",
+                                                   "M_brake_nm",
+                                                   "M_machine_fl_nm",
+                                                   "M_machine_fr_nm",
+                                                   "P_street_w",
+                                                   "P_bench_w",
+                                                   "soc_street",
+                                                   "soc_bench"};
   return columns;
 }
 
@@ -51,7 +64,10 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
   if (a.empty()) return m;
   const double n = static_cast<double>(a.size());
   double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) { ma += a[i] / n; mb += b[i] / n; }
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / n;
+    mb += b[i] / n;
+  }
   double saa = 0, sbb = 0, sab = 0, se = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     saa += (a[i] - ma) * (a[i] - ma);
@@ -79,8 +95,8 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   // The hub torque sensors see what crosses the hubs: on the street that is the powertrain moment
   // less what accelerates the powertrain and the hubs; the bench's own powertrain (J_Pt2W) and hub
   // (J_W) take the rest, so the moment loop's reference is the street's moment at the hubs.
-  const double j_behind_hubs = vehicle.driveline.powertrain_inertia_at_wheels_kgm2() +
-                               setup.bench.left.plant.J_W_kgm2 + setup.bench.right.plant.J_W_kgm2;
+  const double j_behind_hubs = vehicle.driveline.powertrain_inertia_at_wheels_kgm2() + setup.bench.left.plant.J_W_kgm2 +
+                               setup.bench.right.plant.J_W_kgm2;
   bench::TwoWheelBench bench(setup.bench);
   control::AxleController ctl(o.controller, setup.gains, setup.limits, setup.moment, h);
   bench::SafetyMonitor monitor(setup.safety, h);
@@ -118,10 +134,12 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
     const double m_ref = At(ref.drive_moment_nm, ref.step_s, t);
     const double m_brake = bench.brake_moment_nm(At(ref.brake_moment_nm, ref.step_s, t));
     const double speed = At(ref.speed_m_s, ref.step_s, t);
-    const double dw_ref = 0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
+    const double dw_ref =
+        0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
     const double m_hub_ref = m_ref - j_behind_hubs * dw_ref;
     control::AxleReferences refs{w_ref, m_hub_ref};
-    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(), bench.side(bench::kRight).measured_speed_rad_s()};
+    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
+                                  bench.side(bench::kRight).measured_speed_rad_s()};
     // The moment loop sees the powertrain's share of the hub moments: the brake moment is known
     // on the bench (its pressure is measured).
     const double m_hub = bench.hub_moment_sum_nm();
@@ -157,7 +175,8 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
       x.omega_hub_rad_s = {left.omega_hub_rad_s(), right.omega_hub_rad_s()};
       x.omega_machine_rad_s = {left.omega_machine_rad_s(), right.omega_machine_rad_s()};
       x.machine_moment_nm = cmd.machine_moment_nm;
-      x.hub_moment_nm = {bench.side(bench::kLeft).hub_drive_moment_nm(), bench.side(bench::kRight).hub_drive_moment_nm()};
+      x.hub_moment_nm = {bench.side(bench::kLeft).hub_drive_moment_nm(),
+                         bench.side(bench::kRight).hub_drive_moment_nm()};
       x.drive_moment_ref_nm = m_ref;
       x.drive_moment_bench_nm = cmd.drive_moment_nm;
       x.hub_moment_sum_nm = m_hub;
@@ -171,9 +190,23 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
       x.battery_power_w = bb.power_w;
       x.bench_energy_j = bench_meter.energy().battery_j;
       x.distance_m = bench_meter.stats().distance_m;
-      const double row[] = {t, speed, x.pedal, w_ref[0], w_ref[1], x.omega_hub_rad_s[0], x.omega_hub_rad_s[1],
-                            m_ref, cmd.drive_moment_nm, m_hub, m_brake, cmd.machine_moment_nm[0], cmd.machine_moment_nm[1],
-                            p_street, p_bench, x.soc_street, x.soc_bench};
+      const double row[] = {t,
+                            speed,
+                            x.pedal,
+                            w_ref[0],
+                            w_ref[1],
+                            x.omega_hub_rad_s[0],
+                            x.omega_hub_rad_s[1],
+                            m_ref,
+                            cmd.drive_moment_nm,
+                            m_hub,
+                            m_brake,
+                            cmd.machine_moment_nm[0],
+                            cmd.machine_moment_nm[1],
+                            p_street,
+                            p_bench,
+                            x.soc_street,
+                            x.soc_bench};
       static_assert(std::size(row) == 17);
       r.series.values.insert(r.series.values.end(), std::begin(row), std::end(row));
       if (o.recorder != nullptr) o.recorder->Record(x);
@@ -197,7 +230,8 @@ VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::V
   const bool whole_street_run = ref.has_street_energy && r.steps == steps && !ref.interrupted;
   r.street_energy_j = whole_street_run ? ref.street_energy_j : r.reference_chain_energy_j;
   r.final_soc_street = reference_soc ? At(ref.soc, ref.step_s, r.duration_s) : reference_meter.battery().soc;
-  r.energy_diff_pct = r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;
+  r.energy_diff_pct =
+      r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;
   r.tripped = monitor.tripped();
   r.trip_reason = bench::ToString(monitor.reason());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -54,7 +54,8 @@ double LugreRollerForceWithSlope(const LugreParams& p, double patch_length_m, do
       const double s_d = convert_drive_slip ? slip / (1.0 + slip) : slip;
       const double ds = convert_drive_slip ? 1.0 / ((1.0 + slip) * (1.0 + slip)) : 1.0;
       double dm = 0.0;
-      const double mag = MagnitudeWithSlope(p, p.sigma0_drive * patch_length_m, re_omega_m_s, std::abs(s_d), false, &dm);
+      const double mag =
+          MagnitudeWithSlope(p, p.sigma0_drive * patch_length_m, re_omega_m_s, std::abs(s_d), false, &dm);
       *slope = (dm + p.sigma2_s_m * re_omega_m_s) * ds;
       return (s_d > 0.0 ? mag : -mag) + p.sigma2_s_m * re_omega_m_s * s_d;
     }
@@ -94,7 +95,8 @@ double LugreBrakeForce(const LugreParams& p, double sigma0, double patch_length_
 
 double LugreDistributedForce(const LugreParams& p, double sigma0, double patch_length_m, double belt_speed_m_s,
                              double v_r_m_s, int cells) {
-  if (!(belt_speed_m_s > 0.0) || cells < 1) throw std::invalid_argument("distributed LuGre: belt speed > 0, cells >= 1");
+  if (!(belt_speed_m_s > 0.0) || cells < 1)
+    throw std::invalid_argument("distributed LuGre: belt speed > 0, cells >= 1");
   const double g = StribeckG(p, v_r_m_s);
   const double c = sigma0 * std::abs(v_r_m_s) / g;
   const double inv_b = 1.0 / belt_speed_m_s;
@@ -124,8 +126,8 @@ FrictionMode ClassifyMode(double slip, double v_x_m_s, double re_omega_m_s, doub
   return FrictionMode::kStandstill;  // zero slip: zero force either way
 }
 
-double LugreRollerForce(const LugreParams& p, double patch_length_m, double slip, double v_x_m_s,
-                        double re_omega_m_s, bool convert_drive_slip) {
+double LugreRollerForce(const LugreParams& p, double patch_length_m, double slip, double v_x_m_s, double re_omega_m_s,
+                        bool convert_drive_slip) {
   switch (ClassifyMode(slip, v_x_m_s, re_omega_m_s)) {
     case FrictionMode::kDrive: {
       const double s_d = convert_drive_slip ? slip / (1.0 + slip) : slip;
@@ -151,7 +153,8 @@ double RollingResistanceCorrectionFromFormula(double pressure_bar, double load_f
   return 0.195 * pressure_bar / load_fraction;
 }
 
-vehicle::AxleLoads RestraintAxleLoads(const vehicle::BodyParams& b, double restraint_force_n, double restraint_height_m) {
+vehicle::AxleLoads RestraintAxleLoads(const vehicle::BodyParams& b, double restraint_force_n,
+                                      double restraint_height_m) {
   const double fg = b.mass_kg * b.gravity_m_s2;
   const double transfer = restraint_force_n * restraint_height_m / b.wheelbase_m;
   vehicle::AxleLoads l;

@@ -23,21 +23,36 @@ namespace {
 using vehicle::CycleCursor;
 using vehicle::PreviewedTrace;
 
-const std::vector<std::string> kColumns = {
-    "t_s", "v_ref_m_s", "v_roller_m_s", "omega_wheel_rad_s", "slip", "mode", "F_x_front_n", "F_z_front_n",
-    "F_rr_roller_n", "F_rls_n", "M_powertrain_nm", "P_wheel_w", "P_battery_w", "P_battery_street_w"};
+const std::vector<std::string> kColumns = {"t_s",
+                                           "v_ref_m_s",
+                                           "v_roller_m_s",
+                                           "omega_wheel_rad_s",
+                                           "slip",
+                                           "mode",
+                                           "F_x_front_n",
+                                           "F_z_front_n",
+                                           "F_rr_roller_n",
+                                           "F_rls_n",
+                                           "M_powertrain_nm",
+                                           "P_wheel_w",
+                                           "P_battery_w",
+                                           "P_battery_street_w"};
 
 // 3x3 solve (I - h J) dx = h f by Cramer's rule (the matrix is well conditioned: diagonal ~1).
 void Solve3(const double a[3][3], const double b[3], double x[3]) {
-  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
                      a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
   const double inv = 1.0 / det;
   x[0] = (b[0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (b[1] * a[2][2] - a[1][2] * b[2]) +
-          a[0][2] * (b[1] * a[2][1] - a[1][1] * b[2])) * inv;
+          a[0][2] * (b[1] * a[2][1] - a[1][1] * b[2])) *
+         inv;
   x[1] = (a[0][0] * (b[1] * a[2][2] - a[1][2] * b[2]) - b[0] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-          a[0][2] * (a[1][0] * b[2] - b[1] * a[2][0])) * inv;
+          a[0][2] * (a[1][0] * b[2] - b[1] * a[2][0])) *
+         inv;
   x[2] = (a[0][0] * (a[1][1] * b[2] - b[1] * a[2][1]) - a[0][1] * (a[1][0] * b[2] - b[1] * a[2][0]) +
-          b[0] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) * inv;
+          b[0] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) *
+         inv;
 }
 
 }  // namespace
@@ -59,7 +74,8 @@ RoadLoadCoefficients DynoSetRoadLoad(const vehicle::VehicleParams& v) {
 RoadLoadCoefficients StreetFitRoadLoad(const vehicle::VehicleParams& v, const core::TimeSeries& street) {
   const std::size_t cv = street.column("v_m_s"), ca = street.column("F_aero_n"), cr = street.column("F_roll_n");
   const auto& b = v.body;
-  const double share = (v.driveline.front_wheel_drive ? b.cg_to_front_m : b.cg_to_rear_m) / (b.cg_to_front_m + b.cg_to_rear_m);
+  const double share =
+      (v.driveline.front_wheel_drive ? b.cg_to_front_m : b.cg_to_rear_m) / (b.cg_to_front_m + b.cg_to_rear_m);
   // Normal equations of [1 v v^2] c = F (3x3, solved by Cramer).
   double m[3][3] = {}, rhs[3] = {};
   for (std::size_t i = 0; i < street.rows(); ++i) {
@@ -90,7 +106,8 @@ RoadLoadCoefficients StreetFitRoadLoad(const vehicle::VehicleParams& v, const io
 
 const char* FrictionName(RollerOptions::Friction f) { return f == RollerOptions::Friction::kLugre ? "lugre" : "none"; }
 
-PowerDeviation ComparePower(const std::vector<double>& a, const std::vector<double>& b, double energy_a_j, double energy_b_j) {
+PowerDeviation ComparePower(const std::vector<double>& a, const std::vector<double>& b, double energy_a_j,
+                            double energy_b_j) {
   PowerDeviation d;
   const std::size_t n = std::min(a.size(), b.size());
   d.samples = static_cast<long long>(n);
@@ -188,11 +205,13 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   // Inertias: each driven wheel carries J_W and half the powertrain (as in the street model's
   // forward mode); the bench simulates the body mass and the undriven axle's rotating inertia.
   const double j_wheel = dl.wheel_inertia_kgm2 + dl.powertrain_inertia_at_wheels_kgm2() / 2.0;
-  const double j_undriven = 2.0 * dl.wheel_inertia_kgm2 + (dl.front_wheel_drive ? dl.axle_inertia_rear_kgm2 : dl.axle_inertia_front_kgm2);
+  const double j_undriven =
+      2.0 * dl.wheel_inertia_kgm2 + (dl.front_wheel_drive ? dl.axle_inertia_rear_kgm2 : dl.axle_inertia_front_kgm2);
   const double m_sim = body.mass_kg + j_undriven / (r * r);
   const double m_driver = m_sim + 2.0 * j_wheel / (r * r);  // the driver's feed-forward mass
   const double fg = body.mass_kg * body.gravity_m_s2;
-  const double static_driven_load = fg * (dl.front_wheel_drive ? body.cg_to_rear_m : body.cg_to_front_m) / body.wheelbase_m;
+  const double static_driven_load =
+      fg * (dl.front_wheel_drive ? body.cg_to_rear_m : body.cg_to_front_m) / body.wheelbase_m;
   // eq. 3.3: the rear restraint unloads a front driven axle in traction and loads a rear one.
   const double transfer_per_n = (dl.front_wheel_drive ? -1.0 : 1.0) * o.restraint_height_m / body.wheelbase_m;
 
@@ -200,12 +219,14 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
   const vehicle::MagicFormulaTable mf(v.tire);
   const double inv_c = 1.0 / v.tire.slip_stiffness();
   vehicle::RollingResistance rolling(v.rolling, v.ambient_K);
-  vehicle::EnergyMeter meter(v, h, {.load_step_s = o.load_step_s, .battery_step_s = o.battery_step_s, .split_braking = false});
+  vehicle::EnergyMeter meter(
+      v, h, {.load_step_s = o.load_step_s, .battery_step_s = o.battery_step_s, .split_braking = false});
   const vehicle::BatteryStep& b = meter.battery();
   const long long load_every = meter.load_every();
   const double load_dt = static_cast<double>(load_every) * h;
   const double brake_alpha = 1.0 - std::exp(-load_dt / v.brake.pressure_time_constant_s);
-  const double brake_capacity_per_pa = 2.0 * (dl.front_wheel_drive ? v.brake.front_torque_per_pa_nm : v.brake.rear_torque_per_pa_nm);
+  const double brake_capacity_per_pa =
+      2.0 * (dl.front_wheel_drive ? v.brake.front_torque_per_pa_nm : v.brake.rear_torque_per_pa_nm);
   const double brake_per_pa = dl.front_wheel_drive ? v.brake.front_torque_per_pa_nm : v.brake.rear_torque_per_pa_nm;
 
   CycleCursor cursor(cycle);
@@ -217,10 +238,11 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
     if (record_every > 0) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / record_every + 2));
   }
   std::vector<double> p_battery_samples;
-  if (o.compare_street && record_every > 0) p_battery_samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
+  if (o.compare_street && record_every > 0)
+    p_battery_samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
 
   double V = cycle.SpeedAt(0.0), w = V / r, u = 0.0;  // roller surface speed, wheel speed, deflection
-  double f_x = 0.0;                                    // tire-roller force, per wheel
+  double f_x = 0.0;                                   // tire-roller force, per wheel
   double f_z_axle = static_driven_load;
   double f_rr = 0.0, f_rr_flat = 0.0, rr_direction = 0.0;  // driven axle, both wheels
   double brake_pressure = 0.0, driver_integral = 0.0, m_powertrain = 0.0, brake_wheel = 0.0, motor_w = 0.0;
@@ -275,7 +297,8 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
       brake_wheel = brake_pressure * brake_per_pa;
     }
     // Per driven wheel: powertrain, friction brake and the tire's rolling resistance on the roller.
-    const double m_wheel = 0.5 * m_powertrain - (brake_wheel > 0.0 ? brake_wheel * core::FrictionBrakeDirection(w) : 0.0) -
+    const double m_wheel = 0.5 * m_powertrain -
+                           (brake_wheel > 0.0 ? brake_wheel * core::FrictionBrakeDirection(w) : 0.0) -
                            0.5 * f_rr * r * rr_direction;
     const double f_rls = rls.Force(V);
     const double p_wheel = m_powertrain * w;  // eq. 2.80, both wheels
@@ -284,8 +307,20 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
     if (record_now && o.compare_street) p_battery_samples.push_back(b.power_w);
     if (series != nullptr && record_now) {
       const double mode = slip > 0.0 ? 1.0 : (slip < 0.0 ? -1.0 : 0.0);
-      const double row[] = {t, v_ref, V, w, slip, mode, 2.0 * f_x, f_z_axle, f_rr, f_rls, m_powertrain, p_wheel,
-                            b.power_w, std::numeric_limits<double>::quiet_NaN()};
+      const double row[] = {t,
+                            v_ref,
+                            V,
+                            w,
+                            slip,
+                            mode,
+                            2.0 * f_x,
+                            f_z_axle,
+                            f_rr,
+                            f_rls,
+                            m_powertrain,
+                            p_wheel,
+                            b.power_w,
+                            std::numeric_limits<double>::quiet_NaN()};
       series->values.insert(series->values.end(), std::begin(row), std::end(row));
     }
     meter.Step(p_wheel, V, motor_w, k + 1 == steps);
@@ -359,7 +394,8 @@ RollerSummary RunRollerDyno(const vehicle::VehicleParams& v, const io::DriveCycl
     s.deviation = ComparePower(p_battery_samples, p_street, s.battery_j, s.street_battery_j);
     if (series != nullptr) {
       const std::size_t nc = kColumns.size();
-      for (std::size_t i = 0; i < std::min(series->rows(), p_street.size()); ++i) series->values[i * nc + nc - 1] = p_street[i];
+      for (std::size_t i = 0; i < std::min(series->rows(), p_street.size()); ++i)
+        series->values[i * nc + nc - 1] = p_street[i];
     }
   }
   return s;

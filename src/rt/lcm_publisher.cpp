@@ -33,7 +33,8 @@ std::string ErrorText(int err) {
 }
 
 std::int64_t SteadyNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // The URL the user gave cannot be opened: bad input (exit 2), like a bad CAN URL.
@@ -231,7 +232,6 @@ velbench::can_inputs_t ToLcm(const CanInputs& x) {
   return m;
 }
 
-
 void FixedText::Set(std::string_view text) noexcept {
   const std::size_t n = std::min(text.size(), kCapacity - 1);
   std::memcpy(data, text.data(), n);
@@ -242,13 +242,20 @@ std::string_view FixedText::view() const noexcept { return std::string_view(data
 
 const char* DefaultChannelName(Channel c) {
   switch (c) {
-    case Channel::kState: return io::kStateChannel;
-    case Channel::kEnergy: return io::kEnergyChannel;
-    case Channel::kStatus: return io::kStatusChannel;
-    case Channel::kController: return io::kControllerChannel;
-    case Channel::kCanInputs: return io::kCanInputsChannel;
-    case Channel::kLoopStats: return io::kLoopStatsChannel;
-    case Channel::kSummary: return io::kSummaryChannel;
+    case Channel::kState:
+      return io::kStateChannel;
+    case Channel::kEnergy:
+      return io::kEnergyChannel;
+    case Channel::kStatus:
+      return io::kStatusChannel;
+    case Channel::kController:
+      return io::kControllerChannel;
+    case Channel::kCanInputs:
+      return io::kCanInputsChannel;
+    case Channel::kLoopStats:
+      return io::kLoopStatsChannel;
+    case Channel::kSummary:
+      return io::kSummaryChannel;
   }
   return "?";
 }
@@ -368,7 +375,8 @@ void LcmPublisher::PublishEncoded(std::size_t channel, std::int64_t utime, int s
     const int err = errno;
     errors_[channel].fetch_add(1, std::memory_order_relaxed);
     std::lock_guard lock(error_mutex_);
-    last_error_ = "lcm_publish on " + channels_[channel] + " failed" + (err != 0 ? ": " + ErrorText(err) : std::string());
+    last_error_ =
+        "lcm_publish on " + channels_[channel] + " failed" + (err != 0 ? ": " + ErrorText(err) : std::string());
   }
   if (!log_) return;
   try {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/rt/rt_loop.hpp"
 
+#include <algorithm>
+
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -57,11 +59,16 @@ std::string ErrorText(int err) {
 
 const char* ToString(ExitReason reason) {
   switch (reason) {
-    case ExitReason::kNotFinished: return "not finished";
-    case ExitReason::kCallback: return "callback";
-    case ExitReason::kStopRequested: return "stop requested";
-    case ExitReason::kMaxSteps: return "max steps";
-    case ExitReason::kException: return "exception";
+    case ExitReason::kNotFinished:
+      return "not finished";
+    case ExitReason::kCallback:
+      return "callback";
+    case ExitReason::kStopRequested:
+      return "stop requested";
+    case ExitReason::kMaxSteps:
+      return "max steps";
+    case ExitReason::kException:
+      return "exception";
   }
   return "?";
 }

@@ -47,12 +47,13 @@ ScenarioSpec TwoWheelManeuver() {
   s.name = "two-wheel";
   s.duration_s = 75.0;
   for (SmoothProfile* w : {&s.speed_left, &s.speed_right}) w->To(0.0, 7.0, 60.0);
-  s.speed_left.To(35.0, 2.0, 62.0).To(43.0, 2.0, 60.0);    // different left/right speeds
+  s.speed_left.To(35.0, 2.0, 62.0).To(43.0, 2.0, 60.0);  // different left/right speeds
   s.speed_right.To(35.0, 2.0, 58.0).To(43.0, 2.0, 60.0);
   for (SmoothProfile* w : {&s.speed_left, &s.speed_right}) w->To(48.0, 5.0, 100.0).To(65.0, 5.0, 0.0);
-  s.drive_moment = SmoothProfile(394.0);                   // driving from standstill
-  s.drive_moment.To(20.0, 1.0, 894.0).To(30.0, 1.0, 394.0)  // uphill segment
-      .To(65.0, 0.0, -1045.0)                               // braking to standstill within 5 s
+  s.drive_moment = SmoothProfile(394.0);  // driving from standstill
+  s.drive_moment.To(20.0, 1.0, 894.0)
+      .To(30.0, 1.0, 394.0)    // uphill segment
+      .To(65.0, 0.0, -1045.0)  // braking to standstill within 5 s
       .To(70.0, 0.5, 0.0);
   s.event_time_s = 65.0;
   s.stability_reference_s = 71.0;  // after the last change (70-70.5 s)
@@ -130,9 +131,8 @@ const ScenarioEntry* FindScenario(const std::string& name) {
   return nullptr;
 }
 
-std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base,
-                                     const RunOptions& options, int draws, double T_m_min_s,
-                                     double T_m_max_s) {
+std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
+                                     int draws, double T_m_min_s, double T_m_max_s) {
   core::Random rng(options.seed);
   std::vector<DelayDraw> out;
   out.reserve(static_cast<std::size_t>(draws));
@@ -151,8 +151,7 @@ std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec
 }
 
 std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, const ScenarioSpec& base,
-                                                     const RunOptions& options, int draws_per_group,
-                                                     double spread) {
+                                                     const RunOptions& options, int draws_per_group, double spread) {
   core::Random rng(options.seed);
   RunOptions run = options;
   run.record_every = 0;
@@ -174,7 +173,8 @@ std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, co
     const std::string g = group;
     for (int i = 0; i < draws_per_group; ++i) {
       if (options.stop != nullptr && options.stop->requested()) return out;
-      if (options.progress != nullptr) options.progress->Update(static_cast<double>(out.size()) / (1.0 + 3.0 * draws_per_group));
+      if (options.progress != nullptr)
+        options.progress->Update(static_cast<double>(out.size()) / (1.0 + 3.0 * draws_per_group));
       const double j = g == "K_Ax" ? 1.0 : rng.Uniform(1.0 - spread, 1.0 + spread);
       const double k = g == "J_Pt2W" ? 1.0 : rng.Uniform(1.0 - spread, 1.0 + spread);
       add(g, j, k);

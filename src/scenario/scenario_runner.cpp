@@ -16,18 +16,38 @@ struct WindowStats {
   double t0 = 0.0, t1 = 0.0;
   double n = 0.0, sum = 0.0, sum_sq = 0.0;
   void Add(double t, double x) {
-    if (t >= t0 && t < t1) { n += 1.0; sum += x; sum_sq += x * x; }
+    if (t >= t0 && t < t1) {
+      n += 1.0;
+      sum += x;
+      sum_sq += x * x;
+    }
   }
   double mean() const { return n > 0.0 ? sum / n : 0.0; }
   double stddev() const { return n > 1.0 ? std::sqrt(std::max(0.0, sum_sq / n - mean() * mean())) : 0.0; }
 };
 
-const std::vector<std::string> kColumns = {
-    "t_s", "w_ref_left_rad_s", "w_ref_right_rad_s", "w_M_left_rad_s", "w_M_right_rad_s",
-    "w_meas_left_rad_s", "w_meas_right_rad_s", "e_left_rad_s", "e_right_rad_s",
-    "u_left_nm", "u_right_nm", "M_M_left_nm", "M_M_right_nm", "M_drive_ref_nm", "M_drive_cmd_nm",
-    "M_sum_nm", "M_F_nm", "twist_cv_left_rad", "twist_ax_left_rad", "twist_cv_right_rad",
-    "twist_ax_right_rad", "tripped"};
+const std::vector<std::string> kColumns = {"t_s",
+                                           "w_ref_left_rad_s",
+                                           "w_ref_right_rad_s",
+                                           "w_M_left_rad_s",
+                                           "w_M_right_rad_s",
+                                           "w_meas_left_rad_s",
+                                           "w_meas_right_rad_s",
+                                           "e_left_rad_s",
+                                           "e_right_rad_s",
+                                           "u_left_nm",
+                                           "u_right_nm",
+                                           "M_M_left_nm",
+                                           "M_M_right_nm",
+                                           "M_drive_ref_nm",
+                                           "M_drive_cmd_nm",
+                                           "M_sum_nm",
+                                           "M_F_nm",
+                                           "twist_cv_left_rad",
+                                           "twist_ax_left_rad",
+                                           "twist_cv_right_rad",
+                                           "twist_ax_right_rad",
+                                           "tripped"};
 
 }  // namespace
 
@@ -63,8 +83,8 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
   const bool has_event = spec.event_time_s >= 0.0;
   const double t_ev = has_event ? spec.event_time_s : 0.0;
 
-  WindowStats before{t_ev - 0.5, t_ev}, end{T - 0.5, T + 1.0}, early{t_ev + 1.0, t_ev + 2.0},
-      late{T - 1.0, T + 1.0}, moment_end{T - 1.0, T + 1.0}, drive_err{T - 0.5, T + 1.0};
+  WindowStats before{t_ev - 0.5, t_ev}, end{T - 0.5, T + 1.0}, early{t_ev + 1.0, t_ev + 2.0}, late{T - 1.0, T + 1.0},
+      moment_end{T - 1.0, T + 1.0}, drive_err{T - 0.5, T + 1.0};
   if (!has_event) early = {1.0, 2.0};
   if (spec.stability_reference_s >= 0.0) early = {spec.stability_reference_s, spec.stability_reference_s + 1.0};
   // Recovery: the last time after the event at which |e - e_end| >= 0.1; e_end is known only at
@@ -78,7 +98,8 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
   if (series != nullptr) {
     series->columns = kColumns;
     series->values.clear();
-    if (options.record_every > 0) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / options.record_every + 1));
+    if (options.record_every > 0)
+      series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / options.record_every + 1));
   }
 
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -92,7 +113,8 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
     control::AxleReferences ref;
     ref.omega_ref_rad_s = {spec.speed_left(t), spec.speed_right(t)};
     ref.drive_moment_ref_nm = spec.drive_moment(t);
-    std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(), bench.side(bench::kRight).measured_speed_rad_s()};
+    std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
+                            bench.side(bench::kRight).measured_speed_rad_s()};
     if (spec.noise_amplitude_rad_s > 0.0) {
       for (double& v : y) v += rng.Uniform(-spec.noise_amplitude_rad_s, spec.noise_amplitude_rad_s);
     }
@@ -123,7 +145,8 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
     late.Add(t, el);
     moment_end.Add(t, wl.machine_moment_nm());
     drive_err.Add(t, ref.drive_moment_ref_nm - m_sum);
-    r.max_command_nm = std::max({r.max_command_nm, std::abs(cmd.machine_moment_nm[0]), std::abs(cmd.machine_moment_nm[1])});
+    r.max_command_nm =
+        std::max({r.max_command_nm, std::abs(cmd.machine_moment_nm[0]), std::abs(cmd.machine_moment_nm[1])});
     const double mm = std::max(std::abs(wl.machine_moment_nm()), std::abs(wr.machine_moment_nm()));
     r.max_machine_moment_nm = std::max(r.max_machine_moment_nm, mm);
     sum_m2 += 0.5 * (wl.machine_moment_nm() * wl.machine_moment_nm() + wr.machine_moment_nm() * wr.machine_moment_nm());
@@ -131,11 +154,27 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
     if (series != nullptr && options.record_every > 0 && k % options.record_every == 0) {
       const auto xl = wl.plant_state();
       const auto xr = wr.plant_state();
-      const double row[] = {t, ref.omega_ref_rad_s[0], ref.omega_ref_rad_s[1], wl.omega_machine_rad_s(),
-                            wr.omega_machine_rad_s(), y[0], y[1], el, er, cmd.machine_moment_nm[0],
-                            cmd.machine_moment_nm[1], wl.machine_moment_nm(), wr.machine_moment_nm(),
-                            ref.drive_moment_ref_nm, cmd.drive_moment_nm, m_sum, bench.friction_moment_nm(),
-                            xl[bench::kTwistS], xl[bench::kTwistAx], xr[bench::kTwistS], xr[bench::kTwistAx],
+      const double row[] = {t,
+                            ref.omega_ref_rad_s[0],
+                            ref.omega_ref_rad_s[1],
+                            wl.omega_machine_rad_s(),
+                            wr.omega_machine_rad_s(),
+                            y[0],
+                            y[1],
+                            el,
+                            er,
+                            cmd.machine_moment_nm[0],
+                            cmd.machine_moment_nm[1],
+                            wl.machine_moment_nm(),
+                            wr.machine_moment_nm(),
+                            ref.drive_moment_ref_nm,
+                            cmd.drive_moment_nm,
+                            m_sum,
+                            bench.friction_moment_nm(),
+                            xl[bench::kTwistS],
+                            xl[bench::kTwistAx],
+                            xr[bench::kTwistS],
+                            xr[bench::kTwistAx],
                             monitor.tripped() ? 1.0 : 0.0};
       series->values.insert(series->values.end(), std::begin(row), std::end(row));
     }
@@ -154,7 +193,8 @@ RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const 
   if (has_event) {
     double last_out = -1.0;
     for (std::size_t i = 0; i < after_event.size(); ++i) {
-      if (std::abs(after_event[i] - r.offset_end_rad_s) >= 0.1) last_out = static_cast<double>(i) * recovery_decimation * h;
+      if (std::abs(after_event[i] - r.offset_end_rad_s) >= 0.1)
+        last_out = static_cast<double>(i) * recovery_decimation * h;
     }
     r.recovery_time_s = last_out < 0.0 ? 0.0 : last_out + recovery_decimation * h;
   }

@@ -31,7 +31,7 @@ constexpr double kSocMaxForModel = 1.0 - 1e-6;
 constexpr double kMinRemainingFraction = 1e-3;
 constexpr double kStefanBoltzmann_w_per_m2k4 = 5.67e-8;  // Table 2.5
 constexpr double kCellNominalVoltage_v = 3.2;            // LiFePO4, spec §11.1 (19.2 V / 6s)
-constexpr double kCoulombsPerAh = 3600.0;                 // the 1/3600 that (2.69) omits (§15 item 23)
+constexpr double kCoulombsPerAh = 3600.0;                // the 1/3600 that (2.69) omits (§15 item 23)
 // Floors for the Lam et al. fits inside the dynamic model: C_s (2.71) turns negative far below
 // 0 °C, outside the validity of the fit; the floors keep tau = R C positive there instead of
 // letting the exponential update blow up.
@@ -169,8 +169,8 @@ double Battery::RlCell(const BatteryParams& p, double soc, double temperature_K,
   const auto& c = p.c;
   const double d = temperature_K - p.T_ref_K;
   const double rate = std::max(std::abs(c_rate), p.min_c_rate);
-  const double soc_part = c[12] * std::exp(c[13] * soc) + c[14] + c[15] * soc + c[16] * d * std::exp(c[17] * soc) +
-                          c[18] * d;
+  const double soc_part =
+      c[12] * std::exp(c[13] * soc) + c[14] + c[15] * soc + c[16] * d * std::exp(c[17] * soc) + c[18] * d;
   return soc_part * (c[19] * std::pow(rate, c[20]) + c[21]);
 }
 

@@ -31,7 +31,8 @@ void EnergyMeter::CloseLoadInterval() {
   e_.wheel_j += block_energy_;
   (block_energy_ >= 0.0 ? e_.wheel_traction_j : e_.wheel_braking_j) += block_energy_;
   stats_.distance_m += block_v_;  // left rectangle of V over the steps
-  const PowerFlow flow = ComputePowerFlow(pt_, block_energy_ / block_time_, block_v_ / block_time_, motor_w_, split_braking_);
+  const PowerFlow flow =
+      ComputePowerFlow(pt_, block_energy_ / block_time_, block_v_ / block_time_, motor_w_, split_braking_);
   if (flow.regen_limited) ++stats_.regen_limited_intervals;
   e_.loss_gear_j += flow.loss_gear_w * block_time_;
   e_.loss_motor_j += flow.loss_motor_w * block_time_;

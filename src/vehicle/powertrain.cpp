@@ -14,9 +14,12 @@ struct EfficiencyCoefficients {
 
 // Table 2.1 (Genikomsakis & Mitrentsis 2017, after the US DOE motor-load curves).
 constexpr EfficiencyCoefficients kInductionMotor{0.924300, 0.000127, 0.012730, 0.080000, 0.860000, -0.073600, 0.975200};
-constexpr EfficiencyCoefficients kInductionGenerator{0.925473, 0.000148, 0.014849, 0.075312, 0.858605, -0.062602, 0.971034};
-constexpr EfficiencyCoefficients kSynchronousMotor{0.942269, 0.000061, 0.006118, 0.060000, 0.905000, -0.076000, 1.007000};
-constexpr EfficiencyCoefficients kSynchronousGenerator{0.942545, 0.000067, 0.006732, 0.057945, 0.904254, -0.066751, 1.002698};
+constexpr EfficiencyCoefficients kInductionGenerator{0.925473, 0.000148,  0.014849, 0.075312,
+                                                     0.858605, -0.062602, 0.971034};
+constexpr EfficiencyCoefficients kSynchronousMotor{0.942269, 0.000061,  0.006118, 0.060000,
+                                                   0.905000, -0.076000, 1.007000};
+constexpr EfficiencyCoefficients kSynchronousGenerator{0.942545, 0.000067,  0.006732, 0.057945,
+                                                       0.904254, -0.066751, 1.002698};
 
 }  // namespace
 
@@ -43,8 +46,7 @@ double MaxMotorTorque(const PowertrainParams& p, double w) {
   return aw > 0.0 ? std::min(p.peak_torque_nm, p.peak_power_w / aw) : p.peak_torque_nm;
 }
 
-PowerFlow ComputePowerFlow(const PowertrainParams& p, double wheel_w, double v, double motor_w,
-                           bool split_braking) {
+PowerFlow ComputePowerFlow(const PowertrainParams& p, double wheel_w, double v, double motor_w, bool split_braking) {
   PowerFlow f;
   f.wheel_w = wheel_w;
   f.aux_w = p.aux_power_w;

@@ -29,8 +29,8 @@ bool AllFinite(const StreetEnergy& e) {
 }  // namespace
 
 double EnergyBalanceResidual(const StreetEnergy& e) {
-  const double rhs = e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j +
-                     e.loss_battery_j + e.aux_j;
+  const double rhs =
+      e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j + e.loss_battery_j + e.aux_j;
   return std::abs(e.battery_j - rhs) / std::max(std::abs(e.battery_j), 1e-300);
 }
 
@@ -40,8 +40,8 @@ void CheckEnergyFigures(const StreetEnergy& e, const EnergyMeterStats& st, const
   if (!AllFinite(e)) out.Add(what + ": an energy account is not finite (NaN or inf)");
   const double residual = EnergyBalanceResidual(e);
   if (!(residual <= kEnergyBalanceTolerance)) {
-    out.Add(what + ": the energy balance does not close (residual " + Format("%.3g", residual) +
-            ", tolerance " + Format("%.0e", kEnergyBalanceTolerance) + ")");
+    out.Add(what + ": the energy balance does not close (residual " + Format("%.3g", residual) + ", tolerance " +
+            Format("%.0e", kEnergyBalanceTolerance) + ")");
   }
   if (!(st.min_soc >= 0.0 && st.max_soc <= 1.0)) {
     out.Add(what + ": SOC left [0, 1] (" + Format("%.6g", st.min_soc) + " .. " + Format("%.6g", st.max_soc) +
@@ -64,8 +64,8 @@ ResultCheck CheckStreetResult(const StreetSummary& s) {
   st.max_soc = s.max_soc;
   st.min_voltage_v = s.min_voltage_v;
   CheckEnergyFigures(s.energy, st, "street model", out);
-  for (double x : {s.distance_m, s.duration_s, s.consumption_wh_per_km, s.final_soc, s.max_voltage_v,
-                   s.min_current_a, s.max_current_a}) {
+  for (double x : {s.distance_m, s.duration_s, s.consumption_wh_per_km, s.final_soc, s.max_voltage_v, s.min_current_a,
+                   s.max_current_a}) {
     if (!std::isfinite(x)) {
       out.Add("street model: a summary figure is not finite (NaN or inf)");
       break;
@@ -74,7 +74,8 @@ ResultCheck CheckStreetResult(const StreetSummary& s) {
   if (s.mode == "backward" && s.friction_limit_steps > 0) {
     out.Add("street model: for " + Format("%.3f", static_cast<double>(s.friction_limit_steps) * s.step_s) +
             " s the cycle asks more of the driven wheels than the tires transmit (peak " +
-            Format("%.0f", s.tire_peak_force_n) + " N per tire; backward mode puts all braking on the driven axle, "
+            Format("%.0f", s.tire_peak_force_n) +
+            " N per tire; backward mode puts all braking on the driven axle, "
             "eq. 2.2): use --mode forward, which brakes all four wheels");
   }
   return out;
@@ -86,7 +87,8 @@ void RequireChargedBattery(const VehicleParams& v) {
     throw std::invalid_argument("vehicle '" + v.name + "': initial_soc " + Format("%.6g", v.initial_soc) +
                                 " is at or below the empty point of its cells (SOC " + Format("%.4f", empty) +
                                 ", where the open-circuit voltage falls to cell_v_min " +
-                                Format("%.3g", v.battery.cell_v_min) + " V): the battery is empty, the run cannot start");
+                                Format("%.3g", v.battery.cell_v_min) +
+                                " V): the battery is empty, the run cannot start");
   }
 }
 

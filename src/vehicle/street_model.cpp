@@ -34,8 +34,8 @@ enum { kV = 0, kWf = 1, kUf = 2, kWr = 3, kUr = 4 };
 struct StepInputs {
   double moment_front_nm = 0.0;  // per front wheel (drive - brake)
   double moment_rear_nm = 0.0;
-  double accel_m_s2 = 0.0;       // backward: prescribed dV/dt
-  double resist_n = 0.0;         // forward: F_R + F_C (held); F_A follows V
+  double accel_m_s2 = 0.0;  // backward: prescribed dV/dt
+  double resist_n = 0.0;    // forward: F_R + F_C (held); F_A follows V
   bool forward = false;
 };
 
@@ -81,8 +81,13 @@ class WheelTireSystem {
     const double c = v_.tire.slip_stiffness();
     const double m = v_.body.mass_kg;
     double f_v = in.forward ? -(AeroDrag(v_.body, V) + in.resist_n) / m : in.accel_m_s2;
-    double j_vv = in.forward ? -v_.body.air_density_kg_m3 * v_.body.frontal_area_m2 * v_.body.drag_coefficient * std::abs(V) / m : 0.0;
-    struct Block { double y0, y1, z0, z1, d0, d1; int w, u; };
+    double j_vv =
+        in.forward ? -v_.body.air_density_kg_m3 * v_.body.frontal_area_m2 * v_.body.drag_coefficient * std::abs(V) / m
+                   : 0.0;
+    struct Block {
+      double y0, y1, z0, z1, d0, d1;
+      int w, u;
+    };
     Block blocks[2];
     const TransientTire* tires[2] = {&front_, &rear_};
     const double moments[2] = {in.moment_front_nm, in.moment_rear_nm};
@@ -226,13 +231,30 @@ class WheelTireSystem {
   bool beyond_friction_ = false;
 };
 
-
-
-const std::vector<std::string> kColumns = {
-    "t_s", "v_ref_m_s", "v_m_s", "a_m_s2", "F_drive_n", "F_aero_n", "F_roll_n", "F_grade_n",
-    "M_wheels_nm", "omega_front_rad_s", "omega_rear_rad_s", "slip_front", "P_wheel_w", "P_battery_w",
-    "motor_speed_rpm", "motor_torque_nm", "battery_voltage_v", "battery_current_a", "soc",
-    "battery_temperature_K", "tire_temperature_front_K", "pedal", "brake", "brake_pressure_pa"};
+const std::vector<std::string> kColumns = {"t_s",
+                                           "v_ref_m_s",
+                                           "v_m_s",
+                                           "a_m_s2",
+                                           "F_drive_n",
+                                           "F_aero_n",
+                                           "F_roll_n",
+                                           "F_grade_n",
+                                           "M_wheels_nm",
+                                           "omega_front_rad_s",
+                                           "omega_rear_rad_s",
+                                           "slip_front",
+                                           "P_wheel_w",
+                                           "P_battery_w",
+                                           "motor_speed_rpm",
+                                           "motor_torque_nm",
+                                           "battery_voltage_v",
+                                           "battery_current_a",
+                                           "soc",
+                                           "battery_temperature_K",
+                                           "tire_temperature_front_K",
+                                           "pedal",
+                                           "brake",
+                                           "brake_pressure_pa"};
 
 }  // namespace
 
@@ -264,9 +286,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     opt.method = core::ArkodeOptions::Method::kImplicit;
     opt.relative_tolerance = 1e-8;
     opt.absolute_tolerance = 1e-9;
-    ode = std::make_unique<core::ArkodeIntegrator>(5, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-      dx = wheels.Rhs(State(x), in);
-    }, opt);
+    ode = std::make_unique<core::ArkodeIntegrator>(
+        5, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { dx = wheels.Rhs(State(x), in); }, opt);
   }
 
   StreetSummary s;
@@ -283,11 +304,13 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   CycleCursor cursor(cycle);
   const PreviewedTrace preview(cycle, forward ? v_.driver.preview_window_s : 0.0);
   if (o_.references != nullptr) {
-    core::RequireFitsInMemory(6.0 * sizeof(double) * static_cast<double>(steps), "street references for '" + cycle.name + "'");
+    core::RequireFitsInMemory(6.0 * sizeof(double) * static_cast<double>(steps),
+                              "street references for '" + cycle.name + "'");
     ReferenceTrace& trace = *o_.references;
     trace = ReferenceTrace{};
     trace.step_s = h;
-    for (auto* v : {&trace.omega_driven_rad_s, &trace.powertrain_moment_nm, &trace.brake_moment_nm, &trace.speed_m_s, &trace.pedal, &trace.soc}) {
+    for (auto* v : {&trace.omega_driven_rad_s, &trace.powertrain_moment_nm, &trace.brake_moment_nm, &trace.speed_m_s,
+                    &trace.pedal, &trace.soc}) {
       v->reserve(static_cast<std::size_t>(steps));
     }
   }
@@ -304,7 +327,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     series->values.clear();
     if (record_every > 0) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / record_every + 2));
   }
-  EnergyMeter meter(v_, h, {.load_step_s = o_.load_step_s, .battery_step_s = o_.battery_step_s, .split_braking = !forward});
+  EnergyMeter meter(v_, h,
+                    {.load_step_s = o_.load_step_s, .battery_step_s = o_.battery_step_s, .split_braking = !forward});
   const BatteryStep& b = meter.battery();
   double friction_brake_j = 0.0;
 
@@ -316,7 +340,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
   const double brake_alpha_load = 1.0 - std::exp(-load_dt / v_.brake.pressure_time_constant_s);
   if (o_.motor_model != nullptr && std::abs(o_.motor_model->sample_period_s() - load_dt) > 1e-12) {
     char buf[160];  // %.17g: shortest enough to tell 1e-09 from 0.01 (std::to_string printed 0.000000)
-    std::snprintf(buf, sizeof buf, "street model: the motor-moment model's sample period (%.17g s) must equal load_step_s (%.17g s)",
+    std::snprintf(buf, sizeof buf,
+                  "street model: the motor-moment model's sample period (%.17g s) must equal load_step_s (%.17g s)",
                   o_.motor_model->sample_period_s(), load_dt);
     throw std::invalid_argument(buf);
   }
@@ -378,7 +403,8 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
           if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
             brake = 0.3;
           } else if (m_req < 0.0) {
-            brake = std::min(1.0, std::max(0.0, -m_req + std::min(0.0, m_powertrain)) / (fric_total_per_pa * v_.brake.max_pressure_pa));
+            brake = std::min(1.0, std::max(0.0, -m_req + std::min(0.0, m_powertrain)) /
+                                      (fric_total_per_pa * v_.brake.max_pressure_pa));
             saturated = brake >= 1.0;
           }
         } else if (v_ref <= 0.0 && V < 0.5 && a_ref <= 0.0) {
@@ -434,10 +460,30 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
     const bool record_now = record_every > 0 && record_phase == 0;
     if (record_every > 0 && ++record_phase == record_every) record_phase = 0;
     if (series != nullptr && record_now) {
-      const double row[] = {t, v_ref, V, forward ? 0.0 : a_ref, f_drive, f_aero, f_roll, f_grade, m_powertrain,
-                            x[kWf], x[kWr], wheels.front_slip(), p_wheel, b.power_w, motor_w * 60.0 / (2.0 * std::numbers::pi),
-                            m_powertrain / ratio, b.voltage_v, b.current_a, b.soc, b.temperature_K,
-                            rolling.temperature_K(0), pedal, brake, brake_pressure};
+      const double row[] = {t,
+                            v_ref,
+                            V,
+                            forward ? 0.0 : a_ref,
+                            f_drive,
+                            f_aero,
+                            f_roll,
+                            f_grade,
+                            m_powertrain,
+                            x[kWf],
+                            x[kWr],
+                            wheels.front_slip(),
+                            p_wheel,
+                            b.power_w,
+                            motor_w * 60.0 / (2.0 * std::numbers::pi),
+                            m_powertrain / ratio,
+                            b.voltage_v,
+                            b.current_a,
+                            b.soc,
+                            b.temperature_K,
+                            rolling.temperature_K(0),
+                            pedal,
+                            brake,
+                            brake_pressure};
       series->values.insert(series->values.end(), std::begin(row), std::end(row));
     }
     const bool check_now = check_phase == 0;
@@ -463,7 +509,7 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
       wheels.StepFixed(x, in, h);
     }
     if (!forward) x[kV] = cursor.Speed(t + h);  // exact: V is linear within the step
-    if (forward && x[kV] < 0.0) x[kV] = 0.0;     // no reversing on a drive cycle
+    if (forward && x[kV] < 0.0) x[kV] = 0.0;    // no reversing on a drive cycle
     if (forward) {
       x[kWf] = std::max(0.0, x[kWf]);
       x[kWr] = std::max(0.0, x[kWr]);

@@ -67,13 +67,14 @@ int Decode(const std::string& dbc_path, const std::string& log_path) {
       }
       std::printf("%lld %s", index, msg->name.c_str());
       for (std::size_t k = 0; k < mailbox.size(); ++k) {
-        if (mailbox.name(k).message == msg->name) std::printf(" %s=%.17g", mailbox.name(k).signal.c_str(), mailbox[k].value);
+        if (mailbox.name(k).message == msg->name)
+          std::printf(" %s=%.17g", mailbox.name(k).signal.c_str(), mailbox[k].value);
       }
       std::printf("\n");
     }
   }
-  std::printf("# frames %lld malformed %lld out_of_range %lld nan %lld\n", index, bus->malformed() + mailbox.malformed(),
-              mailbox.out_of_range(), mailbox.nan_count());
+  std::printf("# frames %lld malformed %lld out_of_range %lld nan %lld\n", index,
+              bus->malformed() + mailbox.malformed(), mailbox.out_of_range(), mailbox.nan_count());
   return 0;
 }
 

@@ -25,7 +25,8 @@ TEST(CliAnalyze, DefaultBenchJsonHasDocumentedKeys) {
   EXPECT_EQ(j["plant"]["poles"].size(), 5u);
   for (const char* c : {"PI", "LQ", "LQI"}) {
     const auto& cj = j["controllers"][c];
-    for (const char* key : {"closed_loop_poles", "Ms", "phase_margin_deg", "gain_margin_db", "max_stable_Tm_s", "stable"}) {
+    for (const char* key :
+         {"closed_loop_poles", "Ms", "phase_margin_deg", "gain_margin_db", "max_stable_Tm_s", "stable"}) {
       EXPECT_TRUE(cj.contains(key)) << c << "." << key;
     }
     EXPECT_TRUE(cj["stable"].get<bool>()) << c;
@@ -60,7 +61,8 @@ TEST_P(CliConfigErrors, ExitNonZeroNamingFileLineAndKey) {
       text += line + "\n";
     }
   }
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_cli_" + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_cli_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << text;
   const Result r = RunCli("analyze --config " + path);
   std::filesystem::remove(path);
@@ -73,7 +75,8 @@ INSTANTIATE_TEST_SUITE_P(
     BadConfigs, CliConfigErrors,
     ::testing::Values(std::array<std::string, 3>{"J_M_kgm2:", "  J_M_kgm2: -0.6", ":7: plant.J_M_kgm2: must be > 0"},
                       std::array<std::string, 3>{"D_Ax_nms_per_rad:", "", "plant.D_Ax_nms_per_rad: missing key"},
-                      std::array<std::string, 3>{"T_m_s:", "  T_m_s: 7.0e-4\n  T_n_s: 1", ":28: sensor.T_n_s: unknown key"}));
+                      std::array<std::string, 3>{"T_m_s:", "  T_m_s: 7.0e-4\n  T_n_s: 1",
+                                                 ":28: sensor.T_n_s: unknown key"}));
 
 TEST(CliAnalyze, UnknownOptionAndMissingFileFailCleanly) {
   EXPECT_NE(RunCli("analyze --frobnicate").status, 0);

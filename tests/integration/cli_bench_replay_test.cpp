@@ -23,7 +23,8 @@ namespace {
 using velbench::testing::RunCli;
 
 std::string Temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("velbench_bench_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("velbench_bench_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 std::string Slurp(const std::string& path) {
@@ -122,7 +123,8 @@ TEST(CliBenchReplay, RerunsAreBitIdentical) {
   for (int i = 0; i < 2; ++i) {
     csv[i] = Temp("rerun" + std::to_string(i) + ".csv");
     lcm_log[i] = Temp("rerun" + std::to_string(i) + ".lcmlog");
-    const auto r = RunCli("replay --bench vel --cycle wltc_class1 --quiet --csv " + csv[i] + " --lcm-log " + lcm_log[i]);
+    const auto r =
+        RunCli("replay --bench vel --cycle wltc_class1 --quiet --csv " + csv[i] + " --lcm-log " + lcm_log[i]);
     ASSERT_EQ(r.status, 0) << r.out;
   }
   const std::string a = Slurp(csv[0]), b = Slurp(csv[1]);
@@ -141,8 +143,9 @@ TEST(CliBenchReplay, RerunsAreBitIdentical) {
 // the shipped DBC): the summary names the log and its frame count.
 TEST(CliBenchReplay, Level1ManeuverWithCandumpPedal) {
   const std::string err = Temp("level1_pedal.err");
-  const auto r = velbench::testing::RunCliStdout("replay --bench vel --level 1 --maneuver " + Source("config/maneuvers/example_launch.csv") +
-                                                 " --pedal-log " + Source("config/maneuvers/example_pedal.log") + " --json --quiet",
+  const auto r = velbench::testing::RunCliStdout("replay --bench vel --level 1 --maneuver " +
+                                                     Source("config/maneuvers/example_launch.csv") + " --pedal-log " +
+                                                     Source("config/maneuvers/example_pedal.log") + " --json --quiet",
                                                  err);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -156,7 +159,8 @@ TEST(CliBenchReplay, Level1ManeuverWithCandumpPedal) {
   const std::string warning((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(warning.find("WARNING: pedal log covers only"), std::string::npos) << warning;
   EXPECT_GT(j["metrics"]["wheel_speed_fl"]["pearson"].get<double>(), 0.999);
-  const auto text = RunCli("replay --bench vel --level 1 --cycle " + Source("config/maneuvers/example_launch.csv") + " --quiet");
+  const auto text =
+      RunCli("replay --bench vel --level 1 --cycle " + Source("config/maneuvers/example_launch.csv") + " --quiet");
   ASSERT_EQ(text.status, 0) << text.out;
   EXPECT_NE(text.out.find("bench vs maneuver"), std::string::npos) << text.out;
 }
@@ -185,7 +189,10 @@ TEST(CliBenchReplay, BadManeuverFilesNameTheLine) {
   // Wrong flag combinations are bad input (exit 2, docs/exit-codes.md).
   EXPECT_EQ(RunCli("replay --bench vel --level 3 --cycle nedc --quiet").status, 2);
   EXPECT_EQ(RunCli("replay --bench vel --level 4 --cycle nedc --quiet").status, 2);
-  EXPECT_EQ(RunCli("replay --bench vel --level 2 --narx " + Source("config/narx/virtual_vcu.narx") + " --cycle nedc --quiet").status, 2);
+  EXPECT_EQ(
+      RunCli("replay --bench vel --level 2 --narx " + Source("config/narx/virtual_vcu.narx") + " --cycle nedc --quiet")
+          .status,
+      2);
 }
 
 // --report: a self-contained HTML page with the plots (python3 + matplotlib, set up by
@@ -197,7 +204,9 @@ TEST(CliBenchReplay, ReportIsWritten) {
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string page = Slurp(html);
   std::size_t images = 0;
-  for (std::size_t p = page.find("data:image/png;base64,"); p != std::string::npos; p = page.find("data:image/png;base64,", p + 1)) ++images;
+  for (std::size_t p = page.find("data:image/png;base64,"); p != std::string::npos;
+       p = page.find("data:image/png;base64,", p + 1))
+    ++images;
   EXPECT_GE(images, 5u);
   EXPECT_FALSE(std::filesystem::exists(html + ".csv"));
   std::filesystem::remove(html);
@@ -207,7 +216,8 @@ TEST(CliBenchReplay, ReportIsWritten) {
 TEST(CliBenchReplay, ReportWithJsonKeepsStdoutJson) {
   const std::string html = Temp("report_json.html"), err = Temp("report_json.err");
   const auto r = velbench::testing::RunCliStdout("replay --bench vel --level 1 --maneuver " +
-                                                     Source("config/maneuvers/example_launch.csv") + " --quiet --json --report " + html,
+                                                     Source("config/maneuvers/example_launch.csv") +
+                                                     " --quiet --json --report " + html,
                                                  err);
   ASSERT_EQ(r.status, 0) << r.out << Slurp(err);
   const auto j = nlohmann::json::parse(r.out);  // throws (fails the test) on anything but JSON

@@ -52,10 +52,13 @@ TEST_F(CliNarx, CoverageJsonHasDocumentedKeysAndWarningsGoToStderr) {
   const auto j = nlohmann::json::parse(r.out);
   for (const char* record : {"train", "validation"}) {
     const auto& c = j[record];
-    for (const char* key : {"name", "samples", "duration_s", "signals", "histograms", "grid"}) EXPECT_TRUE(c.contains(key)) << record << " " << key;
+    for (const char* key : {"name", "samples", "duration_s", "signals", "histograms", "grid"})
+      EXPECT_TRUE(c.contains(key)) << record << " " << key;
     for (const char* signal : {"pedal_pct", "me_nm", "vx_m_s", "omega_rad_s"}) {
-      for (const char* key : {"unit", "min", "max", "mean"}) EXPECT_TRUE(c["signals"][signal].contains(key)) << signal << " " << key;
-      for (const char* p : {"p1", "p5", "p25", "p50", "p75", "p95", "p99"}) EXPECT_TRUE(c["signals"][signal]["percentiles"].contains(p)) << p;
+      for (const char* key : {"unit", "min", "max", "mean"})
+        EXPECT_TRUE(c["signals"][signal].contains(key)) << signal << " " << key;
+      for (const char* p : {"p1", "p5", "p25", "p50", "p75", "p95", "p99"})
+        EXPECT_TRUE(c["signals"][signal]["percentiles"].contains(p)) << p;
     }
     long long total = 0;
     for (long long n : c["histograms"]["pedal_pct"]["counts"]) total += n;
@@ -64,14 +67,16 @@ TEST_F(CliNarx, CoverageJsonHasDocumentedKeysAndWarningsGoToStderr) {
   }
   EXPECT_NEAR(j["train"]["signals"]["pedal_pct"]["max"].get<double>(), 100.0, 1e-6);  // full pedal range (spec §6.6)
   const auto& cmp = j["comparison"];
-  for (const char* key : {"ranges", "unseen_cell_samples", "unseen_cell_fraction", "warnings"}) EXPECT_TRUE(cmp.contains(key)) << key;
+  for (const char* key : {"ranges", "unseen_cell_samples", "unseen_cell_fraction", "warnings"})
+    EXPECT_TRUE(cmp.contains(key)) << key;
   EXPECT_EQ(CountLines(Stderr(), "warning: "), static_cast<int>(cmp["warnings"].size())) << Stderr();
 }
 
 TEST_F(CliNarx, CoverageTextReportShowsHistogramsAndGrid) {
   const auto r = RunCli("narx coverage" + Data());
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const char* text : {"p50", "pedal SD histogram", "M_e histogram", "SD-vs-M_e occupancy", "validation vs training range"})
+  for (const char* text :
+       {"p50", "pedal SD histogram", "M_e histogram", "SD-vs-M_e occupancy", "validation vs training range"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
   const auto alone = RunCli("narx coverage --train " + Path("train.csv"));
   ASSERT_EQ(alone.status, 0) << alone.out;
@@ -80,25 +85,30 @@ TEST_F(CliNarx, CoverageTextReportShowsHistogramsAndGrid) {
 
 TEST_F(CliNarx, TrainAndEvalJsonAreTheOnlyStdout) {
   const std::string model = Path("quick.narx");
-  const auto r = RunCliStdout("narx train --units 1 --one-step-iterations 1 --free-run-iterations 0 --json --out " + model + Data(),
-                              Path("stderr.txt"));
+  const auto r = RunCliStdout(
+      "narx train --units 1 --one-step-iterations 1 --free-run-iterations 0 --json --out " + model + Data(),
+      Path("stderr.txt"));
   ASSERT_EQ(r.status, 0) << r.out << Stderr();
   const auto j = nlohmann::json::parse(r.out);  // throws on any text around the JSON
-  for (const char* key : {"model_file", "units", "parameters", "sample_period_s", "seed", "train", "validation", "linear", "narx", "stages",
-                          "training_s", "coverage"})
+  for (const char* key : {"model_file", "units", "parameters", "sample_period_s", "seed", "train", "validation",
+                          "linear", "narx", "stages", "training_s", "coverage"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["units"].get<int>(), 1);
   EXPECT_EQ(j["parameters"].get<int>(), 41);
-  for (const char* key : {"free_run_fit_pct", "one_step_fit_pct", "validation_fit_pct"}) EXPECT_TRUE(j["linear"].contains(key)) << key;
+  for (const char* key : {"free_run_fit_pct", "one_step_fit_pct", "validation_fit_pct"})
+    EXPECT_TRUE(j["linear"].contains(key)) << key;
   for (const char* set : {"train", "validation", "train_one_step", "validation_one_step"})
-    for (const char* key : {"fit_pct", "pearson", "rmse_nm"}) EXPECT_TRUE(j["narx"][set].contains(key)) << set << " " << key;
+    for (const char* key : {"fit_pct", "pearson", "rmse_nm"})
+      EXPECT_TRUE(j["narx"][set].contains(key)) << set << " " << key;
   for (const char* stage : {"one_step", "free_run"})
-    for (const char* key : {"iterations", "initial_cost", "final_cost", "seconds", "termination"}) EXPECT_TRUE(j["stages"][stage].contains(key)) << key;
+    for (const char* key : {"iterations", "initial_cost", "final_cost", "seconds", "termination"})
+      EXPECT_TRUE(j["stages"][stage].contains(key)) << key;
   EXPECT_TRUE(j["coverage"]["warnings"].is_array());
   EXPECT_EQ(j["train"]["samples"].get<int>(), 120001);
   EXPECT_TRUE(fs::exists(model));
 
-  const auto e = RunCliStdout("narx eval --json --model " + model + " --data " + Path("validation.csv"), Path("stderr.txt"));
+  const auto e =
+      RunCliStdout("narx eval --json --model " + model + " --data " + Path("validation.csv"), Path("stderr.txt"));
   ASSERT_EQ(e.status, 0) << e.out;
   const auto ej = nlohmann::json::parse(e.out);
   EXPECT_NEAR(ej["free_run"]["fit_pct"].get<double>(), j["narx"]["validation"]["fit_pct"].get<double>(), 1e-9);

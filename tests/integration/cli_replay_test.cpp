@@ -13,7 +13,8 @@ namespace {
 using velbench::testing::RunCli;
 
 std::string Temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("velbench_replay_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("velbench_replay_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 TEST(CliReplay, StreetJsonHasDocumentedKeys) {
@@ -24,7 +25,8 @@ TEST(CliReplay, StreetJsonHasDocumentedKeys) {
                           "wheel_energy_j", "energy_balance_residual"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  for (const char* key : {"motor", "inverter", "gear", "battery", "brake", "aux"}) EXPECT_TRUE(j["losses_j"].contains(key)) << key;
+  for (const char* key : {"motor", "inverter", "gear", "battery", "brake", "aux"})
+    EXPECT_TRUE(j["losses_j"].contains(key)) << key;
   EXPECT_NEAR(j["distance_m"].get<double>(), 11013.2, 1.0);
 }
 
@@ -130,7 +132,8 @@ namespace {
 // `velbench replay --bench roller` (ch. 3, docs/roller.md): the documented keys, both frictions.
 TEST(CliReplay, RollerJsonHasDocumentedKeys) {
   for (const char* friction : {"lugre", "none"}) {
-    const auto r = velbench::testing::RunCli(std::string("replay --bench roller --cycle nedc --json --friction ") + friction);
+    const auto r =
+        velbench::testing::RunCli(std::string("replay --bench roller --cycle nedc --json --friction ") + friction);
     ASSERT_EQ(r.status, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["friction"], friction);
@@ -157,7 +160,8 @@ namespace {
 // keeps these runs at ~0.1 s each.
 TEST(CliReplay, RollerFlagsReachTheRunAndTheSummary) {
   const auto r = velbench::testing::RunCli(
-      "replay --bench roller --cycle nedc --json --no-street --roller-radius 0.25 --restraint-height 0.2 --road-load 100,2,0.4");
+      "replay --bench roller --cycle nedc --json --no-street --roller-radius 0.25 --restraint-height 0.2 --road-load "
+      "100,2,0.4");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["roller"]["radius_m"].get<double>(), 0.25);
@@ -165,20 +169,22 @@ TEST(CliReplay, RollerFlagsReachTheRunAndTheSummary) {
   // Spec ch3 §3.1, eq. 3.2: F_RR/F_R = sqrt(1 + e_FR r / R_r), e_FR = 0.52, r = 0.3114 m.
   const auto eq_3_2 = [](double roller_radius_m) { return std::sqrt(1.0 + 0.52 * 0.3114 / roller_radius_m); };
   EXPECT_NEAR(j["roller"]["rr_factor"].get<double>(), eq_3_2(0.25), 1e-9);  // 1.2836
-  EXPECT_GT(j["roller"]["rr_factor"].get<double>(), eq_3_2(0.5) + 0.1);    // 1.1506 on the default roller
+  EXPECT_GT(j["roller"]["rr_factor"].get<double>(), eq_3_2(0.5) + 0.1);     // 1.1506 on the default roller
   EXPECT_EQ(j["road_load"]["source"], "given");
   EXPECT_EQ(j["road_load"]["f0_n"].get<double>(), 100.0);
   EXPECT_EQ(j["road_load"]["f1_n_per_m_s"].get<double>(), 2.0);
   EXPECT_EQ(j["road_load"]["f2_n_per_m2_s2"].get<double>(), 0.4);
   EXPECT_FALSE(j["street"]["compared"].get<bool>());
 
-  const auto dyno = velbench::testing::RunCli("replay --bench roller --cycle nedc --json --no-street --road-load dyno-set");
+  const auto dyno =
+      velbench::testing::RunCli("replay --bench roller --cycle nedc --json --no-street --road-load dyno-set");
   ASSERT_EQ(dyno.status, 0) << dyno.out;
   const auto d = nlohmann::json::parse(dyno.out);
   EXPECT_EQ(d["road_load"]["source"], "dyno-set");
   EXPECT_NEAR(d["road_load"]["f0_n"].get<double>(), 127.6, 0.05);  // f_RR m g S_f / l_w (docs/roller.md)
 
-  const auto text = velbench::testing::RunCli("replay --bench roller --cycle nedc --no-street --road-load dyno-set --restraint-height 0.2");
+  const auto text = velbench::testing::RunCli(
+      "replay --bench roller --cycle nedc --no-street --road-load dyno-set --restraint-height 0.2");
   ASSERT_EQ(text.status, 0) << text.out;
   EXPECT_NE(text.out.find("road-load simulation    dyno-set"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("restraint               height 0.2 m"), std::string::npos) << text.out;
@@ -190,17 +196,22 @@ TEST(CliReplay, RollerFlagsReachTheRunAndTheSummary) {
 // Roller flags on another bench fail like `--narx` without level 3 (exit 2 too).
 TEST(CliReplay, RollerFlagsRejectBadValuesAndOtherBenches) {
   constexpr int kCliValidationError = 2;
-  struct Case { const char* args; const char* flag; };
-  for (const Case c : {Case{"--roller-radius -1", "--roller-radius"}, Case{"--roller-radius 0", "--roller-radius"},
-                       Case{"--roller-radius inf", "--roller-radius"}, Case{"--restraint-height -0.1", "--restraint-height"},
-                       Case{"--road-load 1,2", "--road-load"}, Case{"--road-load foo", "--road-load"},
-                       Case{"--road-load 1,2,nan", "--road-load"}, Case{"--friction coulomb", "--friction"}}) {
+  struct Case {
+    const char* args;
+    const char* flag;
+  };
+  for (const Case c :
+       {Case{"--roller-radius -1", "--roller-radius"}, Case{"--roller-radius 0", "--roller-radius"},
+        Case{"--roller-radius inf", "--roller-radius"}, Case{"--restraint-height -0.1", "--restraint-height"},
+        Case{"--road-load 1,2", "--road-load"}, Case{"--road-load foo", "--road-load"},
+        Case{"--road-load 1,2,nan", "--road-load"}, Case{"--friction coulomb", "--friction"}}) {
     const auto r = velbench::testing::RunCli(std::string("replay --bench roller --cycle nedc ") + c.args);
     EXPECT_EQ(r.status, kCliValidationError) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.flag), std::string::npos) << c.args << ": " << r.out;
   }
   for (const char* bench : {"--bench vel", "--model street"}) {
-    for (const char* flag : {"--roller-radius 0.25", "--restraint-height 0.2", "--road-load dyno-set", "--no-street", "--friction none"}) {
+    for (const char* flag :
+         {"--roller-radius 0.25", "--restraint-height 0.2", "--road-load dyno-set", "--no-street", "--friction none"}) {
       const auto r = velbench::testing::RunCli(std::string("replay --cycle nedc --quiet ") + bench + " " + flag);
       EXPECT_EQ(r.status, 2) << bench << " " << flag << ": " << r.out;
       const std::string name = std::string(flag).substr(0, std::string(flag).find(' '));

@@ -36,7 +36,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::string Temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("velbench_hil_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("velbench_hil_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 std::string Slurp(const std::string& path) {
@@ -169,7 +170,8 @@ std::string WriteConfig(const std::string& name, double state_rate_hz, const std
   std::ofstream(path) << "bench: " << Source("config/bench/default.yaml") << "\nvehicle: a_class_research_ev\n"
                       << "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
                       << "can: {url: '" << can_url << "', dbc: '" << dbc << "', input_timeout_s: 0.05}\n"
-                      << "lcm: {url: '" << LcmUrl() << "', state_rate_hz: " << state_rate_hz << ", stats_rate_hz: 10}\n";
+                      << "lcm: {url: '" << LcmUrl() << "', state_rate_hz: " << state_rate_hz
+                      << ", stats_rate_hz: 10}\n";
   return path;
 }
 
@@ -190,7 +192,8 @@ TEST(Hil, TrackingDuringAManeuverInLockstep) {
   const std::string cfg = WriteConfig("track", 100.0);
   Child daemon(Daemon(cfg, {"--clock", "sim", "--json"}), Temp("track_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
-  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "60", "--bus", EcuBus(), "--clock", "sim", "--speed", "20"},
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "60", "--bus", EcuBus(), "--clock", "sim",
+             "--speed", "20"},
             Temp("track_ecu.out"));
   EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
   ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();
@@ -225,8 +228,8 @@ TEST(Hil, WatchdogTripsOnCanSilence) {
   const std::string cfg = WriteConfig("watchdog", 1000.0);
   Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("wd_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
-  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "8", "--silence-after", "5", "--bus", EcuBus(),
-             "--clock", "sim", "--speed", "4"},
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "8", "--silence-after", "5", "--bus",
+             EcuBus(), "--clock", "sim", "--speed", "4"},
             Temp("wd_ecu.out"));
   EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
   ASSERT_EQ(daemon.Wait(30.0), 4) << daemon.output();  // exit 4: the run ended in the safe state
@@ -276,7 +279,8 @@ TEST(Hil, CleanShutdownOnSigterm) {
 // a bad LCM URL — exit 2 with the reason.
 TEST(Hil, StartupErrorsAreClear) {
   const std::string bad_dbc = Temp("bad.dbc");
-  std::ofstream(bad_dbc) << "VERSION \"\"\n\nBO_ 256 VCU_Pedal: 8 VCU\n SG_ AccelPedalPos : 0|16@1+ (0.1,0 [0|100] \"%\" BENCH\n";
+  std::ofstream(bad_dbc)
+      << "VERSION \"\"\n\nBO_ 256 VCU_Pedal: 8 VCU\n SG_ AccelPedalPos : 0|16@1+ (0.1,0 [0|100] \"%\" BENCH\n";
   struct Case {
     std::string name, config;
     std::vector<std::string> extra;
@@ -291,7 +295,9 @@ TEST(Hil, StartupErrorsAreClear) {
   const std::vector<Case> cases = {
       {"dbc", WriteConfig("e_dbc", 100.0, DaemonBus(), bad_dbc), {}, bad_dbc + ":4:"},
       {"transport", WriteConfig("e_url", 100.0, "carrier-pigeon:coop1"), {}, "unknown CAN transport"},
-      {"port", WriteConfig("e_port", 100.0, "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 2) + ",peer=127.0.0.1:9"), {},
+      {"port",
+       WriteConfig("e_port", 100.0, "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 2) + ",peer=127.0.0.1:9"),
+       {},
        "Address already in use"},
       {"lcm", WriteConfig("e_lcm", 100.0), {"--lcm-url", "udpm://239.255.76.67:99999?ttl=0"}, "LCM"},
   };
@@ -336,7 +342,8 @@ TEST(Hil, LcmLoggerRecordsTheDaemonChannels) {
   const std::string cfg = WriteConfig("logger", 100.0);
   Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("logger_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
-  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "5", "--bus", EcuBus(), "--clock", "sim", "--speed", "10"},
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "5", "--bus", EcuBus(), "--clock", "sim",
+             "--speed", "10"},
             Temp("logger_ecu.out"));
   EXPECT_EQ(ecu.Wait(30.0), 0) << ecu.output();
   ASSERT_EQ(daemon.Wait(30.0), 0) << daemon.output();

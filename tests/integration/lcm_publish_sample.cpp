@@ -25,10 +25,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     const char* v = argv[++i];
-    if (a == "--url") po.url = v;
-    else if (a == "--prefix") po.channel_prefix = v;
-    else if (a == "--seconds") seconds = std::atof(v);
-    else if (a == "--rate") rate_hz = std::atof(v);
+    if (a == "--url")
+      po.url = v;
+    else if (a == "--prefix")
+      po.channel_prefix = v;
+    else if (a == "--seconds")
+      seconds = std::atof(v);
+    else if (a == "--rate")
+      rate_hz = std::atof(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -78,8 +82,8 @@ int main(int argc, char** argv) {
     const rt::LcmPublisherStats ps = pub.Stats();
     std::printf("published %lld states, %lld messages, %lld dropped, %lld errors; %lld steps, %lld overruns\n",
                 static_cast<long long>(states), static_cast<long long>(ps.published),
-                static_cast<long long>(ps.dropped), static_cast<long long>(ps.errors),
-                static_cast<long long>(st.steps), static_cast<long long>(st.overruns));
+                static_cast<long long>(ps.dropped), static_cast<long long>(ps.errors), static_cast<long long>(st.steps),
+                static_cast<long long>(st.overruns));
     if (!ps.last_error.empty()) std::fprintf(stderr, "last error: %s\n", ps.last_error.c_str());
     return ps.dropped == 0 && ps.errors == 0 ? 0 : 1;
   } catch (const std::exception& e) {

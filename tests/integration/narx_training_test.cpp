@@ -24,8 +24,9 @@ TEST(NarxTraining, B2_B3_B5_SyntheticControlUnit) {
   const NarxMetrics tr = EvaluateFreeRun(m, train), va = EvaluateFreeRun(m, validation);
   const double linear_fit = s.linear_free_run_fit_pct;
   std::printf("%s", s.Report().c_str());
-  std::printf("  free run: train fit %.2f %% (rho %.6f, RMSE %.3f N*m), validation fit %.2f %% (rho %.6f, RMSE %.3f N*m)\n", tr.fit_pct,
-              tr.pearson, tr.rmse_nm, va.fit_pct, va.pearson, va.rmse_nm);
+  std::printf(
+      "  free run: train fit %.2f %% (rho %.6f, RMSE %.3f N*m), validation fit %.2f %% (rho %.6f, RMSE %.3f N*m)\n",
+      tr.fit_pct, tr.pearson, tr.rmse_nm, va.fit_pct, va.pearson, va.rmse_nm);
   RecordProperty("linear_fit_pct", std::to_string(linear_fit));
   RecordProperty("train_fit_pct", std::to_string(tr.fit_pct));
   RecordProperty("validation_fit_pct", std::to_string(va.fit_pct));
@@ -38,7 +39,8 @@ TEST(NarxTraining, B2_B3_B5_SyntheticControlUnit) {
   EXPECT_DOUBLE_EQ(tr.fit_pct, s.free_run_fit_pct);
 
   // B5: the exported model re-simulates bit for bit.
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_narx_b5_" + std::to_string(::getpid()) + ".narx")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_narx_b5_" + std::to_string(::getpid()) + ".narx")).string();
   SaveNarxModel(m, path);
   const NarxModel back = LoadNarxModel(path);
   std::filesystem::remove(path);

@@ -52,7 +52,8 @@ TEST(ResultValidity, HardStopInBackwardModeIsRightAndAgreesWithForward) {
   EXPECT_TRUE(b["valid"].get<bool>());
   EXPECT_LT(b["energy_balance_residual"].get<double>(), 1e-12);
   EXPECT_EQ(b["friction_limit_steps"].get<long long>(), 0);
-  for (const char* loss : {"motor", "inverter", "gear", "battery", "brake"}) EXPECT_GE(b["losses_j"][loss].get<double>(), 0.0) << loss;
+  for (const char* loss : {"motor", "inverter", "gear", "battery", "brake"})
+    EXPECT_GE(b["losses_j"][loss].get<double>(), 0.0) << loss;
   // The wheels' work is of the order of the kinetic energy (1/2 m v² = 60 kJ) plus the road load,
   // not megajoules; backward and forward consumption within 2 % (the 3 s stop: 0.2 %).
   EXPECT_LT(b["wheel_traction_energy_j"].get<double>(), 2e5);
@@ -114,7 +115,8 @@ TEST(ResultValidity, EnergyChecksCatchEachKindOfBadBooking) {
 
 // Item 3: elevation 120 -> 1210 -> 122 m in 10 s steps at 30 km/h (an 85 degree slope).
 TEST(ResultValidity, ElevationTypoIsAGradeErrorNamingTheLine) {
-  const std::string cycle = WriteFile("elevation.csv", "time_s,speed_kmh,elevation_m\n0,30,120\n10,30,1210\n20,30,122\n30,30,122\n");
+  const std::string cycle =
+      WriteFile("elevation.csv", "time_s,speed_kmh,elevation_m\n0,30,120\n10,30,1210\n20,30,122\n30,30,122\n");
   const auto r = RunCli("replay --model street --quiet --cycle " + cycle);
   EXPECT_EQ(r.status, core::kExitBadInput) << r.out;
   EXPECT_NE(r.out.find(cycle + ":3: elevation_m: 120 -> 1210 m"), std::string::npos) << r.out;
@@ -153,7 +155,8 @@ TEST(ResultValidity, EmptyBatteryCannotStart) {
   EXPECT_NO_THROW(vehicle::RequireChargedBattery(v));
   std::ifstream in(std::string(VELBENCH_SOURCE_DIR) + "/config/vehicles/a_class_research_ev.yaml");
   std::string line, text;
-  while (std::getline(in, line)) text += (line.find("initial_soc:") != std::string::npos ? "  initial_soc: 0.005" : line) + "\n";
+  while (std::getline(in, line))
+    text += (line.find("initial_soc:") != std::string::npos ? "  initial_soc: 0.005" : line) + "\n";
   const std::string path = WriteFile("empty_battery.yaml", text);
   const auto r = RunCli("replay --model street --quiet --cycle nedc --vehicle " + path);
   EXPECT_EQ(r.status, core::kExitBadInput) << r.out;

@@ -21,7 +21,7 @@ BenchSetup DefaultSetup() {
 }
 
 RunSummary RunNamed(const std::string& name, AxleControllerKind kind, TimeSeries* series = nullptr,
-               int record_every = 10, std::uint64_t seed = 1) {
+                    int record_every = 10, std::uint64_t seed = 1) {
   const ScenarioEntry* e = FindScenario(name);
   EXPECT_NE(e, nullptr) << name;
   BenchSetup setup = DefaultSetup();
@@ -41,7 +41,10 @@ struct Window {
     int n = 0;
     for (std::size_t i = 0; i < s.rows(); ++i) {
       const double t = s.at(i, 0);
-      if (t >= t0 && t < t1) { sum += s.at(i, s.column(col)); ++n; }
+      if (t >= t0 && t < t1) {
+        sum += s.at(i, s.column(col));
+        ++n;
+      }
     }
     return n ? sum / n : NAN;
   }
@@ -70,8 +73,8 @@ TEST(Scenarios, LqiTorqueInversionPeakAndRecovery) {
 // 0.37 rad/s; the linear DC gain is 0.00725 rad/s per N·m).
 TEST(Scenarios, LqSteadyOffsetPer500Nm) {
   const RunSummary r = RunNamed("torque-inversion", AxleControllerKind::kLq);
-  EXPECT_NEAR(r.offset_before_event_rad_s, 3.6, 0.1);   // driving: faster than the reference
-  EXPECT_NEAR(r.offset_end_rad_s, -3.6, 0.1);           // braking: slower
+  EXPECT_NEAR(r.offset_before_event_rad_s, 3.6, 0.1);  // driving: faster than the reference
+  EXPECT_NEAR(r.offset_end_rad_s, -3.6, 0.1);          // braking: slower
 }
 
 // ch4b §6.2 (Figs 4.24/4.25), §12.8 and §12.10: LQ's offset follows the moment in sign and in
@@ -129,8 +132,10 @@ TEST(Scenarios, RandomDelayMonteCarlo) {
   const auto pi = RunDelaySweep(setup, TorqueInversion(), o, 200);
   double largest_stable = 0.0, smallest_unstable = 1.0;
   for (const auto& d : pi) {
-    if (d.run.stable) largest_stable = std::max(largest_stable, d.T_m_s);
-    else smallest_unstable = std::min(smallest_unstable, d.T_m_s);
+    if (d.run.stable)
+      largest_stable = std::max(largest_stable, d.T_m_s);
+    else
+      smallest_unstable = std::min(smallest_unstable, d.T_m_s);
   }
   EXPECT_LT(largest_stable, smallest_unstable) << "stability is not monotone in T_m";
   EXPECT_NEAR(0.5 * (largest_stable + smallest_unstable), 3.5e-3, 0.1e-3);
@@ -150,8 +155,8 @@ TEST(Scenarios, ParameterUncertaintyLqiRobust) {
     ASSERT_EQ(draws.size(), 91u);
     const double nominal = draws.front().run.peak_error_after_event_rad_s;
     for (const auto& d : draws) {
-      EXPECT_TRUE(d.run.stable) << control::ToString(kind) << " " << d.group << " J x" << d.J_Pt2W_scale
-                                << " K x" << d.K_Ax_scale;
+      EXPECT_TRUE(d.run.stable) << control::ToString(kind) << " " << d.group << " J x" << d.J_Pt2W_scale << " K x"
+                                << d.K_Ax_scale;
       if (kind == AxleControllerKind::kLqi) {
         EXPECT_LT(std::abs(d.run.offset_end_rad_s), 0.05);
       }
@@ -171,7 +176,8 @@ TEST(Scenarios, TwoWheelManeuver) {
   EXPECT_TRUE(RunNamed("two-wheel", AxleControllerKind::kLqi, &lqi).stable);
   // LQI |e| < 0.1 rad/s while driving at constant references (0.5 s away from mode changes).
   const Window w{lqi};
-  for (auto [t0, t1] : std::vector<std::pair<double, double>>{{7.5, 19.5}, {21.5, 29.5}, {31.5, 34.5}, {37.5, 42.5}, {45.5, 47.5}, {53.5, 64.5}}) {
+  for (auto [t0, t1] : std::vector<std::pair<double, double>>{
+           {7.5, 19.5}, {21.5, 29.5}, {31.5, 34.5}, {37.5, 42.5}, {45.5, 47.5}, {53.5, 64.5}}) {
     EXPECT_LT(w.MaxAbs("e_left_rad_s", t0, t1), 0.1) << t0;
     EXPECT_LT(w.MaxAbs("e_right_rad_s", t0, t1), 0.1) << t0;
   }

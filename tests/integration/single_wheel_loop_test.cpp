@@ -19,7 +19,8 @@ control::PlantModel DesignModel() {
 
 std::unique_ptr<control::SpeedController> Make(control::ControllerKind kind, double step) {
   switch (kind) {
-    case control::ControllerKind::kPi: return std::make_unique<control::PiSpeedController>(control::PiGains{}, step);
+    case control::ControllerKind::kPi:
+      return std::make_unique<control::PiSpeedController>(control::PiGains{}, step);
     case control::ControllerKind::kLq:
       return std::make_unique<control::LqSpeedController>(DesignModel(), control::PublishedLq(), step);
     case control::ControllerKind::kLqi:

@@ -88,7 +88,8 @@ TEST(StreetModel, FixedStepAgreesWithArkodeAndConverges) {
 // combined figure, 19.4 kWh/100 km with 16-inch wheels (Nissan Austria, via pushevs.com,
 // 2018-01-11; plug-to-wheel). The dissertation's research vehicle has no published WLTP figure.
 TEST(StreetModel, LeafConsumptionWithinTenPercentOfPublishedWltp) {
-  const StreetSummary s = StreetModel(Vehicle("nissan_leaf_40kwh"), StreetOptions{}).Run(io::LoadDriveCycle("wltc_class3b"));
+  const StreetSummary s =
+      StreetModel(Vehicle("nissan_leaf_40kwh"), StreetOptions{}).Run(io::LoadDriveCycle("wltc_class3b"));
   EXPECT_NEAR(s.consumption_wh_per_km, 194.0, 19.4);
 }
 
@@ -105,7 +106,8 @@ TEST(VehicleConfig, BadValuesNameFileLineAndKey) {
     }
     text += line + "\n";
   }
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_vehicle_" + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_vehicle_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << text;
   try {
     io::LoadVehicleConfig(path);

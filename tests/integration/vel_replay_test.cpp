@@ -26,7 +26,9 @@ std::string Source(const std::string& relative) { return std::string(VELBENCH_SO
 scenario::BenchSetup DefaultSetup() {
   return scenario::BenchSetup::FromConfig(io::LoadBenchConfig(Source("config/bench/default.yaml")));
 }
-vehicle::VehicleParams DefaultVehicle() { return io::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")); }
+vehicle::VehicleParams DefaultVehicle() {
+  return io::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml"));
+}
 
 VelReplayResult RunShort() {
   const auto vehicle = DefaultVehicle();
@@ -86,7 +88,8 @@ TEST(VelReplay, Level2Wltc3bAgainstTheDissertation) {
 TEST(VelReplay, Level3Wltc3bWithTheNarxPowertrain) {
   const auto vehicle = DefaultVehicle();
   NarxMotorModel narx(narx::LoadNarxModel(Source("config/narx/virtual_vcu.narx")));
-  const auto refs = StreetReferences(vehicle, io::LoadDriveCycle("wltc_class3b"), 1e-3, nullptr, nullptr, nullptr, &narx);
+  const auto refs =
+      StreetReferences(vehicle, io::LoadDriveCycle("wltc_class3b"), 1e-3, nullptr, nullptr, nullptr, &narx);
   EXPECT_EQ(refs.level, 3);
   const VelReplayResult r = RunVelReplay(DefaultSetup(), vehicle, refs, {});
   EXPECT_FALSE(r.tripped) << r.trip_reason;
@@ -110,7 +113,9 @@ TEST(VelReplay, BrakedStandstillStaysAtRestWithoutDeadTimes) {
   const auto cycle = io::LoadDriveCycle("wltc_class3b").Truncated(120.0, "wltc3b_120s");
   const VelReplayResult r = RunVelReplay(setup, vehicle, StreetReferences(vehicle, cycle, 1e-3, nullptr), {});
   const auto& c = r.series.columns;
-  auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin()); };
+  auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
+  };
   const std::size_t t = column("t_s"), v = column("speed_m_s"), w = column("w_hub_fl_rad_s"),
                     drive = column("M_drive_bench_nm");
   for (const std::size_t i : {t, v, w, drive}) ASSERT_LT(i, c.size()) << "series column missing";
@@ -142,7 +147,8 @@ TEST(VelReplay, Level1ReplaysLevel2ReferencesIdentically) {
   const auto setup = DefaultSetup();
   const auto cycle = io::LoadDriveCycle("wltc_class3b").Truncated(60.0, "wltc3b_60s");
   const BenchReferences street = StreetReferences(vehicle, cycle, 1e-3, nullptr);
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_l1_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_l1_" + std::to_string(::getpid()) + ".csv")).string();
   {
     io::CsvWriter csv(path, {"t_s", "omega_ref_fl_rad_s", "omega_ref_fr_rad_s", "drive_moment_ref_nm", "pedal_pct",
                              "brake_moment_nm", "speed_m_s"});

@@ -22,9 +22,8 @@ TEST(ArkodeIntegrator, ImplicitHandlesStiffSystem) {
   opt.relative_tolerance = 1e-8;
   opt.absolute_tolerance = 1e-10;
   // x' = -1e6 (x - cos t): stiff; x tracks cos t closely.
-  ArkodeIntegrator ode(1, [](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-    dx(0) = -1e6 * (x(0) - std::cos(t));
-  }, opt);
+  ArkodeIntegrator ode(
+      1, [](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { dx(0) = -1e6 * (x(0) - std::cos(t)); }, opt);
   ode.Reset(0.0, Eigen::VectorXd::Constant(1, 1.0));
   const Eigen::VectorXd x = ode.AdvanceTo(2.0);
   EXPECT_NEAR(x(0), std::cos(2.0) + std::sin(2.0) * 1e-6, 1e-7);

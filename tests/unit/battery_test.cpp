@@ -198,15 +198,16 @@ TEST(BatteryStepCurrent, BranchFollowsTheFilteredCurrent) {
   BatteryStep s = battery.StepCurrent(-30.0, 1.0);
   for (int k = 0; k < 120; ++k) s = battery.StepCurrent(-30.0, 1.0);
   const BatteryStep now = battery.StepCurrent(0.0, 0.0);
-  EXPECT_DOUBLE_EQ(now.ocv_v, p.cells_series * Battery::OcvChargeCell(p, battery.soc(), battery.temperature_K() - 273.15));
+  EXPECT_DOUBLE_EQ(now.ocv_v,
+                   p.cells_series * Battery::OcvChargeCell(p, battery.soc(), battery.temperature_K() - 273.15));
 }
 
 // spec ch2 §11.8 (2.77): the exact exponential update makes the RC response independent of the
 // step size for a held current (only the slow SOC/temperature drift of the parameters differs).
 TEST(BatteryStepCurrent, RcResponseIndependentOfStepSize) {
   Battery coarse(BatteryParams{}, 0.6, kRoomK), fine(BatteryParams{}, 0.6, kRoomK);
-  for (int k = 0; k < 600; ++k) coarse.StepCurrent(60.0, 0.1);    // 60 s at 100 ms
-  for (int k = 0; k < 60000; ++k) fine.StepCurrent(60.0, 1e-3);   // 60 s at 1 ms
+  for (int k = 0; k < 600; ++k) coarse.StepCurrent(60.0, 0.1);   // 60 s at 100 ms
+  for (int k = 0; k < 60000; ++k) fine.StepCurrent(60.0, 1e-3);  // 60 s at 1 ms
   const double v_coarse = coarse.StepCurrent(60.0, 0.0).voltage_v;
   const double v_fine = fine.StepCurrent(60.0, 0.0).voltage_v;
   EXPECT_NEAR(v_coarse, v_fine, 1e-3);  // 1 mV on ~365 V

@@ -32,7 +32,8 @@ class BenchConfigTest : public ::testing::Test {
     EXPECT_TRUE(found) << match;
     path_ = (std::filesystem::temp_directory_path() /
              ("velbench_cfg_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml")).string();
+              ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml"))
+                .string();
     std::ofstream(path_) << text;
     return path_;
   }

@@ -300,8 +300,8 @@ TEST(UdpCanBus, CountsMalformedDatagramsAndKeepsReceiving) {
 TEST(UdpCanBus, BusyPortIsAClearError) {
   RawUdp holder;
   const std::string url = UdpUrl(holder.port(), holder.port() == 65535 ? 65534 : holder.port() + 1);
-  EXPECT_TRUE(Contains(OpenError(url), "udp: cannot bind 127.0.0.1:" + std::to_string(holder.port()) +
-                                           ": Address already in use"));
+  EXPECT_TRUE(Contains(OpenError(url),
+                       "udp: cannot bind 127.0.0.1:" + std::to_string(holder.port()) + ": Address already in use"));
 }
 
 TEST(UdpCanBus, RefusesFramesThatAreNotClassicCan) {
@@ -333,15 +333,17 @@ TEST(OpenCanBus, UnknownOrBadUrlsSayWhatIsWrong) {
     std::string url;
     std::string says;
   } cases[] = {
-      {"xyz:foo", "unknown CAN transport 'xyz' (known: socketcan:IFACE, udp:listen=HOST:PORT,peer=HOST:PORT, "
-                  "log:FILE[?speed=X|?fast])"},
+      {"xyz:foo",
+       "unknown CAN transport 'xyz' (known: socketcan:IFACE, udp:listen=HOST:PORT,peer=HOST:PORT, "
+       "log:FILE[?speed=X|?fast])"},
       {"vcan0", "unknown CAN transport 'vcan0'"},
       {"", "empty URL"},
       {"udp:listen=127.0.0.1:5001", "udp: missing 'peer=HOST:PORT' (syntax: udp:listen=HOST:PORT,peer=HOST:PORT)"},
       {"udp:peer=127.0.0.1:5001", "udp: missing 'listen=HOST:PORT'"},
       {"udp:listen=127.0.0.1:5001,peer=127.0.0.1:5002,rate=5", "udp: unknown key 'rate' (known: listen, peer)"},
       {"udp:listen=127.0.0.1:5001,listen=127.0.0.1:5003", "udp: 'listen' given twice"},
-      {"udp:listen=127.0.0.1:70000,peer=127.0.0.1:5002", "'listen=127.0.0.1:70000': port '70000' is not a number in 1..65535"},
+      {"udp:listen=127.0.0.1:70000,peer=127.0.0.1:5002",
+       "'listen=127.0.0.1:70000': port '70000' is not a number in 1..65535"},
       {"udp:listen=127.0.0.1:0,peer=127.0.0.1:5002", "port '0' is not a number in 1..65535"},
       {"udp:listen=127.0.0.1:50x1,peer=127.0.0.1:5002", "port '50x1'"},
       {"udp:listen=127.0.0.1,peer=127.0.0.1:5002", "'listen=127.0.0.1': expected HOST:PORT"},
@@ -437,7 +439,7 @@ TEST_F(LogCanBusTest, SpeedScalesTheWaitNotTheFrameTimes) {
   ASSERT_EQ(bus->Receive(rx, 4, 0.5), 1);
   const double elapsed = MonotonicSeconds() - opened;
   EXPECT_NEAR(rx[0].time_s, 0.3, 1e-6);  // the log's time, relative to its first frame
-  EXPECT_GE(elapsed, 0.1);                // 0.3 s of log at speed 3
+  EXPECT_GE(elapsed, 0.1);               // 0.3 s of log at speed 3
   EXPECT_LT(elapsed, 0.25);
   EXPECT_TRUE(bus->at_end());
 }
@@ -543,7 +545,8 @@ TEST(SocketCanBus, RoundTripOnVcan0) {
     GTEST_SKIP() << e.what();
   }
   // Raw sockets on one interface see each other's frames (not their own).
-  const can_frame sent[] = {Frame(0x123, {1, 2, 3}), Frame(0x18FF1234 | CAN_EFF_FLAG, {}), Frame(0x7FF, {9, 8, 7, 6, 5, 4, 3, 2})};
+  const can_frame sent[] = {Frame(0x123, {1, 2, 3}), Frame(0x18FF1234 | CAN_EFF_FLAG, {}),
+                            Frame(0x7FF, {9, 8, 7, 6, 5, 4, 3, 2})};
   for (const can_frame& f : sent) a->Send(f);
   const std::vector<TimedFrame> got = ReceiveFrames(*b, 3);
   ASSERT_EQ(got.size(), 3u);

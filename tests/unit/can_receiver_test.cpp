@@ -304,8 +304,9 @@ TEST_F(SignalMailboxTest, MissingNamesAreClearErrors) {
     SignalMailbox box(db_, {{"VCU_Pedal", "AccelPedalPos"}, {"VCU_Nope", "AccelPedalPos"}});
     ADD_FAILURE() << "no error";
   } catch (const SignalLookupError& e) {
-    EXPECT_TRUE(Contains(e.what(), "vehicle.dbc: no message 'VCU_Nope' for signal 'AccelPedalPos' "
-                                   "(messages: VCU_Pedal, VCU_Motor, VCU_Vehicle, SIM_Clock, BENCH_TorqueCmd)"));
+    EXPECT_TRUE(Contains(e.what(),
+                         "vehicle.dbc: no message 'VCU_Nope' for signal 'AccelPedalPos' "
+                         "(messages: VCU_Pedal, VCU_Motor, VCU_Vehicle, SIM_Clock, BENCH_TorqueCmd)"));
     EXPECT_EQ(e.name().message, "VCU_Nope");
     EXPECT_EQ(e.source(), db_.source);
   }
@@ -313,7 +314,8 @@ TEST_F(SignalMailboxTest, MissingNamesAreClearErrors) {
     SignalMailbox box(db_, {{"VCU_Pedal", "AccelPedal"}});
     ADD_FAILURE() << "no error";
   } catch (const SignalLookupError& e) {
-    EXPECT_TRUE(Contains(e.what(), "message 'VCU_Pedal' has no signal 'AccelPedal' (signals: AccelPedalPos, BrakePressure)"));
+    EXPECT_TRUE(
+        Contains(e.what(), "message 'VCU_Pedal' has no signal 'AccelPedal' (signals: AccelPedalPos, BrakePressure)"));
   }
 }
 

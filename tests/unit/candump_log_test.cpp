@@ -28,11 +28,10 @@ class CandumpLogTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text) {
-    const std::string path =
-        (std::filesystem::temp_directory_path() /
-         ("velbench_candump_" + std::to_string(::getpid()) + "_" +
-          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
-            .string();
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("velbench_candump_" + std::to_string(::getpid()) + "_" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
+                                 .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;
@@ -42,16 +41,16 @@ class CandumpLogTest : public ::testing::Test {
 };
 
 TEST_F(CandumpLogTest, ReadsEveryFrameForm) {
-  const CandumpReadResult r = ReadCandumpLog(Write(
-      "(1700000000.123456) can0 123#DEADBEEF\n"
-      "(1700000000.223456) can0 18FF1234#0102\r\n"  // CRLF
-      "\n"
-      "(1700000000.323456) can0 7FF#\n"
-      "(1700000000.423456) can0 123#R\n"
-      "(1700000000.523456) can0 00000123#R4\n"
-      "(1700000000.623456) can1 0a1#11.22.33\n"  // lower-case hex, '.' separators
-      "(1700000000.723456) can0 100#1122334455667788 T\n"  // candump -x direction marker
-      "  (1700000000.823456)\tcan0\t000#00  \n"));
+  const CandumpReadResult r =
+      ReadCandumpLog(Write("(1700000000.123456) can0 123#DEADBEEF\n"
+                           "(1700000000.223456) can0 18FF1234#0102\r\n"  // CRLF
+                           "\n"
+                           "(1700000000.323456) can0 7FF#\n"
+                           "(1700000000.423456) can0 123#R\n"
+                           "(1700000000.523456) can0 00000123#R4\n"
+                           "(1700000000.623456) can1 0a1#11.22.33\n"            // lower-case hex, '.' separators
+                           "(1700000000.723456) can0 100#1122334455667788 T\n"  // candump -x direction marker
+                           "  (1700000000.823456)\tcan0\t000#00  \n"));
   EXPECT_EQ(r.malformed_lines, 0) << (r.malformed.empty() ? "" : r.malformed[0].reason);
   EXPECT_EQ(r.fd_frames, 0);
   ASSERT_EQ(r.frames.size(), 8u);
@@ -87,34 +86,39 @@ TEST_F(CandumpLogTest, ReadsEveryFrameForm) {
 }
 
 TEST_F(CandumpLogTest, MalformedLinesAreCountedWithTheirLineAndTheRestIsRead) {
-  const CandumpReadResult r = ReadCandumpLog(Write(
-      "(1.000000) can0 100#01\n"              // 1 good
-      "garbage\n"                              // 2
-      "(abc) can0 100#01\n"                    // 3
-      "(2.000000) can0 1000#01\n"              // 4 four-digit id
-      "(3.000000) can0 100#012\n"              // 5 odd digits
-      "(4.000000) can0 100#0G\n"               // 6 not hex
-      "(5.000000) can0 800#01\n"               // 7 beyond 11 bits
-      "(6.000000) can0 100#010203040506070809\n"  // 8 nine bytes
-      "(7.000000) can0 100#01\n"              // 9 good
-      "(8.000000) can0\n"                      // 10 no frame
-      "(9.000000)can0 100#01\n"                // 11 no blank
-      "(10.000000) can0 20000004#0000000000000000\n"  // 12 error frame
-      "(11.000000) can0 100#R9\n"              // 13 remote DLC > 8
-      "(12.000000) can0 100#01 extra\n"        // 14 trailing text
-      "(13.000000 can0 100#01\n"               // 15 no ')'
-      "(14.000000) can0 100#01\n"));          // 16 good
+  const CandumpReadResult r =
+      ReadCandumpLog(Write("(1.000000) can0 100#01\n"                      // 1 good
+                           "garbage\n"                                     // 2
+                           "(abc) can0 100#01\n"                           // 3
+                           "(2.000000) can0 1000#01\n"                     // 4 four-digit id
+                           "(3.000000) can0 100#012\n"                     // 5 odd digits
+                           "(4.000000) can0 100#0G\n"                      // 6 not hex
+                           "(5.000000) can0 800#01\n"                      // 7 beyond 11 bits
+                           "(6.000000) can0 100#010203040506070809\n"      // 8 nine bytes
+                           "(7.000000) can0 100#01\n"                      // 9 good
+                           "(8.000000) can0\n"                             // 10 no frame
+                           "(9.000000)can0 100#01\n"                       // 11 no blank
+                           "(10.000000) can0 20000004#0000000000000000\n"  // 12 error frame
+                           "(11.000000) can0 100#R9\n"                     // 13 remote DLC > 8
+                           "(12.000000) can0 100#01 extra\n"               // 14 trailing text
+                           "(13.000000 can0 100#01\n"                      // 15 no ')'
+                           "(14.000000) can0 100#01\n"));                  // 16 good
   ASSERT_EQ(r.frames.size(), 3u);
   EXPECT_EQ(r.frames[0].time_s, 1.0);
   EXPECT_EQ(r.frames[1].time_s, 7.0);
   EXPECT_EQ(r.frames[2].time_s, 14.0);
   EXPECT_EQ(r.malformed_lines, 13);
   ASSERT_EQ(r.malformed.size(), kCandumpReportedMalformed);
-  const std::vector<std::pair<int, std::string>> want = {
-      {2, "expected '(<time>)'"}, {3, "time 'abc' is not a number"}, {4, "3 hex digits (11-bit) or 8"},
-      {5, "odd number of hex digits"}, {6, "'G' in the data"}, {7, "above 7FF"},
-      {8, "more than 8 data bytes"}, {10, "no frame after the interface"}, {11, "expected a blank"},
-      {12, "error frame"}};
+  const std::vector<std::pair<int, std::string>> want = {{2, "expected '(<time>)'"},
+                                                         {3, "time 'abc' is not a number"},
+                                                         {4, "3 hex digits (11-bit) or 8"},
+                                                         {5, "odd number of hex digits"},
+                                                         {6, "'G' in the data"},
+                                                         {7, "above 7FF"},
+                                                         {8, "more than 8 data bytes"},
+                                                         {10, "no frame after the interface"},
+                                                         {11, "expected a blank"},
+                                                         {12, "error frame"}};
   for (std::size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(r.malformed[i].line, want[i].first) << r.malformed[i].reason;
     EXPECT_NE(r.malformed[i].reason.find(want[i].second), std::string::npos)
@@ -137,11 +141,13 @@ TEST_F(CandumpLogTest, AllMalformedLinesAreCountedButOnlyTheFirstKept) {
 }
 
 TEST_F(CandumpLogTest, FdFramesAreCountedNotRead) {
-  const CandumpReadResult r = ReadCandumpLog(Write(
-      "(1.0) can0 123##1DEADBEEF\n"
-      "(1.1) can0 123##0" + std::string(128, 'A') + "\n"  // 64 bytes
-      "(1.2) can0 123##\n"                                 // no flags: malformed
-      "(1.3) can0 123#DEADBEEF\n"));
+  const CandumpReadResult r =
+      ReadCandumpLog(Write("(1.0) can0 123##1DEADBEEF\n"
+                           "(1.1) can0 123##0" +
+                           std::string(128, 'A') +
+                           "\n"                  // 64 bytes
+                           "(1.2) can0 123##\n"  // no flags: malformed
+                           "(1.3) can0 123#DEADBEEF\n"));
   EXPECT_EQ(r.fd_frames, 2);
   EXPECT_EQ(r.malformed_lines, 1);
   ASSERT_EQ(r.malformed.size(), 1u);

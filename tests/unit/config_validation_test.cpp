@@ -48,9 +48,8 @@ int LineOf(const std::string& text, const std::string& needle) {
 class ConfigValidationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("velbench_cfgval_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("velbench_cfgval_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -139,17 +138,18 @@ TEST_F(ConfigValidationTest, CellsSeriesBeyondIntIsRejectedNotWrapped) {
 
 TEST_F(ConfigValidationTest, DaemonPriorityAndCatchUpBeyondTheirRanges) {
   const std::string prio = Write("prio.yaml", "realtime:\n  priority: 4294967295\n");
-  ExpectError([&] { daemon::LoadDaemonConfig(prio); }, prio, 2, "realtime.priority", "must be in [0, 99] (got 4294967295)");
+  ExpectError([&] { daemon::LoadDaemonConfig(prio); }, prio, 2, "realtime.priority",
+              "must be in [0, 99] (got 4294967295)");
   const std::string catch_up = Write("catch.yaml", "realtime:\n  overrun: catch_up\n  max_catch_up: 2147483648\n");
-  ExpectError([&] { daemon::LoadDaemonConfig(catch_up); }, catch_up, 3, "realtime.max_catch_up",
-              "(got 2147483648)");
+  ExpectError([&] { daemon::LoadDaemonConfig(catch_up); }, catch_up, 3, "realtime.max_catch_up", "(got 2147483648)");
 }
 
 TEST_F(ConfigValidationTest, IntegerTooLargeForSixtyFourBitsIsAnError) {
-  const std::string text = Replace(Bench(), "encoder_counts_per_rev: 2097152", "encoder_counts_per_rev: 99999999999999999999");
+  const std::string text =
+      Replace(Bench(), "encoder_counts_per_rev: 2097152", "encoder_counts_per_rev: 99999999999999999999");
   const std::string path = Write("enc.yaml", text);
-  ExpectError([&] { LoadBenchConfig(path); }, path, LineOf(text, "encoder_counts_per_rev"), "sensor.encoder_counts_per_rev",
-              "expected an integer");
+  ExpectError([&] { LoadBenchConfig(path); }, path, LineOf(text, "encoder_counts_per_rev"),
+              "sensor.encoder_counts_per_rev", "expected an integer");
 }
 
 // --- Item 11: relative paths resolve against the folder of the file that names them.
@@ -158,7 +158,8 @@ TEST_F(ConfigValidationTest, DaemonPathsResolveAgainstTheDaemonFilesFolder) {
   const std::string bench = Write("site/bench/mine.yaml", Bench());
   Write("site/can/mine.dbc", Slurp(testing::SourcePath("config/can/vehicle.dbc")));
   const std::string vehicle = Write("site/car.yaml", Vehicle());
-  const std::string path = Write("site/daemon.yaml", "bench: bench/mine.yaml\nvehicle: car.yaml\ncan: {dbc: can/mine.dbc}\n");
+  const std::string path =
+      Write("site/daemon.yaml", "bench: bench/mine.yaml\nvehicle: car.yaml\ncan: {dbc: can/mine.dbc}\n");
   const daemon::DaemonConfig c = daemon::LoadDaemonConfig(path);
   EXPECT_TRUE(fs::equivalent(c.bench_config, bench)) << c.bench_config;
   EXPECT_TRUE(fs::equivalent(c.vehicle, vehicle)) << c.vehicle;
@@ -214,30 +215,38 @@ TEST_P(ConfigRangeTest, AbsurdValueNamesFileLineKeyAndRange) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Issue14, ConfigRangeTest,
-    ::testing::Values(
-        OutOfRange{"bench", "J_W_kgm2: 0.1243 ", "J_W_kgm2: 1e308 ", "plant.J_W_kgm2", "must be in [0.001, 100] (got 1e+308)"},
-        OutOfRange{"bench", "J_W_kgm2: 0.1243 ", "J_W_kgm2: 1e-300 ", "plant.J_W_kgm2", "must be in [0.001, 100] (got 1e-300)"},
-        OutOfRange{"bench", "T_m_s: 7.0e-4 ", "T_m_s: 1e6 ", "sensor.T_m_s", "must be in [0, 0.1] (got 1e+06)"},
-        OutOfRange{"bench", "T_d_s: 2.0e-4 ", "T_d_s: -1e-3 ", "drive.T_d_s", "must be >= 0, in [0, 0.1] (got -0.001)"},
-        OutOfRange{"bench", "step_s: 1.0e-4 ", "step_s: 1e-300 ", "step_s", "must be in [1e-06, 0.01]"},
-        OutOfRange{"bench", "ramp_nm_per_s: 25000", "ramp_nm_per_s: 1e308", "safety.ramp_nm_per_s", "must be in [1, 1e+08]"},
-        OutOfRange{"bench", "R: 1500}             # eq. 4.18", "R: 1e300}", "control.lq.R", "must be in [1e-09, 1e+15]"},
-        OutOfRange{"bench", "K_LQ: [250.75,", "K_LQ: [1e300,", "control.fixed.K_LQ", "list entry 1 must be in [-1e+09, 1e+09]"},
-        OutOfRange{"vehicle", "mass_kg: 1528", "mass_kg: 1e308", "body.mass_kg", "must be in [100, 100000] (got 1e+308)"},
-        OutOfRange{"vehicle", "wheel_radius_m: 0.31", "wheel_radius_m: 1e-300", "driveline.wheel_radius_m",
-                   "must be in [0.05, 2] (got 1e-300)"},
-        OutOfRange{"vehicle", "cg_to_front_m: 1.47", "cg_to_front_m: 1e6", "body.cg_to_front_m",
-                   "must be in [0.01, 2.59] (got 1e+06)"},
-        OutOfRange{"vehicle", "initial_soc: 0.9", "initial_soc: 1e-300", "battery.initial_soc", "must be in [0.001, 1]"},
-        OutOfRange{"vehicle", "gear_efficiency: 0.97", "gear_efficiency: 1.5", "powertrain.gear_efficiency",
-                   "must be in [0.1, 1] (got 1.5)"}),
-    [](const ::testing::TestParamInfo<OutOfRange>& param) {
-      std::string name = std::to_string(param.index) + "_" + param.param.key;
-      for (char& ch : name) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Issue14, ConfigRangeTest,
+                         ::testing::Values(OutOfRange{"bench", "J_W_kgm2: 0.1243 ", "J_W_kgm2: 1e308 ",
+                                                      "plant.J_W_kgm2", "must be in [0.001, 100] (got 1e+308)"},
+                                           OutOfRange{"bench", "J_W_kgm2: 0.1243 ", "J_W_kgm2: 1e-300 ",
+                                                      "plant.J_W_kgm2", "must be in [0.001, 100] (got 1e-300)"},
+                                           OutOfRange{"bench", "T_m_s: 7.0e-4 ", "T_m_s: 1e6 ", "sensor.T_m_s",
+                                                      "must be in [0, 0.1] (got 1e+06)"},
+                                           OutOfRange{"bench", "T_d_s: 2.0e-4 ", "T_d_s: -1e-3 ", "drive.T_d_s",
+                                                      "must be >= 0, in [0, 0.1] (got -0.001)"},
+                                           OutOfRange{"bench", "step_s: 1.0e-4 ", "step_s: 1e-300 ", "step_s",
+                                                      "must be in [1e-06, 0.01]"},
+                                           OutOfRange{"bench", "ramp_nm_per_s: 25000", "ramp_nm_per_s: 1e308",
+                                                      "safety.ramp_nm_per_s", "must be in [1, 1e+08]"},
+                                           OutOfRange{"bench", "R: 1500}             # eq. 4.18", "R: 1e300}",
+                                                      "control.lq.R", "must be in [1e-09, 1e+15]"},
+                                           OutOfRange{"bench", "K_LQ: [250.75,", "K_LQ: [1e300,", "control.fixed.K_LQ",
+                                                      "list entry 1 must be in [-1e+09, 1e+09]"},
+                                           OutOfRange{"vehicle", "mass_kg: 1528", "mass_kg: 1e308", "body.mass_kg",
+                                                      "must be in [100, 100000] (got 1e+308)"},
+                                           OutOfRange{"vehicle", "wheel_radius_m: 0.31", "wheel_radius_m: 1e-300",
+                                                      "driveline.wheel_radius_m", "must be in [0.05, 2] (got 1e-300)"},
+                                           OutOfRange{"vehicle", "cg_to_front_m: 1.47", "cg_to_front_m: 1e6",
+                                                      "body.cg_to_front_m", "must be in [0.01, 2.59] (got 1e+06)"},
+                                           OutOfRange{"vehicle", "initial_soc: 0.9", "initial_soc: 1e-300",
+                                                      "battery.initial_soc", "must be in [0.001, 1]"},
+                                           OutOfRange{"vehicle", "gear_efficiency: 0.97", "gear_efficiency: 1.5",
+                                                      "powertrain.gear_efficiency", "must be in [0.1, 1] (got 1.5)"}),
+                         [](const ::testing::TestParamInfo<OutOfRange>& param) {
+                           std::string name = std::to_string(param.index) + "_" + param.param.key;
+                           for (char& ch : name) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+                           return name;
+                         });
 
 TEST_F(ConfigValidationTest, DaemonNumbersHaveRanges) {
   const std::string period = Write("period.yaml", "realtime:\n  period_s: 1e6\n");
@@ -279,7 +288,8 @@ TEST_F(ConfigValidationTest, FailedDesignNamesStepAndParameters) {
 TEST_F(ConfigValidationTest, ComplexKeyIsAConfigErrorWithItsLine) {
   const std::string text = Bench() + "? [a, b]\n: 1\n";
   const std::string path = Write("complex.yaml", text);
-  ExpectError([&] { LoadBenchConfig(path); }, path, LineOf(text, "? [a, b]"), "(top level)", "a key must be a plain name");
+  ExpectError([&] { LoadBenchConfig(path); }, path, LineOf(text, "? [a, b]"), "(top level)",
+              "a key must be a plain name");
   const std::string nested = Write("nested.yaml", "realtime:\n  ? {a: 1}\n  : 2\n");
   ExpectError([&] { daemon::LoadDaemonConfig(nested); }, nested, 2, "realtime", "a key must be a plain name");
 }

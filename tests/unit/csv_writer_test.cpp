@@ -18,7 +18,8 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(CsvWriter, WritesShortestRoundTripNumbersAndRenamesOnCommit) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_csv_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_csv_" + std::to_string(::getpid()) + ".csv")).string();
   {
     CsvWriter csv(path, {"a", "b"});
     csv.Row({0.1, -2.5e-7});
@@ -33,7 +34,8 @@ TEST(CsvWriter, WritesShortestRoundTripNumbersAndRenamesOnCommit) {
 }
 
 TEST(CsvWriter, AbandonedWriterLeavesOnlyCompleteLines) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_csv2_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_csv2_" + std::to_string(::getpid()) + ".csv")).string();
   {
     CsvWriter csv(path, {"x"});
     for (int i = 0; i < 100000; ++i) csv.Row({static_cast<double>(i)});
@@ -47,7 +49,8 @@ TEST(CsvWriter, AbandonedWriterLeavesOnlyCompleteLines) {
 
 TEST(CsvWriter, RejectsWrongRowWidthAndUnwritablePath) {
   EXPECT_THROW(CsvWriter("/nonexistent-dir/x.csv", {"a"}), std::runtime_error);
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_csv3_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_csv3_" + std::to_string(::getpid()) + ".csv")).string();
   CsvWriter csv(path, {"a", "b"});
   EXPECT_THROW(csv.Row({1.0}), std::invalid_argument);
   csv.Commit();

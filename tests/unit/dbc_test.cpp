@@ -63,8 +63,7 @@ double ReferenceDecode(const DbcSignal& s, const uint8_t* data) {
   return static_cast<double>(value) * s.factor + s.offset;
 }
 
-DbcSignal MakeSignal(int start, int length, ByteOrder order, bool is_signed, double factor = 1.0,
-                     double offset = 0.0) {
+DbcSignal MakeSignal(int start, int length, ByteOrder order, bool is_signed, double factor = 1.0, double offset = 0.0) {
   DbcSignal s;
   s.name = "S";
   s.start_bit = start;
@@ -247,8 +246,8 @@ TEST(DbcTest, RandomShapesMatchTheBitByBitReference) {
     for (auto& byte : data) {
       byte = static_cast<uint8_t>(rng());
     }
-    SCOPED_TRACE(std::to_string(start) + "|" + std::to_string(length) +
-                 (order == ByteOrder::kIntel ? "@1" : "@0") + (is_signed ? "-" : "+"));
+    SCOPED_TRACE(std::to_string(start) + "|" + std::to_string(length) + (order == ByteOrder::kIntel ? "@1" : "@0") +
+                 (is_signed ? "-" : "+"));
     int max_bit = 0;
     for (const int b : bits) {
       max_bit = std::max(max_bit, b);
@@ -380,14 +379,14 @@ TEST(DbcTest, ToleratesTheSectionsItDoesNotRead) {
       "BS_:\r\n"
       "BU_: ECU BENCH\r\n"
       "VAL_TABLE_ States 1 \"On\" 0 \"Off\" ;\r\n"
-      "BO_ 291 Alpha: 8 ECU\r\n"                                           // line 11
+      "BO_ 291 Alpha: 8 ECU\r\n"  // line 11
       " SG_ Mux M : 0|8@1+ (1,0) [0|255] \"\" BENCH\r\n"
       " SG_ A0 m0 : 8|16@1- (0.5,-1) [-100|100] \"N m\" BENCH,ECU\r\n"
-      "\r\n"                                                               // a blank line does not end it
+      "\r\n"  // a blank line does not end it
       " SG_ A1 m1 : 23|16@0+ (1E-002,+0) [0|655.35] \"rad/s\" BENCH ECU\r\n"
       " SG_ X m2M : 40|4@1+ (1,0) [0|0] \"\" Vector__XXX\r\n"
       "\r\n"
-      "BO_ 2147484160 Beta: 2 BENCH\r\n"                                   // line 18: 0x80000200
+      "BO_ 2147484160 Beta: 2 BENCH\r\n"  // line 18: 0x80000200
       "\tSG_ B\t:\t0|12@1+\t(1,0)\t[0|4095]\t\"\"\tECU\r\n"
       "BO_TX_BU_ 291 : ECU,BENCH;\r\n"
       "CM_ \"A comment over lines that look like statements:\r\n"
@@ -401,7 +400,7 @@ TEST(DbcTest, ToleratesTheSectionsItDoesNotRead) {
       "BO_ 3221225472 VECTOR__INDEPENDENT_SIG_MSG: 0 Vector__XXX\r\n"
       " SG_ Orphan : 0|8@1+ (1,0) [0|0] \"\" Vector__XXX\r\n"
       "\r\n"
-      "BO_ 1 Gamma : 1 ECU\r\n"                                             // line 32
+      "BO_ 1 Gamma : 1 ECU\r\n"  // line 32
       " SG_ G : 7|8@0- (1,0) [0|0] \"\" BENCH\r\n";
   const DbcDatabase db = ParseDbc(text, "test.dbc");
   ASSERT_EQ(db.messages.size(), 3u);
@@ -470,14 +469,14 @@ TEST(DbcTest, MalformedSignalLines) {
 TEST(DbcTest, SignalOutsideAMessage) {
   ExpectDbcError("VERSION \"\"\n\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n", 3, {"SG_ outside a message"});
   // Another statement between the BO_ and the SG_ ends the message.
-  ExpectDbcError("BO_ 256 Msg: 8 ECU\n SG_ A : 0|8@1+ (1,0) [0|1] \"\" X\nCM_ \"x\";\n"
-                 " SG_ B : 8|8@1+ (1,0) [0|1] \"\" X\n",
-                 4, {"SG_ outside a message"});
+  ExpectDbcError(
+      "BO_ 256 Msg: 8 ECU\n SG_ A : 0|8@1+ (1,0) [0|1] \"\" X\nCM_ \"x\";\n"
+      " SG_ B : 8|8@1+ (1,0) [0|1] \"\" X\n",
+      4, {"SG_ outside a message"});
 }
 
 TEST(DbcTest, SignalMustFitInTheDlc) {
-  ExpectDbcError("BO_ 256 Msg: 8 ECU\n SG_ S : 60|8@1+ (1,0) [0|1] \"\" X\n", 2,
-                 {"'S'", "needs 9 bytes", "DLC 8"});
+  ExpectDbcError("BO_ 256 Msg: 8 ECU\n SG_ S : 60|8@1+ (1,0) [0|1] \"\" X\n", 2, {"'S'", "needs 9 bytes", "DLC 8"});
   ExpectDbcError("BO_ 256 Msg: 1 ECU\n SG_ S : 7|16@0+ (1,0) [0|1] \"\" X\n", 2,
                  {"Motorola", "needs 2 bytes", "DLC 1"});
   ExpectDbcError("BO_ 256 Msg: 2 ECU\n SG_ S : 16|1@1+ (1,0) [0|1] \"\" X\n", 2, {"start bit 16", "outside"});
@@ -493,8 +492,9 @@ TEST(DbcTest, DuplicateNames) {
   ExpectDbcError("BO_ 256 Msg: 8 ECU\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n SG_ S : 8|8@1+ (1,0) [0|1] \"\" X\n", 3,
                  {"duplicate signal name 'S'", "'Msg'", "line 2"});
   // The same signal name in two messages is normal.
-  EXPECT_NO_THROW((void)ParseDbc("BO_ 256 A: 8 ECU\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n"
-                                 "BO_ 257 B: 8 ECU\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n"));
+  EXPECT_NO_THROW(
+      (void)ParseDbc("BO_ 256 A: 8 ECU\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n"
+                     "BO_ 257 B: 8 ECU\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n"));
 }
 
 TEST(DbcTest, FloatSignalsAndUnclosedStringsAreRejected) {

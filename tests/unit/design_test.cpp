@@ -62,8 +62,8 @@ TEST(Design, ObserverGainsMatchPublished) {
 // Table 4.4, LQ: -16.4 +- j41.9, -62.9 +- j1300, -331 (state feedback and observer alike).
 TEST(Design, LqClosedLoopPolesMatchTable44) {
   const auto model = testing::DefaultModel();
-  const std::vector<std::complex<double>> table = {{-16.4, 41.9}, {-16.4, -41.9}, {-62.9, 1300.0},
-                                                   {-62.9, -1300.0}, {-331.0, 0.0}};
+  const std::vector<std::complex<double>> table = {
+      {-16.4, 41.9}, {-16.4, -41.9}, {-62.9, 1300.0}, {-62.9, -1300.0}, {-331.0, 0.0}};
   for (const LqDesign& lq : {DesignLq(model, LqWeights{}), PublishedLq()}) {
     EXPECT_TRUE(testing::ContainsPoles(SortedEigenvalues(model.A - model.B1 * lq.K), table, 0.005));
     EXPECT_TRUE(testing::ContainsPoles(SortedEigenvalues(model.A - lq.L * model.C), table, 0.005));
@@ -77,9 +77,11 @@ TEST(Design, LqClosedLoopPolesMatchTable44) {
 // and PI (-9.53; -15.6 +- j37.2; -71.7 +- j1300; -320).
 TEST(Design, LqiAndPiClosedLoopPolesMatchTable44) {
   const auto model = testing::DefaultModel();
-  const Eigen::VectorXcd lqi = DelayFreeClosedLoopPoles(model, LoopController::Lqi(DesignLqi(model, LqiWeights{}), model));
+  const Eigen::VectorXcd lqi =
+      DelayFreeClosedLoopPoles(model, LoopController::Lqi(DesignLqi(model, LqiWeights{}), model));
   EXPECT_EQ(lqi.size(), 11);
-  EXPECT_TRUE(testing::ContainsPoles(lqi, {{-9.49, 0}, {-16.1, 41.6}, {-62.9, 1300}, {-330, 0}, {-15.0, 45.1}, {-342, 0}}, 0.01));
+  EXPECT_TRUE(testing::ContainsPoles(
+      lqi, {{-9.49, 0}, {-16.1, 41.6}, {-62.9, 1300}, {-330, 0}, {-15.0, 45.1}, {-342, 0}}, 0.01));
   const Eigen::VectorXcd pi = DelayFreeClosedLoopPoles(model, LoopController::Pi(PiGains{}));
   EXPECT_EQ(pi.size(), 6);
   EXPECT_TRUE(testing::ContainsPoles(pi, {{-9.53, 0}, {-15.6, 37.2}, {-71.7, 1300}, {-320, 0}}, 0.01));

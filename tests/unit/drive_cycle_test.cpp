@@ -40,11 +40,10 @@ class DriveCycleTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text, const std::string& suffix = "") {
-    const std::string path =
-        (std::filesystem::temp_directory_path() /
-         ("velbench_cycle_" + std::to_string(::getpid()) + "_" +
-          ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix + ".csv"))
-            .string();
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("velbench_cycle_" + std::to_string(::getpid()) + "_" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix + ".csv"))
+                                 .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;
@@ -71,16 +70,14 @@ class DriveCycleTest : public ::testing::Test {
   std::vector<std::string> files_;
 };
 
-double SumKmh(const DriveCycle& c) {
-  return std::accumulate(c.speed_mps.begin(), c.speed_mps.end(), 0.0) * 3.6;
-}
+double SumKmh(const DriveCycle& c) { return std::accumulate(c.speed_mps.begin(), c.speed_mps.end(), 0.0) * 3.6; }
 
 struct ShippedFigures {
   const char* name;
   std::size_t samples;
-  double sum_kmh;      ///< checksum of config/cycles/README.md (= the JRC wltp package's)
-  double table_km;     ///< the README table's distance, two decimals
-  double distance_m;   ///< the exact trapezoidal distance of the data
+  double sum_kmh;     ///< checksum of config/cycles/README.md (= the JRC wltp package's)
+  double table_km;    ///< the README table's distance, two decimals
+  double distance_m;  ///< the exact trapezoidal distance of the data
   double v_max_kmh;
 };
 
@@ -170,8 +167,8 @@ TEST_F(DriveCycleTest, UnknownNameListsTheShippedOnes) {
 }
 
 TEST_F(DriveCycleTest, ShippedNameHonoursTheConfigDirectory) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("velbench_nocfg_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("velbench_nocfg_" + std::to_string(::getpid()))).string();
   ::setenv("VELBENCH_CONFIG_DIR", dir.c_str(), 1);
   try {
     (void)LoadDriveCycle("nedc");
@@ -217,9 +214,9 @@ TEST_F(DriveCycleTest, TruncatedKeepsSamplesUpToTheEndInclusive) {
 
 TEST_F(DriveCycleTest, UserFileInMinutesMetresPerSecondAndPercent) {
   // Comments, blank lines, CRLF, spaces, another column order and header case are all fine.
-  const DriveCycle c = LoadDriveCycleCsv(Write(
-      "# a hill climb\r\n\r\n Speed_MPS , time_min, slope_pct\r\n0, 0, 0\r\n# at speed\r\n10,0.5,5\r\n"
-      "10,1,10\r\n"));
+  const DriveCycle c = LoadDriveCycleCsv(
+      Write("# a hill climb\r\n\r\n Speed_MPS , time_min, slope_pct\r\n0, 0, 0\r\n# at speed\r\n10,0.5,5\r\n"
+            "10,1,10\r\n"));
   EXPECT_EQ(c.time_s, (std::vector<double>{0, 30, 60}));
   EXPECT_EQ(c.speed_mps, (std::vector<double>{0, 10, 10}));
   ASSERT_EQ(c.slope_rad.size(), 3u);
@@ -237,8 +234,8 @@ TEST_F(DriveCycleTest, MilesPerHourAreConvertedExactly) {
 
 TEST_F(DriveCycleTest, ElevationBecomesTheSlopeOfEachInterval) {
   // Intervals travel 5, 10, 5 and 0 m; the last one "climbs" 0.5 m standing still.
-  const DriveCycle c = LoadDriveCycleCsv(
-      Write("time_s,speed_mps,elevation_m\n0,0,100\n1,10,100.5\n2,10,101.5\n3,0,101.5\n4,0,102\n"));
+  const DriveCycle c =
+      LoadDriveCycleCsv(Write("time_s,speed_mps,elevation_m\n0,0,100\n1,10,100.5\n2,10,101.5\n3,0,101.5\n4,0,102\n"));
   ASSERT_EQ(c.slope_rad.size(), 5u);
   EXPECT_DOUBLE_EQ(c.slope_rad[0], std::atan(0.5 / 5.0));
   EXPECT_DOUBLE_EQ(c.slope_rad[1], std::atan(1.0 / 10.0));
@@ -250,9 +247,9 @@ TEST_F(DriveCycleTest, ElevationBecomesTheSlopeOfEachInterval) {
 
 // The example of docs/drive-cycles.md.
 TEST_F(DriveCycleTest, DocumentedExampleLoads) {
-  const DriveCycle c = LoadDriveCycleCsv(Write(
-      "# hill climb for the rear axle\ntime_min,speed_kmh,elevation_m\n0,0,120.0\n0.5,30,121.5\n"
-      "1.0,50,125.0\n1.5,50,130.0\n2.0,0,131.0\n"));
+  const DriveCycle c = LoadDriveCycleCsv(
+      Write("# hill climb for the rear axle\ntime_min,speed_kmh,elevation_m\n0,0,120.0\n0.5,30,121.5\n"
+            "1.0,50,125.0\n1.5,50,130.0\n2.0,0,131.0\n"));
   EXPECT_EQ(c.time_s, (std::vector<double>{0, 30, 60, 90, 120}));
   EXPECT_DOUBLE_EQ(c.speed_mps[2], 50.0 / 3.6);
   // First interval: 0 -> 30 km/h in 30 s covers 125 m and climbs 1.5 m.
@@ -261,8 +258,8 @@ TEST_F(DriveCycleTest, DocumentedExampleLoads) {
 }
 
 TEST_F(DriveCycleTest, MissingFile) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("velbench_missing_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("velbench_missing_" + std::to_string(::getpid()) + ".csv")).string();
   try {
     (void)LoadDriveCycleCsv(path);
     FAIL() << "expected DriveCycleError";
@@ -283,9 +280,7 @@ TEST_F(DriveCycleTest, EmptyFiles) {
   ExpectError("# only a comment\n\n   \n", 0, {"empty file"});
 }
 
-TEST_F(DriveCycleTest, NoHeader) {
-  ExpectError("# data only\n0,0\n1,10\n", 2, {"no header", "time_s,speed_kmh"});
-}
+TEST_F(DriveCycleTest, NoHeader) { ExpectError("# data only\n0,0\n1,10\n", 2, {"no header", "time_s,speed_kmh"}); }
 
 TEST_F(DriveCycleTest, MissingTimeColumnSaysWhatWasFoundAndWhatIsAccepted) {
   ExpectError("t,speed_kmh\n0,0\n1,1\n", 1, {"no time column", "'t', 'speed_kmh'", "time_s, time_min"});
@@ -299,8 +294,7 @@ TEST_F(DriveCycleTest, MissingSpeedColumnSaysWhatWasFoundAndWhatIsAccepted) {
 TEST_F(DriveCycleTest, UnknownAndDuplicateColumns) {
   ExpectError("time_s,speed_kmh,slope_deg\n0,0,1\n1,1,1\n", 1, {"unknown column 'slope_deg'", "slope_pct"});
   ExpectError("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n", 1, {"'speed_kmh' and 'speed_mps'"});
-  ExpectError("time_s,speed_kmh,slope_pct,elevation_m\n0,0,0,0\n1,1,1,1\n", 1,
-              {"'slope_pct' and 'elevation_m'"});
+  ExpectError("time_s,speed_kmh,slope_pct,elevation_m\n0,0,0,0\n1,1,1,1\n", 1, {"'slope_pct' and 'elevation_m'"});
 }
 
 TEST_F(DriveCycleTest, RowWithTheWrongNumberOfCells) {

@@ -33,15 +33,16 @@ bench::ThreeMassPlant<double> Perturbed(const bench::ThreeMassPlant<double>& p) 
 
 void PrintParameters(const std::vector<FittedParameter>& ps, const std::vector<double>& truth) {
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    std::printf("  %-10s %14.6g +- %-11.3g truth %-12.6g error %+.3f %%\n", ps[i].name.c_str(), ps[i].value, ps[i].std_dev,
-                truth[i], 100.0 * (ps[i].value / truth[i] - 1.0));
+    std::printf("  %-10s %14.6g +- %-11.3g truth %-12.6g error %+.3f %%\n", ps[i].name.c_str(), ps[i].value,
+                ps[i].std_dev, truth[i], 100.0 * (ps[i].value / truth[i] - 1.0));
   }
 }
 
 std::string TempPath(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   return (std::filesystem::temp_directory_path() /
-          ("velbench_fit_" + std::to_string(::getpid()) + "_" + info->name() + "_" + name)).string();
+          ("velbench_fit_" + std::to_string(::getpid()) + "_" + info->name() + "_" + name))
+      .string();
 }
 
 TEST(PlantFit, RecoversAllSevenFromTenSecondsAtTenKilohertz) {
@@ -52,9 +53,10 @@ TEST(PlantFit, RecoversAllSevenFromTenSecondsAtTenKilohertz) {
   options.initial = Perturbed(truth);
   const PlantFitSummary s = FitPlant(log, options);
   const std::vector<double> want = {truth.J_T, truth.J_W, truth.J_Pt2W, truth.K_S, truth.D_S, truth.K_Ax, truth.D_Ax};
-  std::printf("plant fit: %d iterations, %.2f s, rmse %.4g rad/s, fit %.3f %%, free run %.4g rad/s, gap %.3g, cond %.3g\n",
-              s.solver.iterations, s.solver.wall_s, s.machine_speed.rmse, s.machine_speed.fit_percent,
-              s.free_run_rmse_rad_s, s.max_continuity_gap, s.conditioning.condition_number);
+  std::printf(
+      "plant fit: %d iterations, %.2f s, rmse %.4g rad/s, fit %.3f %%, free run %.4g rad/s, gap %.3g, cond %.3g\n",
+      s.solver.iterations, s.solver.wall_s, s.machine_speed.rmse, s.machine_speed.fit_percent, s.free_run_rmse_rad_s,
+      s.max_continuity_gap, s.conditioning.condition_number);
   PrintParameters(s.parameters, want);
   EXPECT_TRUE(s.solver.converged) << s.solver.message;
   EXPECT_FALSE(s.conditioning.ill_conditioned) << s.conditioning.warning;
@@ -65,7 +67,6 @@ TEST(PlantFit, RecoversAllSevenFromTenSecondsAtTenKilohertz) {
   }
   EXPECT_NEAR(s.noise_estimate_rad_s, synth.noise_rad_s, 0.1 * synth.noise_rad_s);
 }
-
 
 // Zero input: nothing moves, nothing can be learnt; a clear error before any optimisation.
 TEST(PlantFit, ZeroExcitationIsAnError) {

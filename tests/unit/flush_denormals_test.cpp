@@ -22,11 +22,11 @@ TEST(ScopedFlushDenormals, SubnormalsAreZeroInsideAndBackAfter) {
   ASSERT_GT(Halve(smallest_normal), 0.0) << "subnormal results must exist outside the scope";
   {
     const ScopedFlushDenormals flush;
-    EXPECT_EQ(Halve(smallest_normal), 0.0);                        // a subnormal result is flushed
-    EXPECT_EQ(Halve(1.0), 0.5);                                    // normal arithmetic unchanged
+    EXPECT_EQ(Halve(smallest_normal), 0.0);  // a subnormal result is flushed
+    EXPECT_EQ(Halve(1.0), 0.5);              // normal arithmetic unchanged
     EXPECT_EQ(Halve(std::numeric_limits<double>::max()), std::numeric_limits<double>::max() * 0.5);
   }
-  EXPECT_EQ(Halve(smallest_normal), smallest_normal / 2.0);        // the mode is restored
+  EXPECT_EQ(Halve(smallest_normal), smallest_normal / 2.0);  // the mode is restored
   EXPECT_GT(Halve(smallest_normal), 0.0);
 }
 

@@ -68,11 +68,11 @@ class InputFilesTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest runs tests in parallel).
   std::string Write(const std::string& text, const std::string& suffix) {
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("velbench_input_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                               std::to_string(files_.size()) + suffix))
-                                 .string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() /
+         ("velbench_input_" + std::to_string(::getpid()) + "_" +
+          ::testing::UnitTest::GetInstance()->current_test_info()->name() + std::to_string(files_.size()) + suffix))
+            .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;
@@ -212,7 +212,8 @@ TEST_F(InputFilesTest, ModelWithoutItsUnitsStopsTheLevel3ReferencesNamingTheFile
   replay::NarxMotorModel model = replay::LoadNarxMotorModel(path, vehicle::StreetOptions{}.load_step_s);
   const io::DriveCycle cycle = io::LoadDriveCycle("nedc").Truncated(200.0, "nedc_200s");
   try {
-    (void)replay::StreetReferences(io::LoadVehicle(io::DefaultVehiclePath()), cycle, 1e-3, nullptr, nullptr, nullptr, &model);
+    (void)replay::StreetReferences(io::LoadVehicle(io::DefaultVehiclePath()), cycle, 1e-3, nullptr, nullptr, nullptr,
+                                   &model);
     FAIL() << "the references were made";
   } catch (const narx::NarxFileError& e) {
     EXPECT_EQ(e.file(), path);
@@ -233,7 +234,8 @@ TEST_F(InputFilesTest, NarxPeriodMismatchNamesTheFileInShortestNumbers) {
     const std::string what = e.what();
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
-    EXPECT_NE(what.find("sample_period_s 1e-09 s differs from the street model's load step 0.01 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("sample_period_s 1e-09 s differs from the street model's load step 0.01 s"), std::string::npos)
+        << what;
     EXPECT_EQ(what.find("0.000000"), std::string::npos) << what;
   }
   // The shipped model runs at the load step.
@@ -243,7 +245,8 @@ TEST_F(InputFilesTest, NarxPeriodMismatchNamesTheFileInShortestNumbers) {
 // --- item 6: maneuver values beyond any car ------------------------------------------------------
 
 TEST_F(InputFilesTest, ManeuverValuesBeyondAnyCarNameTheirLine) {
-  const std::string header = "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm,brake_moment_nm,slope_pct,speed_m_s\n";
+  const std::string header =
+      "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm,brake_moment_nm,slope_pct,speed_m_s\n";
   const std::string first = "0,0,0,0,0,0,0\n";
   const struct {
     std::string row;
@@ -340,7 +343,8 @@ TEST_F(PedalCoverageTest, ALogCoveringPartOfTheManeuverWarnsWithTheCoveredRange)
   EXPECT_NE(s.coverage_warning.find("pedal log covers only 0.000..4.990 s of the maneuver's 0.000..10.000 s (49.9 %)"),
             std::string::npos)
       << s.coverage_warning;
-  EXPECT_NE(s.coverage_warning.find("501 samples after it hold its last frame's pedal"), std::string::npos) << s.coverage_warning;
+  EXPECT_NE(s.coverage_warning.find("501 samples after it hold its last frame's pedal"), std::string::npos)
+      << s.coverage_warning;
 
   // A log covering the whole maneuver gives no warning.
   io::Maneuver whole = FiveSamples(0.0);
@@ -426,13 +430,15 @@ TEST_F(InputFilesTest, AMegabyteCellIsEchoedShortenedByEveryReader) {
     ExpectShortEcho(e.what(), "drive cycle header");
   }
   try {
-    (void)io::LoadManeuverCsv(Write("t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm\n0,0,0," + kMegabyteWord + "\n", ".csv"));
+    (void)io::LoadManeuverCsv(
+        Write("t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm\n0,0,0," + kMegabyteWord + "\n", ".csv"));
     ADD_FAILURE() << "maneuver loaded";
   } catch (const io::ManeuverFileError& e) {
     ExpectShortEcho(e.what(), "maneuver");
   }
   try {
-    (void)io::LoadManeuverCsv(Write("t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm\n0,0,0,-" + kMegabyteCell + "\n", ".csv"));
+    (void)io::LoadManeuverCsv(
+        Write("t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm\n0,0,0,-" + kMegabyteCell + "\n", ".csv"));
     ADD_FAILURE() << "maneuver loaded";
   } catch (const io::ManeuverFileError& e) {
     EXPECT_LT(std::string(e.what()).size(), 600u) << "maneuver, a number out of range";

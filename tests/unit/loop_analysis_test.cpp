@@ -29,7 +29,7 @@ TEST_F(LoopAnalysisTest, PiWithDelayMarginsMatchSection72) {
   EXPECT_NEAR(r.phase_margin_omega_rad_s, 367.0, 2.0);
   EXPECT_NEAR(r.gain_margin_db, 5.7, 0.1);
   EXPECT_NEAR(r.gain_margin_omega_rad_s, 1374.0, 5.0);
-  EXPECT_GT(r.Ms, 2.0);  // "M_S > 2 with the 0.9 ms delay" (4.3.3.1)
+  EXPECT_GT(r.Ms, 2.0);                     // "M_S > 2 with the 0.9 ms delay" (4.3.3.1)
   ASSERT_EQ(r.gain_crossovers.size(), 3u);  // the 42 rad/s anti-resonance: three crossings
   EXPECT_NEAR(r.bandwidth_rad_s, 32.2, 0.3);
 }

@@ -103,14 +103,14 @@ TEST_F(ManeuverFileTest, ShippedExampleIsAGentleLaunchAndStop) {
 }
 
 TEST_F(ManeuverFileTest, ColumnsByNameInAnyOrderWithUnits) {
-  const Maneuver m = LoadManeuverCsv(Write(
-      "# logged on the proving ground\r\n"
-      "\r\n"
-      " Pedal_Pct , slope_pct, t_s, omega_ref_fr_rad_s, speed_m_s, omega_ref_fl_rad_s, brake_moment_nm\r\n"
-      "0, 0, 0.0, 0, 0, 0, 0\r\n"
-      "# a comment between rows\r\n"
-      "50, 10, 0.5, 2, 0.6, 2.5, 0\r\n"
-      "100, -5, 1.0, 4, 1.2, 4.5, 300\r\n"));
+  const Maneuver m = LoadManeuverCsv(
+      Write("# logged on the proving ground\r\n"
+            "\r\n"
+            " Pedal_Pct , slope_pct, t_s, omega_ref_fr_rad_s, speed_m_s, omega_ref_fl_rad_s, brake_moment_nm\r\n"
+            "0, 0, 0.0, 0, 0, 0, 0\r\n"
+            "# a comment between rows\r\n"
+            "50, 10, 0.5, 2, 0.6, 2.5, 0\r\n"
+            "100, -5, 1.0, 4, 1.2, 4.5, 300\r\n"));
   EXPECT_EQ(m.t_s, (std::vector<double>{0.0, 0.5, 1.0}));
   EXPECT_EQ(m.pedal, (std::vector<double>{0.0, 0.5, 1.0}));
   EXPECT_EQ(m.omega_ref_fl_rad_s, (std::vector<double>{0, 2.5, 4.5}));
@@ -150,8 +150,7 @@ TEST_F(ManeuverFileTest, NonNumericAndNonFiniteCells) {
 
 TEST_F(ManeuverFileTest, UnsortedAndDuplicateTime) {
   ExpectError(kHeader + "0,0,0,10\n0.02,1,1,20\n0.01,1,1,20\n", 4, {"unsorted time", "0.01", "0.02", "line 3"});
-  ExpectError(kHeader + "# header comment\n0,0,0,10\n0.01,1,1,20\n0.01,1,1,20\n", 5,
-              {"duplicate time 0.01", "line 4"});
+  ExpectError(kHeader + "# header comment\n0,0,0,10\n0.01,1,1,20\n0.01,1,1,20\n", 5, {"duplicate time 0.01", "line 4"});
 }
 
 TEST_F(ManeuverFileTest, GapInTime) {
@@ -201,7 +200,13 @@ class CandumpPedalTest : public ManeuverFileTest {
   static std::string PedalLine(double t_s, int raw_tenths, int dlc = 8) {
     char data[17] = {};
     const unsigned char bytes[8] = {static_cast<unsigned char>(raw_tenths & 0xFF),
-                                    static_cast<unsigned char>((raw_tenths >> 8) & 0xFF), 0, 0, 0, 0, 0, 0};
+                                    static_cast<unsigned char>((raw_tenths >> 8) & 0xFF),
+                                    0,
+                                    0,
+                                    0,
+                                    0,
+                                    0,
+                                    0};
     for (int i = 0; i < dlc; ++i) {
       std::snprintf(data + 2 * i, 3, "%02X", bytes[i]);
     }

@@ -39,7 +39,8 @@ TEST(NarxCoverage, B4_MinMaxMeanAndPercentilesOfARamp) {
   EXPECT_EQ(pedal.max, 100.0);
   EXPECT_DOUBLE_EQ(pedal.mean, 50.0);
   // 101 evenly spaced samples: the p-th percentile is p itself.
-  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k) EXPECT_NEAR(pedal.percentiles[k], kCoveragePercentiles[k], 1e-12);
+  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k)
+    EXPECT_NEAR(pedal.percentiles[k], kCoveragePercentiles[k], 1e-12);
   const SignalCoverage& me = c.signals[1];
   EXPECT_EQ(me.signal, "me_nm");
   EXPECT_EQ(me.unit, "N*m");
@@ -55,7 +56,8 @@ TEST(NarxCoverage, PercentilesInterpolateLikeNumPy) {
   const SignalCoverage pedal = ComputeCoverage(d).signals[0];
   // numpy.percentile([1, 2, 3, 4], [1, 5, 25, 50, 75, 95, 99])
   const double expected[] = {1.03, 1.15, 1.75, 2.5, 3.25, 3.85, 3.97};
-  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k) EXPECT_NEAR(pedal.percentiles[k], expected[k], 1e-12) << k;
+  for (std::size_t k = 0; k < kCoveragePercentiles.size(); ++k)
+    EXPECT_NEAR(pedal.percentiles[k], expected[k], 1e-12) << k;
   EXPECT_DOUBLE_EQ(pedal.mean, 2.5);
 }
 
@@ -96,15 +98,16 @@ TEST(NarxCoverage, BinAxisIsAnchoredAtMultiplesOfTheWidth) {
 TEST(NarxCoverage, B4_ValidationBeyondTheTrainingRangeWarnsNamingTheSignal) {
   const NarxCoverage train = ComputeCoverage(Ramp());
   NarxData validation = Ramp();
-  validation.me_nm[50] = 230.0;   // training max 200 N*m
-  validation.vx_m_s[3] = -2.0;    // training min 0 m/s
+  validation.me_nm[50] = 230.0;  // training max 200 N*m
+  validation.vx_m_s[3] = -2.0;   // training min 0 m/s
   const NarxCoverageComparison c = CompareCoverage(train, validation);
   ASSERT_EQ(c.ranges.size(), 4u);
   EXPECT_EQ(c.ranges[1].signal, "me_nm");
   EXPECT_DOUBLE_EQ(c.ranges[1].above, 30.0);
   EXPECT_EQ(c.ranges[1].below, 0.0);
   EXPECT_DOUBLE_EQ(c.ranges[2].below, 2.0);
-  EXPECT_TRUE(Mentions(c.warnings, "me_nm max 230 N*m is above the training max 200 N*m by 30 N*m")) << c.warnings.front();
+  EXPECT_TRUE(Mentions(c.warnings, "me_nm max 230 N*m is above the training max 200 N*m by 30 N*m"))
+      << c.warnings.front();
   EXPECT_TRUE(Mentions(c.warnings, "vx_m_s min -2 m/s is below the training min 0 m/s by 2 m/s"));
   EXPECT_FALSE(Mentions(c.warnings, "validation pedal_pct"));
   // 230 N*m is outside the training grid as well: that sample is in an unseen cell.

@@ -24,7 +24,8 @@ namespace velbench::narx {
 namespace {
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("velbench_narx_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("velbench_narx_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 void WriteText(const std::string& path, const std::string& text) {
@@ -41,7 +42,8 @@ NarxModel RandomModel(int units, std::uint64_t seed) {
     m.scale[j] = rng.Uniform(0.5, 40.0);
     m.linear[j] = rng.Uniform(-1.0, 1.0);
   }
-  for (int k = 1; k <= kOutputLags; ++k) m.linear[MomentIndex(k)] = rng.Uniform(-0.2, 0.2) * m.scale[MomentIndex(k)] / 4.0;
+  for (int k = 1; k <= kOutputLags; ++k)
+    m.linear[MomentIndex(k)] = rng.Uniform(-0.2, 0.2) * m.scale[MomentIndex(k)] / 4.0;
   m.y0 = rng.Uniform(-5.0, 5.0);
   for (int i = 0; i < units; ++i) {
     for (double& s : m.dilation[i]) s = rng.Uniform(-1.0, 1.0);
@@ -56,7 +58,8 @@ NarxData RandomData(std::size_t n, std::uint64_t seed) {
   core::Random rng(seed);
   NarxData d;
   for (std::size_t k = 0; k < n; ++k)
-    d.Push(0.01 * static_cast<double>(k), rng.Uniform(0.0, 35.0), rng.Uniform(0.0, 100.0), rng.Uniform(0.0, 120.0), rng.Uniform(-50.0, 200.0));
+    d.Push(0.01 * static_cast<double>(k), rng.Uniform(0.0, 35.0), rng.Uniform(0.0, 100.0), rng.Uniform(0.0, 120.0),
+           rng.Uniform(-50.0, 200.0));
   return d;
 }
 
@@ -299,7 +302,8 @@ TEST(NarxFile, ErrorsNameFileAndLine) {
   const std::size_t y0 = corrupt.find("\ny0 ") + 4;
   corrupt[y0] = corrupt[y0] == '1' ? '2' : '1';
   const int checksum_line = static_cast<int>(std::count(good.begin(), good.end(), '\n'));
-  EXPECT_NE(ErrorOf(corrupt).find("m.narx:" + std::to_string(checksum_line) + ": checksum mismatch"), std::string::npos) << ErrorOf(corrupt);
+  EXPECT_NE(ErrorOf(corrupt).find("m.narx:" + std::to_string(checksum_line) + ": checksum mismatch"), std::string::npos)
+      << ErrorOf(corrupt);
   // Bad number, wrong count, unknown key, wrong units (with a valid checksum, so the parser
   // reaches them): each with its line.
   const std::string body = good.substr(0, good.find("checksum "));
@@ -354,7 +358,7 @@ TEST(NarxData, ControlUnitLimits) {
   }
   EXPECT_LE(max_me, 210.0 + 1e-9);  // Table 2.2 peak torque
   EXPECT_GT(max_me, 200.0);
-  EXPECT_LT(min_me, -10.0);         // regen on pedal release
+  EXPECT_LT(min_me, -10.0);           // regen on pedal release
   EXPECT_LT(max_power, 68e3 * 1.06);  // 68 kW (the lag and the slip let it overshoot a little)
 }
 
@@ -395,7 +399,8 @@ TEST(NarxData, CsvRoundTripAndErrors) {
   bad[30] = "0.29,1,x,1,1";
   EXPECT_NE(load_error(bad).find(path + ":31: bad number in pedal_pct"), std::string::npos) << load_error(bad);
   EXPECT_NE(load_error({lines.begin(), lines.begin() + 50}).find("too short"), std::string::npos);
-  EXPECT_NE(load_error({"t_s,vx_m_s,pedal_pct,me_nm", "0,1,1,1"}).find(":1: missing column 'omega_rad_s'"), std::string::npos);
+  EXPECT_NE(load_error({"t_s,vx_m_s,pedal_pct,me_nm", "0,1,1,1"}).find(":1: missing column 'omega_rad_s'"),
+            std::string::npos);
   std::filesystem::remove(path);
 }
 

@@ -18,13 +18,16 @@ using namespace velbench::roller;
 
 // §9 reference table: F/F_z of eq. 3.7/3.9 with g of eq. 3.8, mu_h 1.29, mu_c 0.93, v_s 3.72,
 // sigma2 0.2 (printed to 5 decimals: tolerance half a unit of the last digit).
-struct RefRow { bool drive; double sigma0, length, speed, slip, value; };
+struct RefRow {
+  bool drive;
+  double sigma0, length, speed, slip, value;
+};
 constexpr RefRow kSpecTable[] = {
-    {true, 210, 0.200, 10, 0.001, 0.02277},   {true, 210, 0.200, 10, 0.005, 0.10936},
-    {true, 210, 0.200, 10, 0.020, 0.37790},   {true, 210, 0.200, 10, 0.100, 1.04050},
+    {true, 210, 0.200, 10, 0.001, 0.02277},    {true, 210, 0.200, 10, 0.005, 0.10936},
+    {true, 210, 0.200, 10, 0.020, 0.37790},    {true, 210, 0.200, 10, 0.100, 1.04050},
     {false, 130, 0.200, 10, -0.001, -0.01492}, {false, 130, 0.200, 10, -0.005, -0.07311},
     {false, 130, 0.200, 10, -0.020, -0.27057}, {false, 130, 0.200, 10, -0.100, -0.92736},
-    {true, 210, 0.194, 10, 0.020, 0.36979},   {false, 130, 0.194, 10, -0.020, -0.26456},
+    {true, 210, 0.194, 10, 0.020, 0.36979},    {false, 130, 0.194, 10, -0.020, -0.26456},
 };
 
 TEST(RollerLugre, ClosedFormMatchesSpecReferenceValuesSection9) {
@@ -104,7 +107,8 @@ TEST(RollerLugre, AnalyticSlopeMatchesFiniteDifference) {
       EXPECT_NEAR(f, LugreRollerForce(p, 0.194, k, 10.0, 10.0 * (1.0 + k), convert), 1e-10);
       const double d = 1e-7 * std::max(1e-2, std::abs(k));
       const double fd = (LugreRollerForce(p, 0.194, k + d, 10.0, 10.0 * (1.0 + k), convert) -
-                         LugreRollerForce(p, 0.194, k - d, 10.0, 10.0 * (1.0 + k), convert)) / (2 * d);
+                         LugreRollerForce(p, 0.194, k - d, 10.0, 10.0 * (1.0 + k), convert)) /
+                        (2 * d);
       EXPECT_NEAR(slope, fd, 1e-5 * std::max(1.0, std::abs(fd))) << "slip " << k << " convert " << convert;
     }
   }
@@ -112,8 +116,11 @@ TEST(RollerLugre, AnalyticSlopeMatchesFiniteDifference) {
 
 TEST(RollerCorrections, PatchLengthAndRollingResistanceTableSection3_7) {
   // §3.7 table: r = 0.3114 m, e_Calpha 0.10, e_FR 0.52 (printed to 4 digits).
-  struct Row { double radius, patch, rr; };
-  for (const Row& row : {Row{0.25, 0.1886, 1.284}, Row{0.50, 0.1940, 1.151}, Row{0.6096, 0.1951, 1.125}, Row{0.795, 0.1962, 1.097}}) {
+  struct Row {
+    double radius, patch, rr;
+  };
+  for (const Row& row :
+       {Row{0.25, 0.1886, 1.284}, Row{0.50, 0.1940, 1.151}, Row{0.6096, 0.1951, 1.125}, Row{0.795, 0.1962, 1.097}}) {
     RollerGeometry g;
     g.roller_radius_m = row.radius;
     EXPECT_NEAR(RollerPatchLength(0.2, g), row.patch, 5e-5) << row.radius;
@@ -129,14 +136,15 @@ TEST(RollerCorrections, RollingResistanceOnTheRollerIs15PercentAboveTheRoadSecti
   const RollerGeometry g;  // R_r = 0.5 m
   const double factor = RollerRollingResistanceFactor(g);
   EXPECT_NEAR(factor - 1.0, 0.15, 0.005);
-  std::printf("roller rolling-resistance factor (R_r = %.2f m): %.4f (+%.2f %%)\n", g.roller_radius_m, factor, 100 * (factor - 1));
+  std::printf("roller rolling-resistance factor (R_r = %.2f m): %.4f (+%.2f %%)\n", g.roller_radius_m, factor,
+              100 * (factor - 1));
   RollerOptions o;
   o.compare_street = false;
   o.record_interval_s = 0.0;
   const RollerSummary s = RunRollerDyno(io::LoadVehicle("a_class_research_ev"), io::LoadDriveCycle("nedc"), o);
   EXPECT_NEAR(s.rr_roller_j / s.rr_flat_j, factor, 1e-12);
-  std::printf("NEDC driven-tire RR work: roller %.1f kJ, flat %.1f kJ (+%.2f %%)\n", s.rr_roller_j / 1e3, s.rr_flat_j / 1e3,
-              100 * (s.rr_roller_j / s.rr_flat_j - 1));
+  std::printf("NEDC driven-tire RR work: roller %.1f kJ, flat %.1f kJ (+%.2f %%)\n", s.rr_roller_j / 1e3,
+              s.rr_flat_j / 1e3, 100 * (s.rr_roller_j / s.rr_flat_j - 1));
 }
 
 TEST(RollerRestraint, LoadTransferAndTractionLimitSection3_2) {
@@ -145,7 +153,8 @@ TEST(RollerRestraint, LoadTransferAndTractionLimitSection3_2) {
   const vehicle::AxleLoads l = RestraintAxleLoads(b, 2000.0, 0.3);
   EXPECT_NEAR(l.front_n, 6192.5, 1.0);
   // Table 2.8: S_f + S_r = 2.58 m but l_w = 2.59 m, so eq. 3.3's loads sum to m g 2.58/2.59.
-  EXPECT_NEAR(l.front_n + l.rear_n, b.mass_kg * b.gravity_m_s2 * (b.cg_to_front_m + b.cg_to_rear_m) / b.wheelbase_m, 1e-9);
+  EXPECT_NEAR(l.front_n + l.rear_n, b.mass_kg * b.gravity_m_s2 * (b.cg_to_front_m + b.cg_to_rear_m) / b.wheelbase_m,
+              1e-9);
   EXPECT_NEAR(TractionLimit(b, 1.0, 0.0, 0.3), 6424.2, 0.5);
   // Braking (F_rest < 0) loads the front.
   EXPECT_GT(RestraintAxleLoads(b, -2000.0, 0.3).front_n, l.front_n);
@@ -161,9 +170,12 @@ TEST(RollerRestraint, LoadTransferAndTractionLimitSection3_2) {
   std::printf("max traction at h_rest 0.3 m: mu 1 -> %.0f N (fig. 5015), mu 0.7 -> %.0f N (fig. 3775)\n", f1, f07);
 }
 
-struct CycleResult { RollerSummary none, lugre; };
+struct CycleResult {
+  RollerSummary none, lugre;
+};
 
-CycleResult RunBoth(const std::string& name, RollerOptions::RoadLoadSource source = RollerOptions::RoadLoadSource::kStreetFit,
+CycleResult RunBoth(const std::string& name,
+                    RollerOptions::RoadLoadSource source = RollerOptions::RoadLoadSource::kStreetFit,
                     core::TimeSeries* lugre_series = nullptr) {
   const vehicle::VehicleParams v = io::LoadVehicle("a_class_research_ev");
   const io::DriveCycle c = io::LoadDriveCycle(name);
@@ -179,11 +191,13 @@ CycleResult RunBoth(const std::string& name, RollerOptions::RoadLoadSource sourc
   EXPECT_EQ(r.lugre.road_load_source, source_name);
   std::printf("road load %s:\n", source_name);
   for (const RollerSummary* s : {&r.none, &r.lugre}) {
-    std::printf("%-20s %-5s E_bat %.1f Wh (street %.1f Wh, %+.2f %%), P_mean %.0f W, P RMSE %.0f W, rho %.4f, "
-                "speed RMSE %.2f km/h, slip [%.4f, %.4f] rms %.5f, RLS %.1f + %.3f v + %.4f v2, wall %.3f s\n",
-                s->cycle.c_str(), s->friction.c_str(), s->battery_j / 3600, s->street_battery_j / 3600, s->deviation.energy_diff_pct,
-                s->mean_battery_power_w, s->deviation.rmse_w, s->deviation.pearson, s->speed_rmse_kmh, s->min_slip, s->max_slip,
-                s->rms_slip, s->road_load.f0_n, s->road_load.f1_n_per_m_s, s->road_load.f2_n_per_m2_s2, s->wall_s);
+    std::printf(
+        "%-20s %-5s E_bat %.1f Wh (street %.1f Wh, %+.2f %%), P_mean %.0f W, P RMSE %.0f W, rho %.4f, "
+        "speed RMSE %.2f km/h, slip [%.4f, %.4f] rms %.5f, RLS %.1f + %.3f v + %.4f v2, wall %.3f s\n",
+        s->cycle.c_str(), s->friction.c_str(), s->battery_j / 3600, s->street_battery_j / 3600,
+        s->deviation.energy_diff_pct, s->mean_battery_power_w, s->deviation.rmse_w, s->deviation.pearson,
+        s->speed_rmse_kmh, s->min_slip, s->max_slip, s->rms_slip, s->road_load.f0_n, s->road_load.f1_n_per_m_s,
+        s->road_load.f2_n_per_m2_s2, s->wall_s);
   }
   return r;
 }
@@ -196,7 +210,8 @@ void CheckRun(const RollerSummary& s) {
   EXPECT_LT(s.max_speed_error_kmh, 3.0);
   // EnergyMeter's booking closes.
   const vehicle::StreetEnergy& e = s.energy;
-  const double rhs = e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j + e.loss_battery_j + e.aux_j;
+  const double rhs =
+      e.wheel_j + e.loss_gear_j + e.loss_motor_j + e.loss_inverter_j + e.loss_brake_j + e.loss_battery_j + e.aux_j;
   EXPECT_NEAR(e.battery_j, rhs, 1e-9 * std::abs(e.battery_j));
   EXPECT_GT(s.deviation.pearson, 0.95);
   EXPECT_EQ(s.traction_limit_steps, 0);

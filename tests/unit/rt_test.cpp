@@ -99,7 +99,7 @@ TEST(LatencyHistogram, OverflowKeepsExactMaxAndCount) {
   EXPECT_EQ(h.count(), 100);
   EXPECT_EQ(h.overflow(), 2);
   EXPECT_EQ(h.max(), 3'000'000);
-  EXPECT_EQ(h.Percentile(0.5), 6'000);      // upper edge of the 5 µs bin
+  EXPECT_EQ(h.Percentile(0.5), 6'000);       // upper edge of the 5 µs bin
   EXPECT_EQ(h.Percentile(0.99), 3'000'000);  // rank 99 is an overflow: all we know is the max
   EXPECT_EQ(h.Summarize().overflow, 2);
   h.Record(-5);  // counts as 0
@@ -431,7 +431,7 @@ TEST(RtLoop, UnavailableCpuIsAWarningNotAnError) {
   RtLoopOptions o = RealTime(1e-3, 5);
   o.priority = 0;
   o.zero_cpu_dma_latency = false;  // needs root: would be a second warning otherwise
-  o.cpu = CPU_SETSIZE - 1;  // no machine here has 1024 CPUs
+  o.cpu = CPU_SETSIZE - 1;         // no machine here has 1024 CPUs
   RtLoop loop(o, [](const StepInfo&) { return true; });
   loop.Start();
   loop.Join();
@@ -446,9 +446,7 @@ TEST(RtLoop, UnavailableCpuIsAWarningNotAnError) {
 
 // Per process: concurrent test runs (release and asan presets, ctest -j) must not hear each other.
 int UniquePort(int offset) { return 20000 + static_cast<int>(::getpid() % 20000) * 2 + offset % 2; }
-std::string UniqueUrl(int offset) {
-  return "udpm://239.255.76.67:" + std::to_string(UniquePort(offset)) + "?ttl=0";
-}
+std::string UniqueUrl(int offset) { return "udpm://239.255.76.67:" + std::to_string(UniquePort(offset)) + "?ttl=0"; }
 
 std::string TempLog(const std::string& tag) {
   return (std::filesystem::temp_directory_path() /

@@ -21,22 +21,19 @@ inline control::PlantModel DefaultModel(double J_W = 0.1243) {
 /// Every expected pole has a computed pole within `rel` (relative to |expected|, or absolute
 /// `rel` for a pole at the origin).
 inline ::testing::AssertionResult ContainsPoles(const Eigen::VectorXcd& got,
-                                                const std::vector<std::complex<double>>& want,
-                                                double rel) {
+                                                const std::vector<std::complex<double>>& want, double rel) {
   for (const auto& w : want) {
     double best = 1e300;
     for (Eigen::Index i = 0; i < got.size(); ++i) best = std::min(best, std::abs(got(i) - w));
     const double tol = rel * std::max(std::abs(w), 1.0);
     if (best > tol) {
-      return ::testing::AssertionFailure() << "no pole near (" << w.real() << ", " << w.imag()
-                                           << "): nearest is " << best << " away (tol " << tol << ")";
+      return ::testing::AssertionFailure() << "no pole near (" << w.real() << ", " << w.imag() << "): nearest is "
+                                           << best << " away (tol " << tol << ")";
     }
   }
   return ::testing::AssertionSuccess();
 }
 
-inline std::string SourcePath(const std::string& relative) {
-  return std::string(VELBENCH_SOURCE_DIR) + "/" + relative;
-}
+inline std::string SourcePath(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 
 }  // namespace velbench::testing

@@ -11,8 +11,8 @@ namespace {
 
 TEST(ThreeMassParams, DerivedInertiasFollowEq43) {
   ThreeMassParams p;
-  EXPECT_NEAR(p.J_T_kgm2(), 0.6243, 1e-12);       // J_M + J_S (ch4a §2.1)
-  EXPECT_NEAR(p.J_Pt2W_kgm2(), 4.15162, 1e-5);    // eq. 4.3 (ch4a §2.1, 4.15162)
+  EXPECT_NEAR(p.J_T_kgm2(), 0.6243, 1e-12);     // J_M + J_S (ch4a §2.1)
+  EXPECT_NEAR(p.J_Pt2W_kgm2(), 4.15162, 1e-5);  // eq. 4.3 (ch4a §2.1, 4.15162)
 }
 
 // ch. 4.3 / Fig. 4.5: 0, -2.65 +- j108, -41.2 +- j1310 (within 0.5 %), with J_W = 0.1243 (§3.3).
@@ -20,7 +20,8 @@ TEST(ThreeMassPlant, OpenLoopPolesMatchFig45) {
   const auto model = testing::DefaultModel();
   const Eigen::VectorXcd poles = control::SortedEigenvalues(model.A);
   EXPECT_LT(std::abs(poles(0)), 1e-6);
-  EXPECT_TRUE(testing::ContainsPoles(poles, {{-2.65, 108.0}, {-2.65, -108.0}, {-41.2, 1310.0}, {-41.2, -1310.0}}, 0.005));
+  EXPECT_TRUE(
+      testing::ContainsPoles(poles, {{-2.65, 108.0}, {-2.65, -108.0}, {-41.2, 1310.0}, {-41.2, -1310.0}}, 0.005));
 }
 
 // ch4a §3.3: with the Table 4.2 value J_W = 0.464 the poles do not match the published ones.

@@ -21,7 +21,8 @@ TEST(DifferentialFriction, FollowsEq41WithSmoothSign) {
   EXPECT_NEAR(far, 0.5 * 2.5 + 0.06 * 800.0 + 0.06 * 2.0, 1e-9);
   EXPECT_NEAR(bench::DifferentialFriction(p, -2.0, -800.0), -far, 1e-12);  // odd in dw, even in M
   // Smooth through zero: slope (M_F0 iD + k_M |M|) / eps + k_dw.
-  const double slope = (bench::DifferentialFriction(p, 1e-6, 800.0) - bench::DifferentialFriction(p, -1e-6, 800.0)) / 2e-6;
+  const double slope =
+      (bench::DifferentialFriction(p, 1e-6, 800.0) - bench::DifferentialFriction(p, -1e-6, 800.0)) / 2e-6;
   EXPECT_NEAR(slope, (1.25 + 48.0) / 0.05 + 0.06, 1e-3);
 }
 

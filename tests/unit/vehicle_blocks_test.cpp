@@ -15,7 +15,7 @@ namespace {
 TEST(RoadLoad, RotationalMassFactorAndAxleLoads) {  // spec ch2 §14
   const VehicleParams v;
   EXPECT_NEAR(RotationalMassFactor(v.body, v.driveline), 1.020481, 1e-6);  // eq. 2.5
-  const AxleLoads l = StraightAxleLoads(v.body, 0.0, 0.0);                  // eq. 2.34/2.35
+  const AxleLoads l = StraightAxleLoads(v.body, 0.0, 0.0);                 // eq. 2.34/2.35
   EXPECT_NEAR(l.front_n, 6424.1, 0.1);
   EXPECT_NEAR(l.rear_n, 8507.7, 0.1);
   const AxleLoads acc = StraightAxleLoads(v.body, 2.0, 0.0);  // load moves to the rear
@@ -44,14 +44,17 @@ TEST(Tire, MagicFormulaMatchesWorkedValues) {  // eq. 2.11, spec ch2 §14
   const TireParams p;
   const double kappa[] = {0.005, 0.01, 0.02, 0.05, 0.1, 0.2};
   const double kn[] = {0.990, 1.897, 3.284, 4.819, 4.735, 0.987};
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, kappa[i]) / 1000.0, kn[i], 0.001) << kappa[i];
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, kappa[i]) / 1000.0, kn[i], 0.001) << kappa[i];
   EXPECT_NEAR(p.slip_stiffness(), 201.06e3, 10.0);
   EXPECT_NEAR(p.slip_stiffness() / p.carcass_stiffness_n_per_m, 1.5004, 1e-4);  // = sigma_kappa0
   const TransientTire t(p, 0.31);
   EXPECT_NEAR(t.peak_slip(), 0.0940, 1e-4);  // eq. 2.25 with A = 1
   double y = 0.0, dy = 0.0;
   MagicFormulaWithSlope(p.B_x, p.C_x, p.D_x_n, p.E_x, 0.03, &y, &dy);
-  const double fd = (MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, 0.03 + 1e-7) - MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, 0.03 - 1e-7)) / 2e-7;
+  const double fd = (MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, 0.03 + 1e-7) -
+                     MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, 0.03 - 1e-7)) /
+                    2e-7;
   EXPECT_NEAR(dy, fd, 1e-3 * std::abs(fd));
 }
 
@@ -81,8 +84,8 @@ TEST(Powertrain, RegenFactorAndLimits) {  // §10.3
   EXPECT_EQ(RegenFactor(p, 1.0), 0.0);
   EXPECT_NEAR(RegenFactor(p, (1.39 + 4.72) / 2.0), 0.5, 1e-12);
   EXPECT_EQ(RegenFactor(p, 10.0), 1.0);
-  EXPECT_EQ(MaxMotorTorque(p, 100.0), 210.0);                // below the corner speed
-  EXPECT_NEAR(MaxMotorTorque(p, 1000.0), 68.0, 1e-9);         // power limited
+  EXPECT_EQ(MaxMotorTorque(p, 100.0), 210.0);          // below the corner speed
+  EXPECT_NEAR(MaxMotorTorque(p, 1000.0), 68.0, 1e-9);  // power limited
   EXPECT_EQ(MaxMotorTorque(p, 13001.0 * 2.0 * 3.141592653589793 / 60.0), 0.0);
 }
 
@@ -149,7 +152,8 @@ TEST(MagicFormulaCurve, HoldsThePeakBeyondItWhereEAboveOneWouldReverseTheForce) 
     EXPECT_TRUE(curve.BeyondPeak(x));
   }
   for (double x : {0.0, 0.01, 0.05, -0.05}) {
-    EXPECT_EQ(curve.Force(x), MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, x)) << x;  // eq. 2.11 as printed below the peak
+    EXPECT_EQ(curve.Force(x), MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, x))
+        << x;  // eq. 2.11 as printed below the peak
   }
   TireParams e_below_one = p;
   e_below_one.E_x = 0.5;  // the printed curve keeps its sign: used unchanged everywhere

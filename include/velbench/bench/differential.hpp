@@ -20,19 +20,17 @@
 namespace velbench::bench {
 
 struct DifferentialParams {
-  double M_F0_nm = 0.5;              ///< Coulomb constant (Table 4.2)
-  double k_M = 0.06;                 ///< load-dependent friction factor
-  double k_dw_nms_per_rad = 0.06;    ///< viscous factor (Table 4.2 prints "-")
-  double i_D = 2.5;                  ///< differential ratio
+  double M_F0_nm = 0.5;            ///< Coulomb constant (Table 4.2)
+  double k_M = 0.06;               ///< load-dependent friction factor
+  double k_dw_nms_per_rad = 0.06;  ///< viscous factor (Table 4.2 prints "-")
+  double i_D = 2.5;                ///< differential ratio
   double sign_smoothing_rad_s = 0.05;
 };
 
 /// drive_moment_nm = M_e ig iD, the total differential output moment.
-inline double DifferentialFriction(const DifferentialParams& p, double delta_omega_rad_s,
-                                   double drive_moment_nm) {
+inline double DifferentialFriction(const DifferentialParams& p, double delta_omega_rad_s, double drive_moment_nm) {
   const double coulomb = p.M_F0_nm * p.i_D + p.k_M * std::abs(drive_moment_nm);
-  return coulomb * std::tanh(delta_omega_rad_s / p.sign_smoothing_rad_s) +
-         p.k_dw_nms_per_rad * delta_omega_rad_s;
+  return coulomb * std::tanh(delta_omega_rad_s / p.sign_smoothing_rad_s) + p.k_dw_nms_per_rad * delta_omega_rad_s;
 }
 
 }  // namespace velbench::bench

@@ -55,8 +55,8 @@ class DrivenWheel {
   const ThreeMassPlant<double>& plant() const { return plant_; }
   double step_s() const { return step_s_; }
   /// Continuous 6-state model [A_c, B_c] (lag + plant) that this block discretises.
-  static std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ContinuousModel(
-      const ThreeMassPlant<double>& plant, const DriveLagParams& lag);
+  static std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ContinuousModel(const ThreeMassPlant<double>& plant,
+                                                                     const DriveLagParams& lag);
 
  private:
   ThreeMassPlant<double> plant_;

@@ -19,11 +19,11 @@
 namespace velbench::bench {
 
 struct SafetyParams {
-  double max_speed_rad_s = 230.0;          ///< 2000 rpm (209.4 rad/s, Table 4.1) + 10 %
-  double max_tracking_error_rad_s = 25.0;  ///< divergence threshold
-  double machine_moment_limit_nm = 2500.0; ///< to recognise saturation (Table 4.1 nominal)
-  double max_saturation_s = 0.5;           ///< longest time a command may sit at the limit
-  double ramp_nm_per_s = 25000.0;          ///< safe-state ramp rate: 2500 N·m -> 0 in 0.1 s
+  double max_speed_rad_s = 230.0;           ///< 2000 rpm (209.4 rad/s, Table 4.1) + 10 %
+  double max_tracking_error_rad_s = 25.0;   ///< divergence threshold
+  double machine_moment_limit_nm = 2500.0;  ///< to recognise saturation (Table 4.1 nominal)
+  double max_saturation_s = 0.5;            ///< longest time a command may sit at the limit
+  double ramp_nm_per_s = 25000.0;           ///< safe-state ramp rate: 2500 N·m -> 0 in 0.1 s
 };
 
 enum class TripReason { kNone, kOverspeed, kDivergence, kSaturation, kNonFinite, kExternal };
@@ -31,7 +31,7 @@ const char* ToString(TripReason reason);
 
 struct AxleCommands {
   std::array<double, 2> machine_moment_nm{0.0, 0.0};  ///< loading-machine moment references
-  double drive_moment_nm = 0.0;                        ///< powertrain moment request (M_e ig iD)
+  double drive_moment_nm = 0.0;                       ///< powertrain moment request (M_e ig iD)
 };
 
 struct AxleSignals {

@@ -22,7 +22,7 @@ struct LoopParams {
   double T_d_s = 0.2e-3;  ///< drive dead time (ch4a §3.6)
   double T_m_s = 0.7e-3;  ///< measurement dead time
   EncoderParams encoder;
-  double step_s = 1e-4;   ///< loop period (10 kHz)
+  double step_s = 1e-4;  ///< loop period (10 kHz)
 };
 
 class SimulatedWheel {

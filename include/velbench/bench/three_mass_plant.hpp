@@ -23,15 +23,15 @@ namespace velbench::bench {
 
 /// Inertias, ratios and shaft constants of Table 4.2, SI units.
 struct ThreeMassParams {
-  double J_M_kgm2 = 0.6;       ///< loading machine
-  double J_S_kgm2 = 0.0243;    ///< CV shaft
-  double J_W_kgm2 = 0.1243;    ///< wheel hub; 0.1243 reproduces ch. 4 (Table 4.2 prints 0.464, §3.3)
-  double J_Ax_kgm2 = 3.7e-4;   ///< axle
-  double J_D_kgm2 = 1e-2;      ///< differential
-  double J_E_kgm2 = 0.03;      ///< vehicle e-motor
-  double J_g_kgm2 = 0.0524;    ///< gearbox
-  double i_g = 4.0;            ///< gearbox ratio
-  double i_D = 2.5;            ///< differential ratio
+  double J_M_kgm2 = 0.6;             ///< loading machine
+  double J_S_kgm2 = 0.0243;          ///< CV shaft
+  double J_W_kgm2 = 0.1243;          ///< wheel hub; 0.1243 reproduces ch. 4 (Table 4.2 prints 0.464, §3.3)
+  double J_Ax_kgm2 = 3.7e-4;         ///< axle
+  double J_D_kgm2 = 1e-2;            ///< differential
+  double J_E_kgm2 = 0.03;            ///< vehicle e-motor
+  double J_g_kgm2 = 0.0524;          ///< gearbox
+  double i_g = 4.0;                  ///< gearbox ratio
+  double i_D = 2.5;                  ///< differential ratio
   double K_S_nm_per_rad = 171450.0;  ///< CV-shaft stiffness
   double D_S_nms_per_rad = 5.99;     ///< CV-shaft damping
   double K_Ax_nm_per_rad = 7700.0;   ///< axle stiffness
@@ -61,9 +61,8 @@ struct ThreeMassPlant {
   Scalar K_Ax, D_Ax;        // axle
 
   static ThreeMassPlant FromTable(const ThreeMassParams& p) {
-    return {Scalar(p.J_T_kgm2()),      Scalar(p.J_W_kgm2),       Scalar(p.J_Pt2W_kgm2()),
-            Scalar(p.K_S_nm_per_rad),  Scalar(p.D_S_nms_per_rad), Scalar(p.K_Ax_nm_per_rad),
-            Scalar(p.D_Ax_nms_per_rad)};
+    return {Scalar(p.J_T_kgm2()),      Scalar(p.J_W_kgm2),        Scalar(p.J_Pt2W_kgm2()),   Scalar(p.K_S_nm_per_rad),
+            Scalar(p.D_S_nms_per_rad), Scalar(p.K_Ax_nm_per_rad), Scalar(p.D_Ax_nms_per_rad)};
   }
 
   /// dx/dt of eq. 4.3 for state x and inputs u = [M_M, M_Sx, M_F].
@@ -82,12 +81,21 @@ struct ThreeMassPlant {
   Eigen::Matrix<Scalar, kStates, kStates> A() const {
     Eigen::Matrix<Scalar, kStates, kStates> a;
     a.setZero();
-    a(0, 0) = -D_S / J_T;  a(0, 1) = -K_S / J_T;  a(0, 2) = D_S / J_T;
-    a(1, 0) = Scalar(1);   a(1, 2) = Scalar(-1);
-    a(2, 0) = D_S / J_W;   a(2, 1) = K_S / J_W;   a(2, 2) = -(D_S + D_Ax) / J_W;
-    a(2, 3) = -K_Ax / J_W; a(2, 4) = D_Ax / J_W;
-    a(3, 2) = Scalar(1);   a(3, 4) = Scalar(-1);
-    a(4, 2) = D_Ax / J_Pt2W; a(4, 3) = K_Ax / J_Pt2W; a(4, 4) = -D_Ax / J_Pt2W;
+    a(0, 0) = -D_S / J_T;
+    a(0, 1) = -K_S / J_T;
+    a(0, 2) = D_S / J_T;
+    a(1, 0) = Scalar(1);
+    a(1, 2) = Scalar(-1);
+    a(2, 0) = D_S / J_W;
+    a(2, 1) = K_S / J_W;
+    a(2, 2) = -(D_S + D_Ax) / J_W;
+    a(2, 3) = -K_Ax / J_W;
+    a(2, 4) = D_Ax / J_W;
+    a(3, 2) = Scalar(1);
+    a(3, 4) = Scalar(-1);
+    a(4, 2) = D_Ax / J_Pt2W;
+    a(4, 3) = K_Ax / J_Pt2W;
+    a(4, 4) = -D_Ax / J_Pt2W;
     return a;
   }
 
@@ -111,9 +119,7 @@ struct ThreeMassPlant {
 
   /// Moment in the CV shaft at the hub, K_S(th_M - th_W) + D_S(w_M - w_W): what a hub-mounted
   /// torque sensor measures (ch4a §10; the text does not say which side, this is the natural one).
-  Scalar HubMoment(const StateVector& x) const {
-    return K_S * x[kTwistS] + D_S * (x[kOmegaM] - x[kOmegaW]);
-  }
+  Scalar HubMoment(const StateVector& x) const { return K_S * x[kTwistS] + D_S * (x[kOmegaM] - x[kOmegaW]); }
 };
 
 }  // namespace velbench::bench

@@ -36,8 +36,7 @@ class TwoWheelBench {
   /// subtracts from; brake_moment_nm(magnitude) gives it); it loads the side shafts like a
   /// negative drive moment.
   void Step(const std::array<double, 2>& moment_ref_nm, double drive_moment_nm, double brake_moment_nm = 0.0) {
-    const double dw = sides_[kLeft].wheel().omega_side_shaft_rad_s() -
-                      sides_[kRight].wheel().omega_side_shaft_rad_s();
+    const double dw = sides_[kLeft].wheel().omega_side_shaft_rad_s() - sides_[kRight].wheel().omega_side_shaft_rad_s();
     friction_nm_ = DifferentialFriction(differential_, dw, drive_moment_nm);
     const double side_moment = -0.5 * (drive_moment_nm - brake_moment_nm);
     sides_[kLeft].Step(moment_ref_nm[kLeft], side_moment, friction_nm_);
@@ -50,8 +49,8 @@ class TwoWheelBench {
   /// non-collocated and at standstill could pump the axle mode (a 24 Hz limit cycle of +-470 N*m
   /// was seen on WLTC 3b with T_m = 0).
   double brake_moment_nm(double magnitude_nm) const {
-    const double omega_side_shafts = 0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() +
-                                            sides_[kRight].wheel().omega_side_shaft_rad_s());
+    const double omega_side_shafts =
+        0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() + sides_[kRight].wheel().omega_side_shaft_rad_s());
     return magnitude_nm * core::FrictionBrakeDirection(omega_side_shafts);
   }
 

@@ -73,7 +73,7 @@ class CanReceiver {
   std::atomic<long long> received_{0};
   std::atomic<long long> dropped_{0};
   std::atomic<bool> failed_{false};
-  std::string error_;  // written by the thread before failed_ is released, read after
+  std::string error_;   // written by the thread before failed_ is released, read after
   std::thread thread_;  // last: starts after every member above exists
 };
 
@@ -85,7 +85,7 @@ struct SignalName {
 
 /// The latest value of one signal.
 struct SignalSample {
-  double value = 0.0;  ///< physical value, clamped into the DBC's [min|max]
+  double value = 0.0;                                        ///< physical value, clamped into the DBC's [min|max]
   double time_s = std::numeric_limits<double>::quiet_NaN();  ///< of the frame it came from; NaN: none yet
   bool valid = false;    ///< the last decode was finite and within [min|max]; false before the first
   bool clamped = false;  ///< the last decode was NaN or out of range and `value` was substituted

@@ -35,7 +35,6 @@ struct BenchAnalysis {
 };
 
 /// `plant`: the true plant the controllers run against.
-BenchAnalysis AnalyzeBench(const PlantModel& plant, const BenchControllers& controllers,
-                           const LoopDelays& delays);
+BenchAnalysis AnalyzeBench(const PlantModel& plant, const BenchControllers& controllers, const LoopDelays& delays);
 
 }  // namespace velbench::control

@@ -21,13 +21,11 @@ struct CareSummary {
   double relative_residual = 0.0;  ///< ||A'P + PA - PBR^-1B'P + Q|| / ||Q||
 };
 
-Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                          const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                          CareSummary* summary = nullptr);
+Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                          const Eigen::MatrixXd& R, CareSummary* summary = nullptr);
 
 /// Optimal state feedback K = R^-1 B' P of the LQR problem (eq. 4.8-4.11).
-Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                        CareSummary* summary = nullptr);
+Eigen::MatrixXd LqrGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                        const Eigen::MatrixXd& R, CareSummary* summary = nullptr);
 
 }  // namespace velbench::control

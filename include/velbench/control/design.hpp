@@ -38,7 +38,8 @@ struct LqWeights {
 };
 
 struct LqiWeights {
-  Eigen::Matrix<double, 6, 1> Q_diag = (Eigen::Matrix<double, 6, 1>() << 1e8, 1, 5e6, 1, 1e7, 1e10).finished();  // eq. 4.21
+  Eigen::Matrix<double, 6, 1> Q_diag =
+      (Eigen::Matrix<double, 6, 1>() << 1e8, 1, 5e6, 1, 1e7, 1e10).finished();  // eq. 4.21
   double R = 1500.0;
 };
 
@@ -70,8 +71,7 @@ struct DesignSummary {
 };
 
 LqDesign DesignLq(const PlantModel& model, const LqWeights& weights, DesignSummary* summary = nullptr);
-LqiDesign DesignLqi(const PlantModel& model, const LqiWeights& weights,
-                    DesignSummary* summary = nullptr);
+LqiDesign DesignLqi(const PlantModel& model, const LqiWeights& weights, DesignSummary* summary = nullptr);
 
 /// F = (C (-A + B1 K)^-1 B1)^-1: unit DC gain from w_ref to y (eq. 4.15).
 double Precompensator(const PlantModel& model, const RowVector5d& K);

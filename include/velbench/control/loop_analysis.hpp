@@ -44,9 +44,26 @@ struct LoopController {
   LqDesign lq;
   LqiDesign lqi;
   PlantModel model{};
-  static LoopController Pi(const PiGains& g) { LoopController c; c.kind = ControllerKind::kPi; c.pi = g; return c; }
-  static LoopController Lq(const LqDesign& d, const PlantModel& m) { LoopController c; c.kind = ControllerKind::kLq; c.lq = d; c.model = m; return c; }
-  static LoopController Lqi(const LqiDesign& d, const PlantModel& m) { LoopController c; c.kind = ControllerKind::kLqi; c.lqi = d; c.model = m; return c; }
+  static LoopController Pi(const PiGains& g) {
+    LoopController c;
+    c.kind = ControllerKind::kPi;
+    c.pi = g;
+    return c;
+  }
+  static LoopController Lq(const LqDesign& d, const PlantModel& m) {
+    LoopController c;
+    c.kind = ControllerKind::kLq;
+    c.lq = d;
+    c.model = m;
+    return c;
+  }
+  static LoopController Lqi(const LqiDesign& d, const PlantModel& m) {
+    LoopController c;
+    c.kind = ControllerKind::kLqi;
+    c.lqi = d;
+    c.model = m;
+    return c;
+  }
 };
 
 struct Crossing {
@@ -61,39 +78,37 @@ struct FrequencyOptions {
 };
 
 struct FrequencyReport {
-  double Ms = 0.0, Ms_omega_rad_s = 0.0;          ///< sensitivity peak max|S| (eq. 4.23)
-  std::vector<Crossing> gain_crossovers;           ///< |H| = 1, margin = phase margin (deg)
-  std::vector<Crossing> phase_crossovers;          ///< H real negative, margin = gain margin (dB)
+  double Ms = 0.0, Ms_omega_rad_s = 0.0;                              ///< sensitivity peak max|S| (eq. 4.23)
+  std::vector<Crossing> gain_crossovers;                              ///< |H| = 1, margin = phase margin (deg)
+  std::vector<Crossing> phase_crossovers;                             ///< H real negative, margin = gain margin (dB)
   double phase_margin_deg = std::numeric_limits<double>::infinity();  ///< smallest PM
   double phase_margin_omega_rad_s = 0.0;
-  double gain_margin_db = std::numeric_limits<double>::infinity();    ///< smallest GM (inf: none)
+  double gain_margin_db = std::numeric_limits<double>::infinity();  ///< smallest GM (inf: none)
   double gain_margin_omega_rad_s = 0.0;
-  double bandwidth_rad_s = 0.0;                    ///< -3 dB of T = w_M / w_ref
+  double bandwidth_rad_s = 0.0;  ///< -3 dB of T = w_M / w_ref
   double T_peak = 0.0, T_peak_omega_rad_s = 0.0;
-  double noise_gain_at_1e5 = 0.0;                  ///< |N(j 1e5)|, printed form eq. 4.27-4.29
+  double noise_gain_at_1e5 = 0.0;                               ///< |N(j 1e5)|, printed form eq. 4.27-4.29
   double noise_cl_peak = 0.0, noise_cl_peak_omega_rad_s = 0.0;  ///< exact closed-loop |N|
 };
 
 /// Frequency-domain functions of one loop, evaluated at s = j omega.
 class LoopFrequencyResponse {
  public:
-  LoopFrequencyResponse(const PlantModel& plant, const LoopController& controller,
-                        const LoopDelays& delays);
-  std::complex<double> Plant(double omega) const;          ///< P = C (sI - A)^-1 B1
-  std::complex<double> Actuator(double omega) const;       ///< G_d = lag * e^(-s T_d)
-  std::complex<double> LoopGain(double omega) const;       ///< H
+  LoopFrequencyResponse(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays);
+  std::complex<double> Plant(double omega) const;     ///< P = C (sI - A)^-1 B1
+  std::complex<double> Actuator(double omega) const;  ///< G_d = lag * e^(-s T_d)
+  std::complex<double> LoopGain(double omega) const;  ///< H
   std::complex<double> Sensitivity(double omega) const { return 1.0 / (1.0 + LoopGain(omega)); }
-  std::complex<double> ReferenceToSpeed(double omega) const;   ///< T
+  std::complex<double> ReferenceToSpeed(double omega) const;      ///< T
   std::complex<double> NoiseToMomentPrinted(double omega) const;  ///< eq. 4.27-4.29
-  std::complex<double> NoiseToMoment(double omega) const;     ///< exact closed loop
+  std::complex<double> NoiseToMoment(double omega) const;         ///< exact closed loop
 
  private:
   struct Residues {  // c (sI - A)^-1 b as sum r_i / (s - p_i), O(n) per evaluation
     Eigen::VectorXcd poles, residues;
     std::complex<double> operator()(std::complex<double> s) const;
   };
-  static Residues Decompose(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                            const Eigen::RowVectorXd& c);
+  static Residues Decompose(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, const Eigen::RowVectorXd& c);
   std::complex<double> FeedbackPart(double omega) const;  ///< controller's y -> u numerator
 
   LoopController controller_;
@@ -104,23 +119,22 @@ class LoopFrequencyResponse {
   Residues open_observer_y_;  // K (sI - A)^-1 L   (printed noise forms)
 };
 
-FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& controller,
-                                 const LoopDelays& delays, const FrequencyOptions& options = {});
+FrequencyReport AnalyzeFrequency(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays,
+                                 const FrequencyOptions& options = {});
 
 /// Closed-loop state matrix, dead times as Pade cascades (ideal delays: plant + controller only).
-Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant, const LoopController& controller,
-                                 const LoopDelays& delays, double pade_section_s = 0.25e-3);
+Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays,
+                                 double pade_section_s = 0.25e-3);
 
 /// Closed-loop poles without lag and dead times (Table 4.4).
 Eigen::VectorXcd DelayFreeClosedLoopPoles(const PlantModel& plant, const LoopController& controller);
 
 /// Largest real part of the closed-loop poles (< 0: stable).
-double ClosedLoopSpectralAbscissa(const PlantModel& plant, const LoopController& controller,
-                                  const LoopDelays& delays);
+double ClosedLoopSpectralAbscissa(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays);
 
 /// Largest T_m (with the given T_d and lag) below which the loop is stable for every T_m,
 /// found by a 0.1 ms scan then bisection to 1 us. Returns `limit_s` if still stable there.
-double MaxStableMeasurementDelay(const PlantModel& plant, const LoopController& controller,
-                                 const LoopDelays& delays, double limit_s = 20e-3);
+double MaxStableMeasurementDelay(const PlantModel& plant, const LoopController& controller, const LoopDelays& delays,
+                                 double limit_s = 20e-3);
 
 }  // namespace velbench::control

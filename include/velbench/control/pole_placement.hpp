@@ -17,8 +17,7 @@
 
 namespace velbench::control {
 
-Eigen::RowVectorXd PlaceSingleInput(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                                    const Eigen::VectorXcd& poles);
+Eigen::RowVectorXd PlaceSingleInput(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXcd& poles);
 
 /// Eigenvalues sorted by real part, then imaginary part (for stable printing and comparisons).
 Eigen::VectorXcd SortedEigenvalues(const Eigen::MatrixXd& M);

@@ -85,8 +85,7 @@ class DiscreteObserver {
 
 class LqSpeedController final : public SpeedController {
  public:
-  LqSpeedController(const PlantModel& model, const LqDesign& design, double step_s,
-                    MomentLimit limit = {});
+  LqSpeedController(const PlantModel& model, const LqDesign& design, double step_s, MomentLimit limit = {});
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { observer_.Reset(); }
   ControllerKind kind() const override { return ControllerKind::kLq; }
@@ -101,10 +100,12 @@ class LqSpeedController final : public SpeedController {
 
 class LqiSpeedController final : public SpeedController {
  public:
-  LqiSpeedController(const PlantModel& model, const LqiDesign& design, double step_s,
-                     MomentLimit limit = {});
+  LqiSpeedController(const PlantModel& model, const LqiDesign& design, double step_s, MomentLimit limit = {});
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
-  void Reset() override { observer_.Reset(); xi_ = 0.0; }
+  void Reset() override {
+    observer_.Reset();
+    xi_ = 0.0;
+  }
   ControllerKind kind() const override { return ControllerKind::kLqi; }
   double integrator_state() const override { return xi_; }
   double observed_machine_speed_rad_s() const override { return observer_.estimate()[0]; }

@@ -12,7 +12,7 @@
 
 namespace velbench::control {
 
-std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A,
-                                                          const Eigen::MatrixXd& B, double step_s);
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                          double step_s);
 
 }  // namespace velbench::control

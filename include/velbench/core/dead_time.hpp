@@ -36,9 +36,7 @@ class DeadTime {
   double fraction() const { return fraction_; }
 
  private:
-  std::size_t Index(std::size_t back) const {
-    return head_ >= back ? head_ - back : head_ + buffer_.size() - back;
-  }
+  std::size_t Index(std::size_t back) const { return head_ >= back ? head_ - back : head_ + buffer_.size() - back; }
   double delay_s_;
   std::size_t whole_;
   double fraction_;

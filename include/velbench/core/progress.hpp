@@ -16,7 +16,8 @@ class ProgressSink {
 
 /// Calls sink->Update every 65536 steps (a mask test, no division in the loop).
 inline void ReportProgress(ProgressSink* sink, long long step, long long steps) {
-  if (sink != nullptr && (step & 0xFFFF) == 0 && steps > 0) sink->Update(static_cast<double>(step) / static_cast<double>(steps));
+  if (sink != nullptr && (step & 0xFFFF) == 0 && steps > 0)
+    sink->Update(static_cast<double>(step) / static_cast<double>(steps));
 }
 
 }  // namespace velbench::core

@@ -36,7 +36,8 @@ inline void RequireFitsInMemory(double bytes, const std::string& what) {
   const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   if (physical > 0.0 && bytes > 0.5 * physical) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, ": its per-step buffers need %.3g GB, more than half of this machine's %.3g GB; shorten the run",
+    std::snprintf(buf, sizeof buf,
+                  ": its per-step buffers need %.3g GB, more than half of this machine's %.3g GB; shorten the run",
                   bytes / 1e9, physical / 1e9);
     throw std::invalid_argument(what + buf);
   }

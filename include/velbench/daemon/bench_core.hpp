@@ -51,9 +51,9 @@ struct BenchCoreState {
   double t_s = 0.0;
   std::array<double, 2> omega_ref_rad_s{}, omega_hub_rad_s{}, omega_machine_rad_s{};
   std::array<double, 2> machine_moment_nm{}, hub_moment_nm{};
-  double drive_moment_ref_nm = 0.0;   ///< the virtual vehicle's powertrain moment at the wheels
-  double drive_moment_nm = 0.0;       ///< M*_drive of the moment loop
-  double torque_command_nm = 0.0;     ///< what goes back to the car: M*_drive, 0 when tripped
+  double drive_moment_ref_nm = 0.0;  ///< the virtual vehicle's powertrain moment at the wheels
+  double drive_moment_nm = 0.0;      ///< M*_drive of the moment loop
+  double torque_command_nm = 0.0;    ///< what goes back to the car: M*_drive, 0 when tripped
   double brake_moment_nm = 0.0, vehicle_speed_m_s = 0.0, pedal = 0.0, distance_m = 0.0;
   double soc = 0.0, battery_voltage_v = 0.0, battery_current_a = 0.0, battery_power_w = 0.0;
   double energy_j = 0.0, mech_power_w = 0.0;

@@ -32,17 +32,17 @@ namespace velbench::fit {
 
 struct EquivalentCircuit {
   double R0_ohm = 0.0, R1_ohm = 0.0, C1_f = 0.0, R2_ohm = 0.0, C2_f = 0.0;
-  std::vector<double> ocv_soc;  ///< knots, increasing
-  std::vector<double> ocv_v;    ///< OCV at the knots
-  double Ocv(double soc) const; ///< linear between knots, end values held outside
+  std::vector<double> ocv_soc;   ///< knots, increasing
+  std::vector<double> ocv_v;     ///< OCV at the knots
+  double Ocv(double soc) const;  ///< linear between knots, end values held outside
   /// Terminal voltage at each sample of `log` (its current and SOC), link voltages v1_0, v2_0 at t0.
   std::vector<double> Simulate(const BatteryLog& log, double v1_0 = 0.0, double v2_0 = 0.0) const;
 };
 
 struct BatteryFitOptions {
   std::optional<EquivalentCircuit> initial;  ///< R/C start values (its OCV is not used)
-  double ocv_knot_spacing = 0.1;              ///< SOC between OCV knots (knots at its multiples)
-  double min_duration_s = 600.0;              ///< shorter logs cannot separate a slow link from the OCV
+  double ocv_knot_spacing = 0.1;             ///< SOC between OCV knots (knots at its multiples)
+  double min_duration_s = 600.0;             ///< shorter logs cannot separate a slow link from the OCV
   int max_iterations = 200;
   ConditioningOptions conditioning;
   bool verbose = false;

@@ -37,7 +37,7 @@ struct RoadLoadCoefficients {
 struct CoastdownFitOptions {
   std::optional<double> mass_kg;                 ///< overrides the log's metadata
   std::optional<double> rotational_mass_factor;  ///< likewise
-  double min_speed_ratio = 2.0;  ///< v_max / v_min below this cannot separate F0, F1, F2
+  double min_speed_ratio = 2.0;                  ///< v_max / v_min below this cannot separate F0, F1, F2
   int max_iterations = 100;
   ConditioningOptions conditioning;
   bool verbose = false;
@@ -48,7 +48,7 @@ struct CoastdownFitSummary {
   std::vector<FittedParameter> parameters;  ///< F0, F1, F2
   RoadLoadCoefficients regression;          ///< the differentiation-based start value
   double mass_kg = 0.0, rotational_mass_factor = 0.0;
-  double initial_speed_m_s = 0.0;           ///< fitted v(t0)
+  double initial_speed_m_s = 0.0;  ///< fitted v(t0)
   FitQuality speed;
   double noise_estimate_m_s = 0.0;
   SolverReport solver;

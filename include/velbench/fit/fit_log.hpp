@@ -59,10 +59,10 @@ class IdentificationError : public std::runtime_error {
 /// A CSV log as columns, after the common checks above.
 struct CsvLog {
   std::string source;
-  std::vector<std::string> columns;          ///< lower case, as in the header
-  std::vector<std::vector<double>> values;   ///< values[c][row]
-  std::vector<int> lines;                    ///< file line of each row
-  std::map<std::string, double> metadata;    ///< '# key: value' lines before the header
+  std::vector<std::string> columns;         ///< lower case, as in the header
+  std::vector<std::vector<double>> values;  ///< values[c][row]
+  std::vector<int> lines;                   ///< file line of each row
+  std::map<std::string, double> metadata;   ///< '# key: value' lines before the header
 
   bool Has(const std::string& column) const;
   const std::vector<double>& Column(const std::string& column) const;  ///< throws if absent

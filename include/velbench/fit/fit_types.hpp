@@ -18,8 +18,8 @@ struct FittedParameter {
   std::string name;
   std::string unit;
   double value = 0.0;
-  double std_dev = 0.0;   ///< from the covariance; NaN when the covariance is unavailable
-  double initial = 0.0;   ///< the start value of the optimisation
+  double std_dev = 0.0;  ///< from the covariance; NaN when the covariance is unavailable
+  double initial = 0.0;  ///< the start value of the optimisation
 };
 
 struct FitQuality {
@@ -35,8 +35,8 @@ struct SolverReport {
   double wall_s = 0.0;        ///< the whole fit, including covariance
   double initial_cost = 0.0;  ///< Ceres cost (1/2 sum r^2) of the last stage
   double final_cost = 0.0;
-  bool converged = false;     ///< Ceres reported CONVERGENCE
-  std::string message;        ///< Ceres' termination message
+  bool converged = false;  ///< Ceres reported CONVERGENCE
+  std::string message;     ///< Ceres' termination message
 };
 
 /// Whether the data determine the parameters. The covariance is computed in scaled coordinates
@@ -47,7 +47,7 @@ struct Conditioning {
   double condition_number = 0.0;      ///< of the scaled covariance (inf when not available)
   double max_relative_std = 0.0;      ///< largest std_dev / |value| over the parameters
   bool ill_conditioned = false;
-  std::string warning;                ///< why, in words (empty when well conditioned)
+  std::string warning;  ///< why, in words (empty when well conditioned)
 };
 
 /// Thresholds of the ill-conditioned verdict, shared by the three fits.

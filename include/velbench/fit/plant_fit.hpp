@@ -47,29 +47,29 @@ namespace velbench::fit {
 
 struct PlantFitOptions {
   bench::ThreeMassPlant<double> initial = bench::ThreeMassPlant<double>::FromTable({});  ///< start
-  double segment_s = 0.05;          ///< multiple-shooting segment length
+  double segment_s = 0.05;  ///< multiple-shooting segment length
   /// Weight of a continuity gap relative to a speed residual (rad/s per rad/s); twist gaps are
   /// weighted as speeds times kContinuityTwistRate (1000 rad/s, about the fast mode).
   double continuity_weight = 100.0;
   /// Continuation: solve at this weight first, then at continuity_weight (plant_fit.cpp).
   double continuity_weight_start = 10.0;
-  bool use_hub_speed = true;        ///< use omega_hub_rad_s when the log has it
+  bool use_hub_speed = true;  ///< use omega_hub_rad_s when the log has it
   int max_iterations = 100;
   int num_threads = 2;
-  double min_duration_s = 1.0;      ///< shorter logs cannot resolve the 17 Hz mode's damping
+  double min_duration_s = 1.0;  ///< shorter logs cannot resolve the 17 Hz mode's damping
   ConditioningOptions conditioning;
-  bool verbose = false;             ///< Ceres' per-iteration progress to stdout
+  bool verbose = false;  ///< Ceres' per-iteration progress to stdout
 };
 
 struct PlantFitSummary {
-  bench::ThreeMassPlant<double> plant;        ///< the fitted parameters
-  std::vector<FittedParameter> parameters;    ///< J_T, J_W, J_Pt2W, K_S, D_S, K_Ax, D_Ax
-  Eigen::Matrix<double, 7, 7> covariance;     ///< of the parameters, SI units (NaN if unavailable)
-  FitQuality machine_speed;                   ///< multiple-shooting prediction of omega_machine
-  FitQuality hub_speed;                       ///< the same for omega_hub (samples = 0 if unused)
-  double free_run_rmse_rad_s = 0.0;           ///< machine speed, one simulation over the whole log
-  double noise_estimate_rad_s = 0.0;          ///< s = sqrt(SSR/(N - n_params))
-  double max_continuity_gap = 0.0;            ///< largest weighted gap / s (1 = one noise std)
+  bench::ThreeMassPlant<double> plant;      ///< the fitted parameters
+  std::vector<FittedParameter> parameters;  ///< J_T, J_W, J_Pt2W, K_S, D_S, K_Ax, D_Ax
+  Eigen::Matrix<double, 7, 7> covariance;   ///< of the parameters, SI units (NaN if unavailable)
+  FitQuality machine_speed;                 ///< multiple-shooting prediction of omega_machine
+  FitQuality hub_speed;                     ///< the same for omega_hub (samples = 0 if unused)
+  double free_run_rmse_rad_s = 0.0;         ///< machine speed, one simulation over the whole log
+  double noise_estimate_rad_s = 0.0;        ///< s = sqrt(SSR/(N - n_params))
+  double max_continuity_gap = 0.0;          ///< largest weighted gap / s (1 = one noise std)
   int segments = 0;
   SolverReport solver;
   Conditioning conditioning;

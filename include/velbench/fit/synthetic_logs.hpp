@@ -24,12 +24,12 @@ namespace velbench::fit {
 /// RK4). Speeds are sampled at t_k before u_k is applied.
 struct PlantSynthOptions {
   double duration_s = 10.0;
-  double step_s = 1e-4;                 ///< 10 kHz
-  double noise_rad_s = 0.01;            ///< std on omega_machine and omega_hub
-  double multisine_rms_nm = 150.0;      ///< machine moment multisine, RMS
-  double prbs_amplitude_nm = 100.0;     ///< machine moment PRBS, ± (switching every 1-10 ms)
-  double side_step_nm = 200.0;          ///< side moment levels uniform in ±this, held 0.2-1 s
-  bool hub_speed = true;                ///< log omega_hub_rad_s
+  double step_s = 1e-4;              ///< 10 kHz
+  double noise_rad_s = 0.01;         ///< std on omega_machine and omega_hub
+  double multisine_rms_nm = 150.0;   ///< machine moment multisine, RMS
+  double prbs_amplitude_nm = 100.0;  ///< machine moment PRBS, ± (switching every 1-10 ms)
+  double side_step_nm = 200.0;       ///< side moment levels uniform in ±this, held 0.2-1 s
+  bool hub_speed = true;             ///< log omega_hub_rad_s
   /// Only a 1 Hz sine of this amplitude on the machine moment, no side moment (0: off): an
   /// excitation far below both modes, for the ill-conditioning test.
   double low_frequency_only_nm = 0.0;
@@ -58,10 +58,10 @@ BatteryLog SynthesizeBatteryLog(const EquivalentCircuit& truth, const BatterySyn
 struct CoastdownSynthOptions {
   double step_s = 0.01;
   double noise_m_s = 0.01;
-  double v0_m_s = 36.0;    ///< 130 km/h
+  double v0_m_s = 36.0;  ///< 130 km/h
   double v_end_m_s = 3.0;
-  double mass_kg = 1528.0;             ///< BodyParams default (Table 2.8)
-  double rotational_mass_factor = 0.0; ///< 0: vehicle::RotationalMassFactor of the default vehicle
+  double mass_kg = 1528.0;              ///< BodyParams default (Table 2.8)
+  double rotational_mass_factor = 0.0;  ///< 0: vehicle::RotationalMassFactor of the default vehicle
   std::uint64_t seed = 1;
 };
 /// F0 = f_RR m g (f_RR 0.015), F1 = 1.5 N·s/m, F2 = rho A c_d / 2 of the default body.

@@ -25,12 +25,12 @@ struct BenchConfig {
   std::string name;
   bench::LoopParams loop;
   control::ControlConfig control;
-  bench::ThreeMassParams design_plant;  ///< the model inside the controllers (default: = plant)
-  bench::DifferentialParams differential;     ///< optional section `differential`
-  control::AxleLimits limits;                 ///< optional section `limits`
-  control::MomentControllerParams moment;     ///< optional section `moment_control`
-  bench::SafetyParams safety;                 ///< optional section `safety`
-  int gains_line = 0;                         ///< line of `control.gains`, for design errors
+  bench::ThreeMassParams design_plant;     ///< the model inside the controllers (default: = plant)
+  bench::DifferentialParams differential;  ///< optional section `differential`
+  control::AxleLimits limits;              ///< optional section `limits`
+  control::MomentControllerParams moment;  ///< optional section `moment_control`
+  bench::SafetyParams safety;              ///< optional section `safety`
+  int gains_line = 0;                      ///< line of `control.gains`, for design errors
   /// Both driven sides with this configuration (mirrored design, ch4a §2.1).
   bench::TwoWheelParams TwoWheel() const;
   control::PlantModel PlantModel() const;   ///< the true plant

@@ -55,9 +55,9 @@ struct CandumpMalformedLine {
 /// Where a log's time first goes backwards (candump writes frames in receive order, so this is a
 /// log merged or edited by hand). line 0: it never does.
 struct CandumpTimeReversal {
-  int line = 0;                 ///< the frame whose time is before its predecessor's
-  double time_s = 0.0;          ///< its time, as written
-  int previous_line = 0;        ///< the frame before it (of the frames read)
+  int line = 0;           ///< the frame whose time is before its predecessor's
+  double time_s = 0.0;    ///< its time, as written
+  int previous_line = 0;  ///< the frame before it (of the frames read)
   double previous_time_s = 0.0;
 };
 

@@ -3,7 +3,8 @@
 // Location-aware YAML reading: every error names the file, the line and the full key path, and
 // keys nobody asked for are reported as unknown (a misspelt key must not be silently ignored).
 // A key given twice in one mapping, a key that is not a plain name (`? [a, b]`) and a second
-// document are errors at load; CR-LF and CR-only line endings read as LF. Numbers are read against their physical range.
+// document are errors at load; CR-LF and CR-only line endings read as LF. Numbers are read against their physical
+// range.
 //
 // Usage:
 //   ConfigFile file("config/bench/default.yaml");          // throws ConfigError on bad YAML
@@ -50,9 +51,9 @@ class ConfigNode {
   ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const std::string> file);
 
   bool Has(const std::string& key) const;
-  ConfigNode Child(const std::string& key) const;  ///< must exist and be a map
+  ConfigNode Child(const std::string& key) const;                         ///< must exist and be a map
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;  ///< a map, or absent
-  double Number(const std::string& key) const;  ///< any finite number
+  double Number(const std::string& key) const;                            ///< any finite number
   double NumberOr(const std::string& key, double fallback) const;
   /// A number in `range`; out of it: "must be in [min, max] (got x)" (a wrong sign says so first).
   double InRange(const std::string& key, Range range) const;
@@ -72,7 +73,7 @@ class ConfigNode {
   void RejectUnknownKeys() const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
   int line() const;
-  int LineOf(const std::string& key) const;  ///< the key's line, else this map's
+  int LineOf(const std::string& key) const;           ///< the key's line, else this map's
   std::string KeyPath(const std::string& key) const;  ///< "plant.J_W_kgm2"
   const std::string& path() const { return path_; }
   const std::string& file() const { return *file_; }

@@ -102,14 +102,14 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
 
 /// What ApplyCandumpPedal used.
 struct CandumpPedalStats {
-  int frames_used = 0;           ///< frames of the message decoded
-  int short_frames = 0;          ///< frames of the message shorter than the signal: malformed, skipped
-  double first_frame_s = 0.0;    ///< first decoded frame, s after the log's first frame
-  double last_frame_s = 0.0;     ///< last decoded frame, likewise
-  int samples_before_log = 0;    ///< maneuver samples before first_frame_s (they get its value)
-  int samples_after_log = 0;     ///< maneuver samples after last_frame_s (they hold its value)
-  double covered_from_s = 0.0;   ///< the part of the maneuver's t_s range the frames cover: from
-  double covered_to_s = 0.0;     ///< max(first frame, first sample) to min(last frame, last sample)
+  int frames_used = 0;          ///< frames of the message decoded
+  int short_frames = 0;         ///< frames of the message shorter than the signal: malformed, skipped
+  double first_frame_s = 0.0;   ///< first decoded frame, s after the log's first frame
+  double last_frame_s = 0.0;    ///< last decoded frame, likewise
+  int samples_before_log = 0;   ///< maneuver samples before first_frame_s (they get its value)
+  int samples_after_log = 0;    ///< maneuver samples after last_frame_s (they hold its value)
+  double covered_from_s = 0.0;  ///< the part of the maneuver's t_s range the frames cover: from
+  double covered_to_s = 0.0;    ///< max(first frame, first sample) to min(last frame, last sample)
   /// "" when the log covers the whole maneuver; otherwise the line a summary must show, e.g.
   /// "pedal log covers only 0.000..4.990 s of the maneuver's 0.000..10.000 s (49.9 %); 501
   /// samples after it hold its last frame's pedal".

@@ -64,7 +64,9 @@ struct Histogram {
 struct OccupancyGrid {
   BinAxis pedal_pct, me_nm;
   std::vector<long long> counts;
-  long long at(int pedal_bin, int me_bin) const { return counts[static_cast<std::size_t>(pedal_bin * me_nm.bins + me_bin)]; }
+  long long at(int pedal_bin, int me_bin) const {
+    return counts[static_cast<std::size_t>(pedal_bin * me_nm.bins + me_bin)];
+  }
   int occupied_cells() const;
 };
 
@@ -97,10 +99,10 @@ struct RangeExcess {
 };
 
 struct NarxCoverageComparison {
-  std::vector<RangeExcess> ranges;        ///< every signal, in NarxCoverage::signals order
-  long long unseen_cell_samples = 0;      ///< validation samples in a (SD, M_e) cell without training samples
-  double unseen_cell_fraction = 0.0;      ///< of all validation samples
-  std::vector<std::string> warnings;      ///< one sentence each, without a "warning:" prefix
+  std::vector<RangeExcess> ranges;    ///< every signal, in NarxCoverage::signals order
+  long long unseen_cell_samples = 0;  ///< validation samples in a (SD, M_e) cell without training samples
+  double unseen_cell_fraction = 0.0;  ///< of all validation samples
+  std::vector<std::string> warnings;  ///< one sentence each, without a "warning:" prefix
 };
 
 /// The training coverage's options (bins, threshold) apply.

@@ -66,8 +66,8 @@ struct NarxDataOptions {
   double duration_s = 1200.0;
   double sample_period_s = 0.01;
   double max_pedal_pct = 100.0;
-  bool kickdowns = true;          ///< full-pedal bursts that excite 100 %
-  double pedal_noise_pct = 2.0;   ///< std of the filtered pedal noise
+  bool kickdowns = true;         ///< full-pedal bursts that excite 100 %
+  double pedal_noise_pct = 2.0;  ///< std of the filtered pedal noise
   // Control unit.
   double peak_torque_nm = 210.0;
   double peak_power_w = 68e3;

@@ -34,8 +34,8 @@
 
 namespace velbench::narx {
 
-inline constexpr int kInputLags = 5;   ///< lags 0..4 on Vx, SD, w (nb = 4, nk = 0)
-inline constexpr int kOutputLags = 4;  ///< lags 1..4 on M_e (na = 4)
+inline constexpr int kInputLags = 5;                              ///< lags 0..4 on Vx, SD, w (nb = 4, nk = 0)
+inline constexpr int kOutputLags = 4;                             ///< lags 1..4 on M_e (na = 4)
 inline constexpr int kRegressors = 3 * kInputLags + kOutputLags;  ///< m = 19
 static_assert(kRegressors == 19);
 
@@ -79,15 +79,15 @@ using Regressors = std::array<double, kRegressors>;
 
 struct NarxModel {
   double sample_period_s = 0.01;  ///< the lag spacing; evaluate at this rate only
-  Regressors mean{};               ///< r-bar: the centring of eq. 5.4/5.5 (MathWorks form)
-  Regressors scale{};              ///< per-regressor std (> 0); z = (r - mean) / scale
-  double y0 = 0.0;                 ///< offset, N*m
-  Regressors linear{};             ///< L on z, N*m
+  Regressors mean{};              ///< r-bar: the centring of eq. 5.4/5.5 (MathWorks form)
+  Regressors scale{};             ///< per-regressor std (> 0); z = (r - mean) / scale
+  double y0 = 0.0;                ///< offset, N*m
+  Regressors linear{};            ///< L on z, N*m
   /// Sigmoid units: dilation s_i (on z), translation c_i, output weight d_i (N*m).
   std::vector<Regressors> dilation;
   std::vector<double> translation;
   std::vector<double> output_weight;
-  std::string description;         ///< free text kept in the file (how it was trained)
+  std::string description;  ///< free text kept in the file (how it was trained)
 
   int units() const { return static_cast<int>(output_weight.size()); }
   /// A model with `units` zero sigmoid units, mean 0 and scale 1 (an identity normalisation).

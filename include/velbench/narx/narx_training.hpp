@@ -55,32 +55,32 @@ NarxMetrics EvaluateFreeRun(const NarxModel& model, const NarxData& data);
 NarxMetrics EvaluateOneStep(const NarxModel& model, const NarxData& data);
 
 struct NarxTrainingOptions {
-  int units = 10;                         ///< toolbox default (spec §6.2); the text gives none
-  std::uint64_t seed = 1;                 ///< initial sigmoid weights
-  double initial_weight_scale = 0.5;      ///< a: s_ij ~ U(-a, a) sqrt(3/15) on the 15 inputs, c_i ~ U(-a, a)
+  int units = 10;                     ///< toolbox default (spec §6.2); the text gives none
+  std::uint64_t seed = 1;             ///< initial sigmoid weights
+  double initial_weight_scale = 0.5;  ///< a: s_ij ~ U(-a, a) sqrt(3/15) on the 15 inputs, c_i ~ U(-a, a)
   // One-step stage.
   int max_one_step_samples = 24000;
-  int one_step_iterations = 20;           ///< only a start: the one-step optimum at 100 Hz does not carry over to free run
-  int chunk_samples = 500;                ///< residuals per Ceres residual block
+  int one_step_iterations = 20;  ///< only a start: the one-step optimum at 100 Hz does not carry over to free run
+  int chunk_samples = 500;       ///< residuals per Ceres residual block
   // Free-run stage (0 iterations: skip).
   int free_run_iterations = 100;
   double window_s = 5.0;
-  int max_free_run_rows = 32000;          ///< residual stride = ceil(samples / this)
+  int max_free_run_rows = 32000;  ///< residual stride = ceil(samples / this)
   int num_threads = 2;
-  bool verbose = false;                   ///< Ceres progress to stdout
+  bool verbose = false;  ///< Ceres progress to stdout
 };
 
 struct NarxStageSummary {
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
-  std::string termination;                ///< Ceres' message
+  std::string termination;  ///< Ceres' message
 };
 
 struct NarxTrainingSummary {
-  NarxModel linear;                       ///< the ARX model (units = 0)
+  NarxModel linear;  ///< the ARX model (units = 0)
   double linear_one_step_fit_pct = 0.0, linear_free_run_fit_pct = 0.0;
   NarxStageSummary one_step, free_run;
-  double one_step_fit_pct = 0.0;          ///< NARX on the training data
+  double one_step_fit_pct = 0.0;  ///< NARX on the training data
   double free_run_fit_pct = 0.0;
   double seconds = 0.0;
   int samples = 0, one_step_rows = 0, windows = 0, free_run_stride = 1;

@@ -33,16 +33,16 @@
 namespace velbench::replay {
 
 struct BenchReferences {
-  std::string name;    ///< cycle or maneuver name
-  int level = 2;       ///< VEL model level that made them
+  std::string name;  ///< cycle or maneuver name
+  int level = 2;     ///< VEL model level that made them
   double step_s = 1e-3;
   std::vector<double> omega_fl_rad_s, omega_fr_rad_s;  ///< driven-wheel reference speeds
-  std::vector<double> drive_moment_nm;   ///< M_drive,ref: powertrain moment at the wheels, total
-  std::vector<double> brake_moment_nm;   ///< friction brakes on the driven wheels, total magnitude (>= 0);
-                                         ///< the bench applies it to the side shafts, against their rotation
-  std::vector<double> speed_m_s;         ///< vehicle speed (energy model: regeneration window)
-  std::vector<double> pedal;             ///< accelerator pedal 0..1
-  std::vector<double> soc;               ///< the street car's SOC; empty: computed from the references
+  std::vector<double> drive_moment_nm;                 ///< M_drive,ref: powertrain moment at the wheels, total
+  std::vector<double> brake_moment_nm;  ///< friction brakes on the driven wheels, total magnitude (>= 0);
+                                        ///< the bench applies it to the side shafts, against their rotation
+  std::vector<double> speed_m_s;        ///< vehicle speed (energy model: regeneration window)
+  std::vector<double> pedal;            ///< accelerator pedal 0..1
+  std::vector<double> soc;              ///< the street car's SOC; empty: computed from the references
   /// Battery energy of the street model (level 2); level 1 has none (NaN) and the replay books
   /// the references' own energy through the same loss chain and battery.
   double street_energy_j = 0.0;

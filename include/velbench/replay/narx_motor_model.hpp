@@ -40,7 +40,8 @@ class NarxMotorModel final : public vehicle::MotorMomentModel {
     const double t_s = static_cast<double>(steps_) * sample_period_s();
     throw narx::NarxFileError(source_, 0,
                               "the model's motor moment reached " + io::FormatShortest(moment_nm) + " N*m after " +
-                                  io::FormatShortest(t_s) + " s, beyond +-" + io::FormatShortest(narx::kNarxMaxMoment_nm) +
+                                  io::FormatShortest(t_s) + " s, beyond +-" +
+                                  io::FormatShortest(narx::kNarxMaxMoment_nm) +
                                   " N*m (narx_model.hpp): it diverges in the closed loop with the street vehicle and "
                                   "cannot drive a level-3 run (check it with velbench narx eval)");
   }

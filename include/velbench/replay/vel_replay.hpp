@@ -71,18 +71,18 @@ struct SignalMetrics {
 struct VelReplayResult {
   std::string name, vehicle;
   int level = 2;
-  long long steps = 0;       ///< bench steps
+  long long steps = 0;  ///< bench steps
   double duration_s = 0.0, wall_s = 0.0;
   SignalMetrics wheel_speed_fl, wheel_speed_fr;  ///< hub speed vs reference, rad/s
-  SignalMetrics drive_moment;  ///< motor level: M*_drive / i vs M_drive,ref / i, N·m
-  SignalMetrics mech_power;    ///< powertrain power, W
-  double drive_moment_peak_nm = 0.0;  ///< largest |M_drive,ref| / i (motor level)
+  SignalMetrics drive_moment;                    ///< motor level: M*_drive / i vs M_drive,ref / i, N·m
+  SignalMetrics mech_power;                      ///< powertrain power, W
+  double drive_moment_peak_nm = 0.0;             ///< largest |M_drive,ref| / i (motor level)
   /// street_energy_j: the street model's battery energy (level 2, whole run) or the references'
   /// energy booked through the same chain as the bench's (level 1, or a run stopped early).
   double street_energy_j = 0.0, bench_energy_j = 0.0, energy_diff_pct = 0.0;
   double reference_chain_energy_j = 0.0;  ///< the references through the bench's chain
   double final_soc_street = 0.0, final_soc_bench = 0.0;
-  vehicle::StreetEnergy bench_energy;          ///< the bench's booking (battery, wheel, losses)
+  vehicle::StreetEnergy bench_energy;           ///< the bench's booking (battery, wheel, losses)
   vehicle::EnergyMeterStats bench_meter_stats;  ///< its SOC, voltage and current extremes
   bool tripped = false;
   std::string trip_reason;

@@ -22,13 +22,13 @@ namespace velbench::roller {
 
 /// LuGre parameters of §3.8 / §4 (dissertation 3.3.1).
 struct LugreParams {
-  double mu_h = 1.29;              ///< static (peak) friction, mu_s
-  double mu_c = 0.93;              ///< Coulomb friction
-  double v_s_m_s = 3.72;           ///< Stribeck velocity (hand-tuned)
-  double stribeck_exponent = 0.5;  ///< eq. 3.8/3.10
-  double sigma0_drive = 210.0;     ///< 1/m, driving
-  double sigma0_brake = 130.0;     ///< 1/m, braking (only sigma0 differs)
-  double sigma2_s_m = 0.2;         ///< viscous damping, both modes
+  double mu_h = 1.29;                ///< static (peak) friction, mu_s
+  double mu_c = 0.93;                ///< Coulomb friction
+  double v_s_m_s = 3.72;             ///< Stribeck velocity (hand-tuned)
+  double stribeck_exponent = 0.5;    ///< eq. 3.8/3.10
+  double sigma0_drive = 210.0;       ///< 1/m, driving
+  double sigma0_brake = 130.0;       ///< 1/m, braking (only sigma0 differs)
+  double sigma2_s_m = 0.2;           ///< viscous damping, both modes
   double patch_length_flat_m = 0.2;  ///< L_LE
 };
 
@@ -58,8 +58,8 @@ FrictionMode ClassifyMode(double slip, double v_x_m_s, double re_omega_m_s, doub
 /// (§3.5: kappa' replaces the LuGre slip of eq. 3.6): driving -> eq. 3.7 with sigma0_drive,
 /// braking -> eq. 3.9 with sigma0_brake, standstill -> 0. `convert_drive_slip` feeds
 /// s_d = kappa' / (1 + kappa') instead of kappa' itself (§8.8 option; default: kappa').
-double LugreRollerForce(const LugreParams& p, double patch_length_m, double slip, double v_x_m_s,
-                        double re_omega_m_s, bool convert_drive_slip = false);
+double LugreRollerForce(const LugreParams& p, double patch_length_m, double slip, double v_x_m_s, double re_omega_m_s,
+                        bool convert_drive_slip = false);
 
 /// The same and its derivative d(F/F_z)/d(slip) at fixed speeds (analytic; for the implicit
 /// integrator's Jacobian).
@@ -72,8 +72,8 @@ struct RollerGeometry {
   /// gives the reported +15 % (§3.7 table).
   double roller_radius_m = 0.5;
   double unloaded_tire_radius_m = 0.3114;  ///< r, 186/65 R15 geometry (§4)
-  double e_FR = 0.52;      ///< rolling-resistance correction (value used; formula gives 0.429, §8.2)
-  double e_Calpha = 0.10;  ///< patch-length correction
+  double e_FR = 0.52;                      ///< rolling-resistance correction (value used; formula gives 0.429, §8.2)
+  double e_Calpha = 0.10;                  ///< patch-length correction
 };
 
 /// eq. 3.11: L_LT = L_LE / sqrt(1 + e_Calpha r / R_r).
@@ -84,7 +84,8 @@ double RollerRollingResistanceFactor(const RollerGeometry& g);
 double RollingResistanceCorrectionFromFormula(double pressure_bar, double load_fraction);
 
 /// eq. 3.3: axle loads of a rear-restrained car; F_rest > 0 in traction unloads the front.
-vehicle::AxleLoads RestraintAxleLoads(const vehicle::BodyParams& b, double restraint_force_n, double restraint_height_m);
+vehicle::AxleLoads RestraintAxleLoads(const vehicle::BodyParams& b, double restraint_force_n,
+                                      double restraint_height_m);
 /// eq. 3.4: A_V,max = mu_h F_z,f(F_rest).
 double TractionLimit(const vehicle::BodyParams& b, double mu_h, double restraint_force_n, double restraint_height_m);
 /// The largest front-axle traction F_x with F_rest = F_x that satisfies F_x <= A_V,max(F_x)

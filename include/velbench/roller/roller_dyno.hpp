@@ -65,7 +65,8 @@ RoadLoadCoefficients DynoSetRoadLoad(const vehicle::VehicleParams& v);
 /// street forward-mode series (columns v_m_s, F_aero_n, F_roll_n).
 RoadLoadCoefficients StreetFitRoadLoad(const vehicle::VehicleParams& v, const core::TimeSeries& street);
 /// The same from a street forward run of `cycle` at `step_s`.
-RoadLoadCoefficients StreetFitRoadLoad(const vehicle::VehicleParams& v, const io::DriveCycle& cycle, double step_s = 1e-3);
+RoadLoadCoefficients StreetFitRoadLoad(const vehicle::VehicleParams& v, const io::DriveCycle& cycle,
+                                       double step_s = 1e-3);
 
 struct RollerOptions {
   enum class Friction { kNone, kLugre };
@@ -90,10 +91,10 @@ struct RollerOptions {
 
 /// Battery-power deviation between two runs sampled on the same grid.
 struct PowerDeviation {
-  double rmse_w = 0.0;            ///< sqrt(mean (P_roller - P_street)^2)
-  double mean_w = 0.0;            ///< mean(P_roller - P_street)
+  double rmse_w = 0.0;  ///< sqrt(mean (P_roller - P_street)^2)
+  double mean_w = 0.0;  ///< mean(P_roller - P_street)
   double pearson = 0.0;
-  double energy_diff_pct = 0.0;   ///< 100 (E_roller - E_street) / E_street (battery energy)
+  double energy_diff_pct = 0.0;  ///< 100 (E_roller - E_street) / E_street (battery energy)
   long long samples = 0;
 };
 
@@ -102,23 +103,23 @@ struct RollerSummary {
   double step_s = 0.0;
   long long steps = 0;
   double duration_s = 0.0, distance_m = 0.0;
-  vehicle::StreetEnergy energy;         ///< battery, wheel, losses (EnergyMeter's booking)
+  vehicle::StreetEnergy energy;  ///< battery, wheel, losses (EnergyMeter's booking)
   double battery_j = 0.0;
-  double mean_battery_power_w = 0.0;    ///< battery_j / duration
+  double mean_battery_power_w = 0.0;  ///< battery_j / duration
   double consumption_wh_per_km = 0.0;
   double final_soc = 0.0;
   vehicle::EnergyMeterStats meter_stats;  ///< SOC, voltage and current extremes of the booking
   // Roller-specific.
   RoadLoadCoefficients road_load;
-  std::string road_load_source;         ///< what was used: "street-fit", "dyno-set" or "given"
-  double roller_patch_length_m = 0.0;   ///< L_LT (eq. 3.11)
-  double roller_rr_factor = 0.0;        ///< eq. 3.2
-  double rr_roller_j = 0.0;             ///< driven tires' rolling-resistance work on the roller
-  double rr_flat_j = 0.0;               ///< the same with the flat-road F_R (no eq. 3.2)
+  std::string road_load_source;           ///< what was used: "street-fit", "dyno-set" or "given"
+  double roller_patch_length_m = 0.0;     ///< L_LT (eq. 3.11)
+  double roller_rr_factor = 0.0;          ///< eq. 3.2
+  double rr_roller_j = 0.0;               ///< driven tires' rolling-resistance work on the roller
+  double rr_flat_j = 0.0;                 ///< the same with the flat-road F_R (no eq. 3.2)
   double max_slip = 0.0, min_slip = 0.0;  ///< kappa' extremes of the driven wheels
   double rms_slip = 0.0;
   double max_restraint_force_n = 0.0, min_front_axle_load_n = 0.0;
-  long long traction_limit_steps = 0;   ///< steps with |F_x,front| > mu_h F_z,f (eq. 3.4)
+  long long traction_limit_steps = 0;                      ///< steps with |F_x,front| > mu_h F_z,f (eq. 3.4)
   double speed_rmse_kmh = 0.0, max_speed_error_kmh = 0.0;  ///< roller speed vs the cycle
   // Comparison with the street model (forward mode), when compare_street.
   bool street_compared = false;

@@ -150,7 +150,8 @@ struct RunSummary {
 };
 
 /// The queue element; the alternative's index is its channel (Channel below).
-using OutMessage = std::variant<BenchState, EnergyState, BenchStatus, ControllerStatus, CanInputs, LoopStats, RunSummary>;
+using OutMessage =
+    std::variant<BenchState, EnergyState, BenchStatus, ControllerStatus, CanInputs, LoopStats, RunSummary>;
 static_assert(std::is_trivially_copyable_v<OutMessage>, "OutMessage goes through an SPSC queue by copy");
 
 enum class Channel { kState, kEnergy, kStatus, kController, kCanInputs, kLoopStats, kSummary };
@@ -171,15 +172,15 @@ LoopLatencies ToLatencies(const LoopStatistics& s);
 LoopStats MakeLoopStats(std::int64_t utime_us, const LoopStatistics& s, std::int64_t lcm_dropped);
 
 struct LcmPublisherOptions {
-  std::string url = kDefaultLcmUrl;  ///< empty: LCM's default ($LCM_DEFAULT_URL, else its built-in)
-  std::string channel_prefix;        ///< e.g. "BENCH2_" -> "BENCH2_VELBENCH_STATE"
-  std::string log_path;              ///< non-empty: also write every message to this LCM log
-  double poll_interval_s = 1e-3;     ///< publisher thread sleep when the queue is empty
+  std::string url = kDefaultLcmUrl;   ///< empty: LCM's default ($LCM_DEFAULT_URL, else its built-in)
+  std::string channel_prefix;         ///< e.g. "BENCH2_" -> "BENCH2_VELBENCH_STATE"
+  std::string log_path;               ///< non-empty: also write every message to this LCM log
+  double poll_interval_s = 1e-3;      ///< publisher thread sleep when the queue is empty
   double log_flush_interval_s = 1.0;  ///< wall time between log flushes (a crash loses at most this)
 };
 
 struct ChannelStats {
-  std::string channel;        ///< with prefix
+  std::string channel;         ///< with prefix
   std::int64_t published = 0;  ///< handed to LCM successfully
   std::int64_t dropped = 0;    ///< Post found the queue full (or the publisher stopped)
   std::int64_t errors = 0;     ///< lcm_publish failed

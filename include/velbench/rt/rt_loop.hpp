@@ -85,17 +85,17 @@ struct StepInfo {
   double t_s = 0.0;                    ///< step * period_s (simulated time since the first step)
   std::int64_t deadline_ns = 0;        ///< CLOCK_MONOTONIC deadline of this step (0 in kSimulated)
   std::int64_t wakeup_latency_ns = 0;  ///< actual start - deadline (0 in kSimulated)
-  bool overrun = false;     ///< the previous step ran past this step's deadline (catch-up or after a skip)
-  std::int64_t skipped = 0;  ///< grid points skipped right before this step (kSkip)
+  bool overrun = false;                ///< the previous step ran past this step's deadline (catch-up or after a skip)
+  std::int64_t skipped = 0;            ///< grid points skipped right before this step (kSkip)
 };
 
 struct LoopStatistics {
-  std::int64_t steps = 0;      ///< callbacks run
-  std::int64_t overruns = 0;   ///< steps that ended after the next deadline
-  std::int64_t skipped = 0;    ///< grid points without a step
+  std::int64_t steps = 0;       ///< callbacks run
+  std::int64_t overruns = 0;    ///< steps that ended after the next deadline
+  std::int64_t skipped = 0;     ///< grid points without a step
   std::int64_t last_step = -1;  ///< grid index of the last step run
-  LatencySummary wakeup;       ///< ns
-  LatencySummary compute;      ///< ns
+  LatencySummary wakeup;        ///< ns
+  LatencySummary compute;       ///< ns
 };
 
 enum class ExitReason { kNotFinished, kCallback, kStopRequested, kMaxSteps, kException };

@@ -22,7 +22,7 @@ struct ScenarioEntry {
   std::string name;
   std::string description;
   ScenarioKind kind = ScenarioKind::kSingleRun;
-  std::function<ScenarioSpec()> make;               ///< references and events
+  std::function<ScenarioSpec()> make;                 ///< references and events
   std::function<void(BenchSetup&)> adjust = nullptr;  ///< changes to the bench (may be empty)
 };
 
@@ -47,9 +47,8 @@ struct DelayDraw {
 };
 
 /// T_m uniform in [T_m_min, T_m_max] (4.3.5: 0.5-5 ms), `draws` runs of `base`; T_d unchanged.
-std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base,
-                                     const RunOptions& options, int draws,
-                                     double T_m_min_s = 0.5e-3, double T_m_max_s = 5e-3);
+std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
+                                     int draws, double T_m_min_s = 0.5e-3, double T_m_max_s = 5e-3);
 
 struct UncertaintyDraw {
   std::string group;  ///< "nominal", "J_Pt2W", "K_Ax" or "paired"

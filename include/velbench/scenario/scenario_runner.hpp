@@ -36,16 +36,19 @@ struct BenchSetup {
   static BenchSetup FromConfig(const io::BenchConfig& cfg);
   /// Applies f to both sides' loop parameters (the controllers keep their design model).
   template <typename F>
-  void ForBothSides(F&& f) { f(bench.left); f(bench.right); }
+  void ForBothSides(F&& f) {
+    f(bench.left);
+    f(bench.right);
+  }
 };
 
 struct ScenarioSpec {
   std::string name;
   double duration_s = 10.0;
   SmoothProfile speed_left, speed_right;  ///< w_ref per wheel, rad/s
-  SmoothProfile drive_moment;              ///< M_drive,ref (total), N·m
-  double event_time_s = -1.0;              ///< the event the recovery metrics refer to (< 0: none)
-  double noise_amplitude_rad_s = 0.0;      ///< uniform noise added to each measured speed
+  SmoothProfile drive_moment;             ///< M_drive,ref (total), N·m
+  double event_time_s = -1.0;             ///< the event the recovery metrics refer to (< 0: none)
+  double noise_amplitude_rad_s = 0.0;     ///< uniform noise added to each measured speed
   /// Start of the 1 s window the last second's error oscillation is compared with (stability
   /// verdict); < 0: one second after the event (or 1 s without an event).
   double stability_reference_s = -1.0;
@@ -54,8 +57,8 @@ struct ScenarioSpec {
 struct RunOptions {
   control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
   std::uint64_t seed = 1;
-  int record_every = 10;  ///< steps between recorded rows (10: 1 kHz at 10 kHz); 0: no recording
-  const core::StopFlag* stop = nullptr;  ///< checked every step; the run ends early when set
+  int record_every = 10;                   ///< steps between recorded rows (10: 1 kHz at 10 kHz); 0: no recording
+  const core::StopFlag* stop = nullptr;    ///< checked every step; the run ends early when set
   core::ProgressSink* progress = nullptr;  ///< Monte Carlo studies report draws done
 };
 
@@ -70,10 +73,10 @@ struct RunSummary {
   // Speed error e = w_M - w_ref of the loading machines (true speed), both wheels.
   double peak_error_rad_s = 0.0;
   double peak_error_after_event_rad_s = 0.0;
-  double recovery_time_s = -1.0;         ///< after the event, until |e - e_end| < 0.1 rad/s for good
-  double offset_before_event_rad_s = 0.0;  ///< mean e (left wheel) over 0.5 s before the event
-  double offset_end_rad_s = 0.0;           ///< mean e (left wheel) over the last 0.5 s
-  double rms_error_rad_s = 0.0;            ///< RMS of e over the run, both wheels
+  double recovery_time_s = -1.0;             ///< after the event, until |e - e_end| < 0.1 rad/s for good
+  double offset_before_event_rad_s = 0.0;    ///< mean e (left wheel) over 0.5 s before the event
+  double offset_end_rad_s = 0.0;             ///< mean e (left wheel) over the last 0.5 s
+  double rms_error_rad_s = 0.0;              ///< RMS of e over the run, both wheels
   double rms_error_after_event_rad_s = 0.0;  ///< RMS of e from the event to the end
   // Controller effort.
   double max_machine_moment_nm = 0.0;  ///< max |M_M| (after the drive lag)

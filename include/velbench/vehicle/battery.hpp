@@ -28,21 +28,21 @@ struct BatteryParams {
   double a1 = -1.166, a2 = 35.0, a3 = 3.344, a4 = 0.1102, a5 = -0.172, a6 = 2e-3, dVoc_dis_dT = 0.00125;
   double b1 = -0.9135, b2 = 35.0, b3 = 3.484, b4 = 0.1102, b5 = -0.1718, b6 = 8e-3, dVoc_ch_dT = 0.00069;
   /// Lam et al. coefficients c1..c39 of Table 2.6 (index 0 = c1).
-  std::array<double, 39> c = {1.080e-2, -11.03, 1.827e-2, -6.462e-3, -3.697e-4, 2.225e-4, 1.697e2, -1.007e3,
-                              1.408e3, 3.897e2, -6.580, 12.11, 2.950e-1, -20.00, 4.722e-2, -2.420e-2,
-                              6.718e-3, -20.00, -5.967e-4, 6.993e-1, -6.919e-1, 2.902e-1, 2.130e6, -6.007e6,
-                              6.271e6, -2.958e6, 5.998e5, -3.102e4, 2.232e3, 3.128e3, -2.398e3, 1.298e-1,
-                              -2.892e-1, 2.273e-1, -7.216e-2, 8.980e-2, 7.613e-1, 10.14, 2.608e2};
+  std::array<double, 39> c = {1.080e-2,  -11.03,   1.827e-2,  -6.462e-3, -3.697e-4, 2.225e-4, 1.697e2,  -1.007e3,
+                              1.408e3,   3.897e2,  -6.580,    12.11,     2.950e-1,  -20.00,   4.722e-2, -2.420e-2,
+                              6.718e-3,  -20.00,   -5.967e-4, 6.993e-1,  -6.919e-1, 2.902e-1, 2.130e6,  -6.007e6,
+                              6.271e6,   -2.958e6, 5.998e5,   -3.102e4,  2.232e3,   3.128e3,  -2.398e3, 1.298e-1,
+                              -2.892e-1, 2.273e-1, -7.216e-2, 8.980e-2,  7.613e-1,  10.14,    2.608e2};
   // Tremblay terms, Table 2.7 (cell level)
   double K_pc_v_per_ah = 0.012, K_pr_ohm = 0.012, A_exp_v = 0.271, B_exp_per_ah = 152.130;
-  double cell_capacity_ah = 1.38;     ///< 69 Ah module / 50 parallel cells (spec §11.1)
-  int cells_series = 114;             ///< 19 modules x 6s
+  double cell_capacity_ah = 1.38;  ///< 69 Ah module / 50 parallel cells (spec §11.1)
+  int cells_series = 114;          ///< 19 modules x 6s
   int cells_parallel = 50;
   int modules = 19;
-  double n_cycles = 0.0;              ///< ageing: R_cyc = 0.0015 sqrt(n) per cell (2.68)
-  double T_ref_K = 298.15;            ///< reference of the temperature offset in (2.70)-(2.72)
-  double min_c_rate = 0.05;           ///< 1/h, keeps R_l finite near zero current
-  double current_filter_s = 30.0;     ///< I*_batt first-order filter time constant
+  double n_cycles = 0.0;           ///< ageing: R_cyc = 0.0015 sqrt(n) per cell (2.68)
+  double T_ref_K = 298.15;         ///< reference of the temperature offset in (2.70)-(2.72)
+  double min_c_rate = 0.05;        ///< 1/h, keeps R_l finite near zero current
+  double current_filter_s = 30.0;  ///< I*_batt first-order filter time constant
   // Thermal, Table 2.5 (per module)
   double module_mass_kg = 12.0, module_cp_j_per_kgk = 1360.0, module_area_m2 = 0.284;
   double convection_w_per_m2k = 4.0, emissivity = 0.95;
@@ -52,11 +52,11 @@ struct BatteryParams {
 };
 
 struct BatteryStep {
-  double current_a = 0.0;      ///< pack current, > 0 discharging
-  double voltage_v = 0.0;      ///< pack terminal voltage
-  double ocv_v = 0.0;          ///< pack open-circuit voltage (branch in use)
-  double power_w = 0.0;        ///< terminal power actually delivered (V * I)
-  double loss_w = 0.0;         ///< internal loss I * (V_OC - V) (>= 0 in both directions, ideally)
+  double current_a = 0.0;  ///< pack current, > 0 discharging
+  double voltage_v = 0.0;  ///< pack terminal voltage
+  double ocv_v = 0.0;      ///< pack open-circuit voltage (branch in use)
+  double power_w = 0.0;    ///< terminal power actually delivered (V * I)
+  double loss_w = 0.0;     ///< internal loss I * (V_OC - V) (>= 0 in both directions, ideally)
   double soc = 0.0;
   double temperature_K = 0.0;
   bool voltage_limited = false;  ///< the requested power was cut to keep V within the pack limits
@@ -75,8 +75,8 @@ class Battery {
 
   double soc() const { return soc_; }
   double temperature_K() const { return temperature_K_; }
-  double nominal_voltage_v() const;   ///< 3.2 V x N_s
-  double capacity_ah() const;          ///< cell capacity x N_p
+  double nominal_voltage_v() const;  ///< 3.2 V x N_s
+  double capacity_ah() const;        ///< cell capacity x N_p
 
   // Cell-level characteristics (for tests and documentation), SOC in [0, 1].
   static double OcvDischargeCell(const BatteryParams& p, double soc, double temperature_C);

@@ -44,9 +44,7 @@ class CycleCursor {
   double Slope(double t) { return c_.slope_rad.empty() ? 0.0 : c_.SlopeAt(t); }
 
  private:
-  void Cache() {
-    slope_ = (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]);
-  }
+  void Cache() { slope_ = (c_.speed_mps[i_ + 1] - c_.speed_mps[i_]) / (c_.time_s[i_ + 1] - c_.time_s[i_]); }
   const io::DriveCycle& c_;
   std::size_t i_ = 0;
   double slope_ = 0.0;  // acceleration of the current interval
@@ -62,7 +60,8 @@ class PreviewedTrace {
   PreviewedTrace(const io::DriveCycle& c, double window_s) : c_(c), half_(0.5 * window_s) {
     distance_m_.resize(c.time_s.size(), 0.0);
     for (std::size_t i = 1; i < c.time_s.size(); ++i) {
-      distance_m_[i] = distance_m_[i - 1] + 0.5 * (c.speed_mps[i] + c.speed_mps[i - 1]) * (c.time_s[i] - c.time_s[i - 1]);
+      distance_m_[i] =
+          distance_m_[i - 1] + 0.5 * (c.speed_mps[i] + c.speed_mps[i - 1]) * (c.time_s[i] - c.time_s[i - 1]);
     }
   }
   bool active() const { return half_ > 0.0; }

@@ -19,8 +19,13 @@ namespace velbench::vehicle {
 class MagicFormulaTable {
  public:
   explicit MagicFormulaTable(const TireParams& p, int intervals = 8192, double range = 1.0)
-      : p_(p), curve_(p), range_(range), step_(2.0 * range / intervals), inv_step_(intervals / (2.0 * range)),
-        y_(static_cast<std::size_t>(intervals) + 1), dy_(static_cast<std::size_t>(intervals) + 1) {
+      : p_(p),
+        curve_(p),
+        range_(range),
+        step_(2.0 * range / intervals),
+        inv_step_(intervals / (2.0 * range)),
+        y_(static_cast<std::size_t>(intervals) + 1),
+        dy_(static_cast<std::size_t>(intervals) + 1) {
     for (int i = 0; i <= intervals; ++i) {
       MagicFormulaWithSlope(p.B_x, p.C_x, p.D_x_n, p.E_x, -range + i * step_, &y_[static_cast<std::size_t>(i)],
                             &dy_[static_cast<std::size_t>(i)]);
@@ -39,7 +44,8 @@ class MagicFormulaTable {
     const double y0 = y_[i], y1 = y_[i + 1], m0 = dy_[i] * step_, m1 = dy_[i + 1] * step_;
     const double t2 = t * t, t3 = t2 * t;
     *y = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * m1;
-    *dy = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) * inv_step_;
+    *dy = ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * m1) *
+          inv_step_;
   }
 
  private:

@@ -29,11 +29,11 @@ double RegenFactor(const PowertrainParams& p, double vehicle_speed_m_s);
 double MaxMotorTorque(const PowertrainParams& p, double motor_speed_rad_s);
 
 struct PowerFlow {
-  double wheel_w = 0.0;       ///< P_mech at the wheels (sign: > 0 traction)
-  double shaft_w = 0.0;       ///< motor shaft
-  double ac_w = 0.0;          ///< motor terminals
-  double dc_w = 0.0;          ///< inverter DC side (< 0: regeneration)
-  double battery_w = 0.0;     ///< P_ins = P_dc + P_aux
+  double wheel_w = 0.0;    ///< P_mech at the wheels (sign: > 0 traction)
+  double shaft_w = 0.0;    ///< motor shaft
+  double ac_w = 0.0;       ///< motor terminals
+  double dc_w = 0.0;       ///< inverter DC side (< 0: regeneration)
+  double battery_w = 0.0;  ///< P_ins = P_dc + P_aux
   double loss_gear_w = 0.0, loss_motor_w = 0.0, loss_inverter_w = 0.0, loss_brake_w = 0.0;
   double aux_w = 0.0;
   double motor_efficiency = 1.0;

@@ -39,7 +39,8 @@ double RegenShare(const StreetEnergy& e);
 
 /// Adds a problem for each check of an EnergyMeter's booking that fails; `what` names the
 /// booking in the messages ("bench energy").
-void CheckEnergyFigures(const StreetEnergy& e, const EnergyMeterStats& stats, const std::string& what, ResultCheck& out);
+void CheckEnergyFigures(const StreetEnergy& e, const EnergyMeterStats& stats, const std::string& what,
+                        ResultCheck& out);
 
 /// The street model's summary: the booking, and the friction limit in backward mode.
 ResultCheck CheckStreetResult(const StreetSummary& s);

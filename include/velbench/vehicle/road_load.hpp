@@ -53,15 +53,17 @@ inline double RotationalMassFactor(const BodyParams& b, const DrivelineParams& d
 
 class RollingResistance {
  public:
-  RollingResistance(const RollingResistanceParams& p, double ambient_K)
-      : p_(p), ambient_K_(ambient_K) { temperature_K_.fill(ambient_K); }  // cold start: T_W(0) = T_amb
+  RollingResistance(const RollingResistanceParams& p, double ambient_K) : p_(p), ambient_K_(ambient_K) {
+    temperature_K_.fill(ambient_K);
+  }  // cold start: T_W(0) = T_amb
 
   /// Steady-state force F_R* (eq. 2.7) and temperature T* (eq. 2.8) of one wheel.
   double SteadyForce(double load_n) const { return p_.f_RR * load_n; }
   double SteadyTemperature(double load_n, double v) const {
     const double av = std::abs(v);
     return SteadyForce(load_n) * std::pow(p_.v_w0_m_s, p_.k) * std::pow(av, 1.0 - p_.k) /
-               (p_.tire_area_m2 * p_.h0_w_per_m2k) + ambient_K_;
+               (p_.tire_area_m2 * p_.h0_w_per_m2k) +
+           ambient_K_;
   }
   /// Instantaneous force of wheel w at its current temperature (eq. 2.10).
   double Force(int w, double load_n, double v) const {
@@ -73,8 +75,10 @@ class RollingResistance {
   double Step(const AxleLoads& loads, double v, double dt_s) {
     const auto wheel = loads.Wheels();
     const double av = std::abs(v);
-    const double v_pow = p_.k == 0.5 ? std::sqrt(av * p_.v_w0_m_s) : std::pow(p_.v_w0_m_s, p_.k) * std::pow(av, 1.0 - p_.k);
-    const double conv = p_.h0_w_per_m2k * p_.tire_area_m2 * (p_.k == 0.5 ? std::sqrt(av / p_.v_w0_m_s) : std::pow(av / p_.v_w0_m_s, p_.k));
+    const double v_pow =
+        p_.k == 0.5 ? std::sqrt(av * p_.v_w0_m_s) : std::pow(p_.v_w0_m_s, p_.k) * std::pow(av, 1.0 - p_.k);
+    const double conv = p_.h0_w_per_m2k * p_.tire_area_m2 *
+                        (p_.k == 0.5 ? std::sqrt(av / p_.v_w0_m_s) : std::pow(av / p_.v_w0_m_s, p_.k));
     const double to_temperature = v_pow / (p_.tire_area_m2 * p_.h0_w_per_m2k);
     const double heat_capacity = p_.tire_mass_kg * p_.tire_cp_j_per_kgk;
     double sum = 0.0;

@@ -42,12 +42,12 @@ namespace velbench::vehicle {
 /// Per-step references for the bench (forward mode): what the street car's driven wheels see.
 struct ReferenceTrace {
   double step_s = 0.0;
-  std::vector<double> omega_driven_rad_s;  ///< driven-wheel speed (both sides, straight driving)
+  std::vector<double> omega_driven_rad_s;    ///< driven-wheel speed (both sides, straight driving)
   std::vector<double> powertrain_moment_nm;  ///< M_drive,ref: powertrain moment at the wheels, total
-  std::vector<double> brake_moment_nm;     ///< friction brakes on the driven wheels, total magnitude
-  std::vector<double> speed_m_s;           ///< vehicle speed
-  std::vector<double> pedal;               ///< accelerator pedal 0..1
-  std::vector<double> soc;                 ///< battery state of charge
+  std::vector<double> brake_moment_nm;       ///< friction brakes on the driven wheels, total magnitude
+  std::vector<double> speed_m_s;             ///< vehicle speed
+  std::vector<double> pedal;                 ///< accelerator pedal 0..1
+  std::vector<double> soc;                   ///< battery state of charge
 };
 
 /// Level 3 (ch. 5 §4): the motor moment from an identified model (the NARX of ch. 5 §6) instead
@@ -74,19 +74,19 @@ struct StreetOptions {
   /// Driving resistances, driver, brakes and the loss chain run at this interval (held in
   /// between; the wheel/tire states run at every step). 0: every step.
   double load_step_s = 0.01;
-  const core::StopFlag* stop = nullptr;  ///< polled every step; the run ends early when set
-  ReferenceTrace* references = nullptr;  ///< filled every step when set
+  const core::StopFlag* stop = nullptr;     ///< polled every step; the run ends early when set
+  ReferenceTrace* references = nullptr;     ///< filled every step when set
   MotorMomentModel* motor_model = nullptr;  ///< forward mode: level 3 (nullptr: physical map)
   core::ProgressSink* progress = nullptr;
 };
 
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.
 struct StreetEnergy {
-  double wheel_j = 0.0;          ///< integral of P_mech (powertrain power at the wheels)
+  double wheel_j = 0.0;                                  ///< integral of P_mech (powertrain power at the wheels)
   double wheel_traction_j = 0.0, wheel_braking_j = 0.0;  ///< its positive / negative parts
-  double battery_j = 0.0;        ///< drawn from the cells: integral of V_OC I
-  double terminal_j = 0.0;       ///< at the battery terminals: integral of V I (= P_ins)
-  double regen_j = 0.0;          ///< returned to the DC link by regeneration
+  double battery_j = 0.0;                                ///< drawn from the cells: integral of V_OC I
+  double terminal_j = 0.0;                               ///< at the battery terminals: integral of V I (= P_ins)
+  double regen_j = 0.0;                                  ///< returned to the DC link by regeneration
   double loss_gear_j = 0.0, loss_motor_j = 0.0, loss_inverter_j = 0.0, loss_brake_j = 0.0, loss_battery_j = 0.0;
   double aux_j = 0.0;
   double friction_brake_j = 0.0;  ///< forward mode: energy the hydraulic brakes dissipated
@@ -101,8 +101,8 @@ struct StreetSummary {
   StreetEnergy energy;
   double initial_soc = 0.0, final_soc = 0.0;
   double min_soc = 0.0, max_soc = 0.0;  ///< over the run
-  double consumption_wh_per_km = 0.0;  ///< battery_j / distance
-  double regen_share = 0.0;            ///< regen_j / |wheel braking energy|
+  double consumption_wh_per_km = 0.0;   ///< battery_j / distance
+  double regen_share = 0.0;             ///< regen_j / |wheel braking energy|
   double min_voltage_v = 0.0, max_voltage_v = 0.0, max_current_a = 0.0, min_current_a = 0.0;
   long long voltage_limited_steps = 0, motor_limited_steps = 0;
   /// Steps beyond the tires' friction: backward mode, a driven wheel needed more than the tire's
@@ -114,8 +114,8 @@ struct StreetSummary {
   double max_speed_error_kmh = 0.0;
   long long tolerance_violations = 0;  ///< 10 Hz samples outside the tolerance band
   double wall_s = 0.0;
-  bool interrupted = false;            ///< stopped early on request (totals cover the part run)
-  double BalanceResidual() const;      ///< |battery - (wheel + losses + aux)| / battery
+  bool interrupted = false;        ///< stopped early on request (totals cover the part run)
+  double BalanceResidual() const;  ///< |battery - (wheel + losses + aux)| / battery
 };
 
 class StreetModel {

@@ -55,8 +55,9 @@ double MagicFormulaPeakSlip(double B, double C, double D, double E);
 class MagicFormulaCurve {
  public:
   explicit MagicFormulaCurve(const TireParams& p)
-      : p_(p), peak_slip_(p.E_x > 1.0 ? MagicFormulaPeakSlip(p.B_x, p.C_x, p.D_x_n, p.E_x)
-                                      : std::numeric_limits<double>::infinity()),
+      : p_(p),
+        peak_slip_(p.E_x > 1.0 ? MagicFormulaPeakSlip(p.B_x, p.C_x, p.D_x_n, p.E_x)
+                               : std::numeric_limits<double>::infinity()),
         peak_force_n_(std::isfinite(peak_slip_) ? MagicFormula(p.B_x, p.C_x, p.D_x_n, p.E_x, peak_slip_) : 0.0) {}
 
   bool BeyondPeak(double x) const { return !(std::abs(x) < peak_slip_); }
@@ -71,7 +72,7 @@ class MagicFormulaCurve {
     }
     MagicFormulaWithSlope(p_.B_x, p_.C_x, p_.D_x_n, p_.E_x, x, y, dy_dx);
   }
-  double peak_slip() const { return peak_slip_; }      ///< +inf when the force is held nowhere
+  double peak_slip() const { return peak_slip_; }  ///< +inf when the force is held nowhere
   double peak_force_n() const { return peak_force_n_; }
 
  private:
@@ -82,8 +83,12 @@ class MagicFormulaCurve {
 class TransientTire {
  public:
   TransientTire(const TireParams& p, double wheel_radius_m)
-      : p_(p), mf_(p), r_(wheel_radius_m), c_fk_(p.slip_stiffness()),
-        kappa_max_(p.peak_slip_scale * 3.0 * p.D_x_n / p.slip_stiffness()), sigma_(p.sigma_kappa0_m) {}
+      : p_(p),
+        mf_(p),
+        r_(wheel_radius_m),
+        c_fk_(p.slip_stiffness()),
+        kappa_max_(p.peak_slip_scale * 3.0 * p.D_x_n / p.slip_stiffness()),
+        sigma_(p.sigma_kappa0_m) {}
 
   /// k_V,low of eq. 2.29: blended out above V_low.
   double LowSpeedDamping(double v) const {
@@ -92,16 +97,12 @@ class TransientTire {
     return 0.5 * p_.k_v_low0_ns_per_m * (1.0 + std::cos(std::numbers::pi * av / p_.v_low_m_s));
   }
   /// du/dt of eq. 2.18: -V_sx - |V_x| u / sigma.
-  double DeflectionRate(double u, double v, double omega) const {
-    return -(v - r_ * omega) - std::abs(v) * u / sigma_;
-  }
+  double DeflectionRate(double u, double v, double omega) const { return -(v - r_ * omega) - std::abs(v) * u / sigma_; }
   /// kappa' of eq. 2.28.
   double TransientSlip(double u, double v, double omega) const {
     return u / sigma_ - LowSpeedDamping(v) / c_fk_ * (v - r_ * omega);
   }
-  double Force(double u, double v, double omega) const {
-    return mf_.Force(TransientSlip(u, v, omega));
-  }
+  double Force(double u, double v, double omega) const { return mf_.Force(TransientSlip(u, v, omega)); }
   /// After a step: deflection limit below V_low (2.25), then sigma from the new kappa' (2.26;
   /// kappa' of the previous step avoids an algebraic loop). Returns the possibly clamped u.
   double EndOfStep(double u, double v, double omega) {

@@ -14,27 +14,27 @@ namespace velbench::vehicle {
 struct BodyParams {
   double mass_kg = 1528.0;
   double wheelbase_m = 2.59;
-  double cg_to_front_m = 1.47;   ///< S_f
-  double cg_to_rear_m = 1.11;    ///< S_r
-  double cg_height_m = 0.45;     ///< h
-  double drag_coefficient = 0.32;   ///< not in the text (config cites the source)
-  double frontal_area_m2 = 2.25;    ///< not in the text
-  double air_density_kg_m3 = 1.2;   ///< not in the text
+  double cg_to_front_m = 1.47;     ///< S_f
+  double cg_to_rear_m = 1.11;      ///< S_r
+  double cg_height_m = 0.45;       ///< h
+  double drag_coefficient = 0.32;  ///< not in the text (config cites the source)
+  double frontal_area_m2 = 2.25;   ///< not in the text
+  double air_density_kg_m3 = 1.2;  ///< not in the text
   double gravity_m_s2 = 9.81;
 };
 
 struct DrivelineParams {
-  double wheel_radius_m = 0.31;       ///< r_e, effective dynamic rolling radius
-  double wheel_inertia_kgm2 = 1.33;   ///< J_W per wheel (eq. 2.78)
+  double wheel_radius_m = 0.31;             ///< r_e, effective dynamic rolling radius
+  double wheel_inertia_kgm2 = 1.33;         ///< J_W per wheel (eq. 2.78)
   double axle_inertia_front_kgm2 = 3.7e-3;  ///< J_a,f
   double axle_inertia_rear_kgm2 = 3.7e-3;   ///< J_a,r
-  double motor_inertia_kgm2 = 0.03;   ///< J_E
+  double motor_inertia_kgm2 = 0.03;         ///< J_E
   /// J_g and J_D: not in eq. 2.5 (ch. 2), but in the bench's J_Pt2W (eq. 4.3); a vehicle that is
   /// replayed on the bench sets them so that street and bench turn the same powertrain inertia.
   double gearbox_inertia_kgm2 = 0.0;
   double differential_inertia_kgm2 = 0.0;
-  double gear_ratio = 4.0;            ///< i_g
-  double differential_ratio = 2.5;    ///< i_D
+  double gear_ratio = 4.0;          ///< i_g
+  double differential_ratio = 2.5;  ///< i_D
   bool front_wheel_drive = true;
   /// lambda* of eq. 2.5 excludes J_W as printed (spec §15.29); true adds 4 J_W / (m r_e^2).
   bool wheel_inertia_in_lambda = false;
@@ -69,7 +69,7 @@ struct TireParams {
   double sigma_min_m = 0.05;
   double v_low_m_s = 2.5;
   double k_v_low0_ns_per_m = 770.0;
-  double peak_slip_scale = 1.0;   ///< A of eq. 2.25
+  double peak_slip_scale = 1.0;                                ///< A of eq. 2.25
   double slip_stiffness() const { return B_x * C_x * D_x_n; }  ///< C_Fkappa (eq. 2.16)
 };
 
@@ -77,12 +77,12 @@ enum class MotorType { kInduction, kSynchronous };
 
 struct PowertrainParams {
   MotorType motor_type = MotorType::kInduction;
-  double rated_power_w = 45e3;     ///< P_mr
+  double rated_power_w = 45e3;  ///< P_mr
   double peak_power_w = 68e3;
   double peak_torque_nm = 210.0;
   double max_speed_rpm = 13000.0;
-  double size_factor = 0.978;      ///< f_norm (Fig. 2.16)
-  double gear_efficiency = 0.97;   ///< eta_g
+  double size_factor = 0.978;         ///< f_norm (Fig. 2.16)
+  double gear_efficiency = 0.97;      ///< eta_g
   double inverter_efficiency = 0.95;  ///< eta_pe: the map of Fig. 2.17 is not numeric (spec §10.2)
   double aux_power_w = 300.0;
   double regen_speed_low_m_s = 1.39;   ///< f_regen = 0 below (5 km/h)
@@ -91,15 +91,15 @@ struct PowertrainParams {
 
 /// Hydraulic friction brakes (ch. 2.1.5 gives no parameters: generic disc-brake law).
 struct BrakeParams {
-  double max_pressure_pa = 100e5;           ///< at full brake pedal
-  double front_torque_per_pa_nm = 1.2e-4;   ///< per wheel: mu A_piston R_m N_pads
+  double max_pressure_pa = 100e5;          ///< at full brake pedal
+  double front_torque_per_pa_nm = 1.2e-4;  ///< per wheel: mu A_piston R_m N_pads
   double rear_torque_per_pa_nm = 0.5e-4;
-  double pressure_time_constant_s = 0.08;   ///< booster + lines
+  double pressure_time_constant_s = 0.08;  ///< booster + lines
 };
 
 /// Driver model of the forward mode: PI speed follower with feed-forward.
 struct DriverParams {
-  double kp_per_s = 2.0;        ///< acceleration per speed error
+  double kp_per_s = 2.0;  ///< acceleration per speed error
   double ki_per_s2 = 0.5;
   /// The driver follows the trace averaged over this window centred on now (reads ahead); one
   /// sample interval of the 1 Hz cycles smooths the acceleration steps a real driver does not
