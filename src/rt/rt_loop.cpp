@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/rt/rt_loop.hpp"
 
-#include <algorithm>
-
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -11,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -261,7 +260,10 @@ ExitReason RtLoop::RunRealTime() {
         late = true;
         ++catch_ups;
       } else {
-        const std::int64_t next = (end - t0) / period + 1;  // first index with deadline > end
+        std::int64_t next = (end - t0) / period + 1;  // first index with deadline > end
+        // Grid points past the run's last step are not skipped steps (a late last step counted
+        // them: 5 steps + 2 "skipped" in a 5-step run under load).
+        if (options_.max_steps > 0) next = std::min(next, options_.max_steps);
         skipped = next - (k + 1);
         counters_.skipped += skipped;
         k = next;
