@@ -5,7 +5,8 @@
     velbench replay --bench vel --level 2 --cycle wltc_class3b --csv run.csv --json > run.json
     python3 scripts/replay_report.py run.csv --summary run.json -o report.html [--png-dir DIR] [--title T]
 
-The page has the run facts, the metrics (with pass/fail when the summary carries "targets"), the
+The page has the run facts (and the velbench version that made the run, from the summary's
+"version"), the metrics (with pass/fail when the summary carries "targets"), the
 energy balance and the plots (PNG, embedded as base64 data URIs; inline CSS, no external
 resources). --png-dir also writes the PNGs as files.
 
@@ -609,7 +610,8 @@ def render(title, summary, cols_info, t, csv_path, plots, errors, notes, elapsed
              f"<title>{esc(title)}</title><style>{CSS}</style></head><body>",
              f"<h1>{esc(title)}</h1>"]
     stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
-    parts.append(f'<p class="sub">Generated {esc(stamp)} by scripts/replay_report.py from {esc(csv_path)}</p>')
+    made_by = f" · run by velbench {summary['version']}" if isinstance(summary.get("version"), str) else ""
+    parts.append(f'<p class="sub">Generated {esc(stamp)} by scripts/replay_report.py from {esc(csv_path)}{esc(made_by)}</p>')
     flags = []
     if summary.get("interrupted"):
         flags.append("run INTERRUPTED")

@@ -22,6 +22,9 @@ add_library(velbench_core
   bench/safety_monitor.cpp
 )
 target_include_directories(velbench_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# The version, from project(velbench VERSION ...) only: velbench/version.hpp (velbench::kVersion).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/velbench/version.hpp @ONLY)
+target_include_directories(velbench_core PUBLIC ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(velbench_core PUBLIC Eigen3::Eigen PRIVATE velbench_warnings)
 target_link_libraries(velbench_core PUBLIC yaml-cpp)
 target_compile_definitions(velbench_core PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_CONFIG_DIR}")

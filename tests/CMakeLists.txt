@@ -182,3 +182,15 @@ target_link_libraries(input_files_test PRIVATE velbench_canbus velbench_fit velb
 target_compile_definitions(input_files_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(input_files_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_dependencies(velbench_unit_tests input_files_test)
+
+# The version from one place (issue 21): `velbench --version`, `velbenchd --version`, their --json
+# summaries and the LCM run summary carry the CMake project version, passed in from here.
+add_executable(version_test integration/version_test.cpp)
+target_link_libraries(version_test PRIVATE velbench_lcmtypes nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings)
+target_compile_definitions(version_test PRIVATE
+  VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCHD="$<TARGET_FILE:velbenchd>"
+  VELBENCH_PROJECT_VERSION="${PROJECT_VERSION}")
+add_dependencies(version_test velbench velbenchd)
+gtest_discover_tests(version_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

@@ -14,6 +14,7 @@
 #include "velbench/control/bench_analysis.hpp"
 #include "velbench/io/bench_config.hpp"
 #include "velbench/json_format.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -186,7 +187,7 @@ int RunAnalyze(const AnalyzeOptions& options) {
   const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
   const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);
   if (options.json) {
-    std::cout << AnalysisJson(cfg, ctl, a).dump(2) << "\n";
+    std::cout << SummaryJsonText(AnalysisJson(cfg, ctl, a)) << "\n";
   } else {
     PrintText(cfg, ctl, a);
   }

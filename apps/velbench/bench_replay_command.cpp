@@ -30,6 +30,7 @@
 #include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
+#include "velbench/app/summary_json.hpp"
 
 #ifndef VELBENCH_SCRIPTS_DIR
 #define VELBENCH_SCRIPTS_DIR "scripts"
@@ -157,7 +158,7 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
   const std::string json_path = report + ".summary.json";
   {
     std::ofstream out(json_path);
-    out << summary.dump(2) << "\n";
+    out << SummaryJsonText(summary) << "\n";
     if (!out) throw std::runtime_error("--report: cannot write " + json_path);
   }
   std::vector<std::string> args = {"python3", script, csv, "--summary", json_path, "-o", report};
@@ -269,7 +270,7 @@ int RunBenchReplay(const ReplayOptions& o) {
                         {"covered_to_s", pedal_stats->covered_to_s},
                         {"coverage_warning", pedal_stats->coverage_warning}};
     }
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr, pedal_stats ? &*pedal_stats : nullptr);
     if (!o.csv.empty())

@@ -18,6 +18,7 @@
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/text_fields.hpp"
 #include "velbench/json_format.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -99,7 +100,7 @@ int FitPlantCommand(const FitCommandOptions& o) {
                         {"solver", SolverJson(s.solver)},
                         {"conditioning", ConditioningJson(s.conditioning)}};
     if (hub) j["hub_speed"] = QualityJson(s.hub_speed);
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
     return Status(s.solver, s.conditioning);
   }
   std::printf("fit plant: %s, %zu samples at %.0f Hz (%.2f s), outputs omega_machine%s, %d segments of %g s\n",
@@ -130,7 +131,7 @@ int FitBatteryCommand(const FitCommandOptions& o) {
                               {"noise_estimate_v", s.noise_estimate_v},
                               {"solver", SolverJson(s.solver)},
                               {"conditioning", ConditioningJson(s.conditioning)}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
     return Status(s.solver, s.conditioning);
   }
   std::printf("fit battery: %s, %zu samples every %g s (%.0f s), 2-RC circuit, %zu OCV knots\n", o.log.c_str(),
@@ -164,7 +165,7 @@ int FitCoastdownCommand(const FitCommandOptions& o) {
         {"noise_estimate_m_s", s.noise_estimate_m_s},
         {"solver", SolverJson(s.solver)},
         {"conditioning", ConditioningJson(s.conditioning)}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
     return Status(s.solver, s.conditioning);
   }
   std::printf("fit coastdown: %s, %zu samples every %g s (%.1f s), m %g kg, lambda %.4g\n", o.log.c_str(), log.size(),

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "velbench/analyze_command.hpp"
 #include "velbench/ecu_sim_command.hpp"
@@ -19,6 +20,7 @@
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
 #include "velbench/narx/narx_model.hpp"
+#include "velbench/version.hpp"
 
 namespace {
 
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
   InstallStopHandlers();
   CLI::App app{"velbench: VEL test-bench controller and simulator"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "velbench 0.1.0");
+  app.set_version_flag("--version", std::string("velbench ") + velbench::kVersion);
   velbench::app::AnalyzeOptions analyze;
   velbench::app::AddAnalyzeCommand(app, analyze);
   velbench::app::ScenarioCommandOptions scenario;

@@ -18,6 +18,7 @@
 #include "velbench/narx/narx_model.hpp"
 #include "velbench/narx/narx_training.hpp"
 #include "velbench/narx_coverage_report.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -140,7 +141,7 @@ int Train(const NarxCommandOptions& o) {
         {"training_s", s.seconds},
         {"coverage", CoverageComparisonJson(coverage)},
         {"paper", {{"linear_fit_pct", 57.0}, {"train_fit_pct", 98.25}, {"validation_fit_pct", 98.03}}}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
     return 0;
   }
   std::printf("narx train: %d sigmoid units, %d parameters, sample period %g s\n", m.units(), m.parameter_count(),
@@ -180,7 +181,7 @@ int Eval(const NarxCommandOptions& o) {
                         {"free_run", MetricsJson(free_run_metrics)},
                         {"one_step", MetricsJson(one_step_metrics)}};
     if (!o.out.empty()) j["predictions_file"] = o.out;
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
     return 0;
   }
   std::printf("narx eval: %s on %s (%zu samples)\n", o.model.c_str(), o.data.c_str(), d.size());
@@ -208,7 +209,7 @@ int Coverage(const NarxCommandOptions& o) {
     }
     WarnCoverage(comparison);
   }
-  if (o.json) std::cout << j.dump(2) << "\n";
+  if (o.json) std::cout << SummaryJsonText(j) << "\n";
   return 0;
 }
 

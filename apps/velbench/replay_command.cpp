@@ -16,6 +16,7 @@
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/vehicle_config.hpp"
 #include "velbench/vehicle/street_model.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -135,7 +136,7 @@ int RunReplay(const ReplayOptions& o) {
   const RunVerdict verdict = JudgeRun(j, vehicle::CheckStreetResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
     if (!o.csv.empty()) j["csv"] = o.csv;
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     PrintStreet(s);
     if (!o.csv.empty()) std::printf("  time series             %s (%zu rows)\n", o.csv.c_str(), series.rows());

@@ -20,6 +20,7 @@
 #include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -170,7 +171,7 @@ int RunRollerReplay(const ReplayOptions& o) {
   const RunVerdict verdict = JudgeRun(j, roller::CheckRollerResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
     if (!o.csv.empty()) j["csv"] = o.csv;
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     std::printf("replay %s on the roller dynamometer, %s, friction %s: %lld steps in %.3f s wall\n", s.cycle.c_str(),
                 s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);

@@ -17,6 +17,7 @@
 #include "velbench/json_format.hpp"
 #include "velbench/scenario/scenario_library.hpp"
 #include "velbench/terminal_progress.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -83,7 +84,7 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
   if (o.json) {
     nlohmann::json j = SummaryJson(r);
     if (!o.csv.empty()) j["csv"] = o.csv;
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     PrintSummary(r);
     if (!o.csv.empty()) std::printf("  time series                 %s (%zu rows)\n", o.csv.c_str(), series.rows());
@@ -140,7 +141,7 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
                       {"stable", d.run.stable},
                       {"peak_error_after_event_rad_s", d.run.peak_error_after_event_rad_s}});
     j["runs"] = rows;
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     std::printf("delay sweep (S1 per draw), controller %s, seed %llu: %d draws of T_m in 0.5-5 ms, %.2f s wall\n",
                 control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws, wall);
@@ -211,7 +212,7 @@ int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSp
                            {"worst_rms_error_after_event_rad_s", g.worst_rms},
                            {"max_machine_moment_nm", g.max_moment}};
     }
-    std::cout << j.dump(2) << "\n";
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     std::printf("parameter uncertainty (S1 per draw), controller %s, seed %llu: factors 0.5-1.5, %d draws per group\n",
                 control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws);

@@ -27,6 +27,7 @@
 #include "velbench/io/vehicle_config.hpp"
 #include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/rt/rt_loop.hpp"
+#include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
@@ -433,7 +434,7 @@ int RunDaemon(const DaemonRunOptions& o) {
         {"loop_allocations", LoopAllocations()},
         {"trip_reason", s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason)},
         {"warnings", loop.warnings()}};
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", SummaryJsonText(j).c_str());
   } else {
     std::printf("velbenchd: %s after %.3f s (%s clock), %lld steps, %lld overruns\n",
                 std::string(sum.exit_reason.view()).c_str(), s.t_s, o.sim_clock ? "simulated" : "real",

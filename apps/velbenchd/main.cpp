@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "daemon_runner.hpp"
 #include "velbench/core/exit_codes.hpp"
@@ -14,6 +15,7 @@
 #include "velbench/io/bench_config.hpp"
 #include "velbench/io/config_reader.hpp"
 #include "velbench/io/dbc.hpp"
+#include "velbench/version.hpp"
 
 namespace {
 
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   CLI::App app{"velbenchd: the VEL bench daemon (CAN in, 10 kHz bench + LQI*, LCM out)"};
-  app.set_version_flag("--version", "velbenchd 0.1.0");
+  app.set_version_flag("--version", std::string("velbenchd ") + velbench::kVersion);
   std::string config = velbench::io::ConfigPath("daemon/default.yaml"), clock = "real", can_url, lcm_url, lcm_log;
   velbench::app::DaemonRunOptions o;
   app.add_option("--config", config, "daemon configuration (default config/daemon/default.yaml)")

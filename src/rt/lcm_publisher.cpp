@@ -23,6 +23,7 @@
 #include "velbench/io/lcm_log_writer.hpp"
 #include "velbench/loop_stats_t.hpp"
 #include "velbench/run_summary_t.hpp"
+#include "velbench/version.hpp"
 
 namespace velbench::rt {
 namespace {
@@ -151,6 +152,7 @@ velbench::run_summary_t ToLcm(const RunSummary& x) {
   m.drive_moment_rmse_nm = x.drive_moment_rmse_nm;
   SetLatencies(m, x.latency);
   m.lcm_dropped = x.lcm_dropped;
+  m.version = kVersion;  // constant: not carried through the loop's queue
   return m;
 }
 

@@ -100,6 +100,7 @@ def main():
         summary = {
             "cycle": "synthetic_sine", "vehicle": "Test <EV> & co", "level": 2, "controller": "LQI*",
             "steps": 600000, "wall_s": 0.25, "duration_s": 60.0, "interrupted": False, "tripped": False,
+            "version": "9.8.7-test",
             "metrics": metrics,
             "energy": {"street_j": 3.6e6, "bench_j": 3.618e6, "diff_pct": 0.5},
             "targets": {"wheel_speed_fl": {"pearson_min": 0.999, "rmse_max": 1.0},
@@ -120,6 +121,7 @@ def main():
         check("LQI*" in html and "synthetic_sine" in html, "controller and cycle in the facts table")
         check("Test &lt;EV&gt; &amp; co" in html, "vehicle name HTML-escaped")
         check("Synthetic &lt;check&gt;" in html, "--title used and escaped")
+        check("run by velbench 9.8.7-test</p>" in html, "the summary's velbench version in the header")
         check("240×" in html or "240× real time" in html, "real-time factor 60 s / 0.25 s = 240×")
         check(html.count('class="pass"') >= 3, "PASS cells for wheel speeds and energy")
         check(html.count('<td class="fail">FAIL</td>') == 1, "one FAIL cell (drive moment)")
