@@ -11,6 +11,7 @@ APT_PACKAGES=(
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java libjchart2d-java default-jdk-headless
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   can-utils rt-tests python3 python3-pip
+  clang-format-14 clang-tidy-14
 )
 PY_MODULES=(control lcm can cantools matplotlib numpy scipy)   # import names
 PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy)
