@@ -66,6 +66,10 @@ set_tests_properties(dbc_crosscheck_cantools PROPERTIES LABELS integration SKIP_
 # The HTML report of a bench replay (scripts/replay_report.py, matplotlib) on synthetic runs.
 add_test(NAME replay_report_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/replay_report_test.py)
 set_tests_properties(replay_report_py PROPERTIES LABELS integration)
+# Golden --json summaries of the main commands, field by field (refactors keep results bit for bit).
+add_test(NAME golden_summaries
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/golden_summaries_test.py --cli $<TARGET_FILE:velbench>)
+set_tests_properties(golden_summaries PROPERTIES LABELS integration)
 # The ideal-bench bound of the moment loop (scripts/moment_loop_bound.py): eq. 4.30 vs closed form.
 add_test(NAME moment_loop_bound_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/moment_loop_bound_test.py)
 set_tests_properties(moment_loop_bound_py PROPERTIES LABELS integration)
