@@ -36,9 +36,7 @@ void InstallStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   InstallStopHandlers();
   CLI::App app{"velbench: VEL test-bench controller and simulator"};
   app.require_subcommand(1);
@@ -100,4 +98,18 @@ int main(int argc, char** argv) {
     return velbench::core::kExitError;
   }
   return velbench::core::kExitOk;
+}
+
+}  // namespace
+
+// Nothing escapes main: an exception that no handler above took is an internal error.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "velbench: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "velbench: internal error\n");
+  }
+  return velbench::core::kExitError;
 }

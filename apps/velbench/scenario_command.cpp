@@ -125,7 +125,7 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
     csv.Commit();
   }
   if (o.json) {
-    nlohmann::json j = {{"scenario", spec.name.empty() ? "delay-sweep" : "delay-sweep"},
+    nlohmann::json j = {{"scenario", "delay-sweep"},
                         {"controller", control::ToString(run.controller)},
                         {"seed", run.seed},
                         {"draws", draws},

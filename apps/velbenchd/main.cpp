@@ -22,9 +22,7 @@ namespace {
 velbench::core::StopFlag g_stop;
 extern "C" void RequestStop(int) { g_stop.Request(); }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   struct sigaction sa {};
   sa.sa_handler = RequestStop;
   sigemptyset(&sa.sa_mask);
@@ -77,4 +75,18 @@ int main(int argc, char** argv) {
     return velbench::core::kExitError;
   }
   return velbench::core::kExitBadInput;
+}
+
+}  // namespace
+
+// Nothing escapes main: an exception that no handler above took is an internal error.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "velbenchd: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "velbenchd: internal error\n");
+  }
+  return velbench::core::kExitError;
 }

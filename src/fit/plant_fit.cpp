@@ -193,6 +193,7 @@ std::vector<FittedParameter> PlantParameters(const ThreeMassPlant<double>& plant
   const char* names[kParams] = {"J_T", "J_W", "J_Pt2W", "K_S", "D_S", "K_Ax", "D_Ax"};
   const char* units[kParams] = {"kg·m²", "kg·m²", "kg·m²", "N·m/rad", "N·m·s/rad", "N·m/rad", "N·m·s/rad"};
   std::vector<FittedParameter> out;
+  out.reserve(kParams);
   for (int i = 0; i < kParams; ++i)
     out.push_back({names[i], units[i], v[i], std::numeric_limits<double>::quiet_NaN(), v[i]});
   return out;
@@ -295,13 +296,13 @@ PlantFitSummary FitPlant(const PlantLog& log, const PlantFitOptions& options) {
     cost.Compute<double>(theta.data(), x0[s].data(), segs[s].has_next ? x0[s + 1].data() : nullptr, r.data());
     const int per = hub ? 2 : 1;
     for (int k = 0; k < segs[s].size; ++k) {
-      const auto i = static_cast<std::size_t>(segs[s].begin + k);
-      const double rm = r[static_cast<std::size_t>(k * per)];
+      const auto i = static_cast<std::size_t>(segs[s].begin) + static_cast<std::size_t>(k);
+      const double rm = r[static_cast<std::size_t>(k) * static_cast<std::size_t>(per)];
       pred_m.push_back(ym[i] + rm);
       meas_m.push_back(ym[i]);
       ssr += rm * rm;
       if (hub) {
-        const double rw = r[static_cast<std::size_t>(k * per + 1)];
+        const double rw = r[static_cast<std::size_t>(k) * static_cast<std::size_t>(per) + 1];
         pred_w.push_back(log.omega_hub_rad_s[i] + rw);
         meas_w.push_back(log.omega_hub_rad_s[i]);
         ssr += rw * rw;

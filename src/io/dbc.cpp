@@ -425,7 +425,7 @@ std::size_t DbcSignal::BytesNeeded() const {
   if (!ValidShape(*this)) return std::numeric_limits<std::size_t>::max();
   const int last =
       byte_order == ByteOrder::kIntel ? start_bit + length - 1 : MotorolaMsbPosition(start_bit) + length - 1;
-  return static_cast<std::size_t>(last / 8 + 1);
+  return static_cast<std::size_t>(last) / 8 + 1;  // last >= 0: ValidShape
 }
 
 double DbcSignal::Decode(const uint8_t* data, std::size_t len) const {

@@ -99,10 +99,10 @@ NarxCoverage ComputeCoverage(const NarxData& data, const NarxCoverageOptions& op
   OccupancyGrid& g = c.grid;
   g.pedal_pct = BinAxis::Covering(pedal.min, pedal.max, options.grid_pedal_pct);
   g.me_nm = BinAxis::Covering(me.min, me.max, options.grid_me_nm);
-  g.counts.assign(static_cast<std::size_t>(g.pedal_pct.bins * g.me_nm.bins), 0);
+  g.counts.assign(static_cast<std::size_t>(g.pedal_pct.bins) * static_cast<std::size_t>(g.me_nm.bins), 0);
   for (std::size_t t = 0; t < data.size(); ++t)
-    ++g.counts[static_cast<std::size_t>(g.pedal_pct.Index(data.pedal_pct[t]) * g.me_nm.bins +
-                                        g.me_nm.Index(data.me_nm[t]))];
+    ++g.counts[static_cast<std::size_t>(g.pedal_pct.Index(data.pedal_pct[t])) * static_cast<std::size_t>(g.me_nm.bins) +
+               static_cast<std::size_t>(g.me_nm.Index(data.me_nm[t]))];
   return c;
 }
 
@@ -140,7 +140,7 @@ NarxCoverageComparison CompareCoverage(const NarxCoverage& train, const NarxData
                   "a training sample",
                   100.0 * out.unseen_cell_fraction, out.unseen_cell_samples, train.options.grid_pedal_pct,
                   train.options.grid_me_nm);
-    out.warnings.push_back(buf);
+    out.warnings.emplace_back(buf);
   }
   return out;
 }

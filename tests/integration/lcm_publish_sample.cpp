@@ -4,6 +4,7 @@
 // bench_state_t every step and a loop_stats_t every 100 steps to an LcmPublisher; at the end a
 // bench_status_t FINISHED and a run_summary_t (last). Prints the publisher's counts; exit 1 if anything
 // was dropped or failed to publish.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -42,12 +43,12 @@ int main(int argc, char** argv) {
     rt::LcmPublisher pub(po);
     rt::RtLoopOptions lo;
     lo.period_s = 1.0 / rate_hz;
-    lo.max_steps = static_cast<std::int64_t>(seconds * rate_hz + 0.5);
+    lo.max_steps = std::llround(seconds * rate_hz);
     lo.lock_memory = false;
     std::int64_t states = 0;
     rt::RtLoop* self = nullptr;
     rt::RtLoop loop(lo, [&](const rt::StepInfo& s) {
-      const std::int64_t utime = static_cast<std::int64_t>(s.t_s * 1e6 + 0.5);
+      const std::int64_t utime = std::llround(s.t_s * 1e6);
       rt::BenchState b;
       b.utime = utime;
       b.step = s.step;

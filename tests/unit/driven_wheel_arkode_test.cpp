@@ -33,7 +33,9 @@ TEST(DrivenWheel, ZohMatchesArkodeReferenceOverTorqueSteps) {
   const double step = 1e-4;
   const auto plant = ThreeMassPlant<double>::FromTable(ThreeMassParams{});
   DrivenWheel wheel(plant, DriveLagParams{}, step);
-  const auto [a, b] = DrivenWheel::ContinuousModel(plant, DriveLagParams{});
+  const auto model = DrivenWheel::ContinuousModel(plant, DriveLagParams{});
+  const auto& a = model.first;  // not a structured binding: clang 14 (clang-tidy) cannot capture those in a lambda
+  const auto& b = model.second;
   Inputs held{0, 0, 0};
   core::ArkodeIntegrator ode(6, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     dx = a * x + b * Eigen::Vector3d(held.moment_ref, held.side, held.friction);

@@ -256,7 +256,10 @@ TEST(NarxFile, B5_SaveLoadResimulateBitIdentical) {
     const NarxModel back = LoadNarxModel(path);
     std::filesystem::remove(path);
     ASSERT_EQ(back.units(), units);
+    // Bit for bit is the point of the round trip (NaN payloads and -0.0 included).
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
     EXPECT_EQ(std::memcmp(back.mean.data(), m.mean.data(), sizeof m.mean), 0);
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
     EXPECT_EQ(std::memcmp(back.linear.data(), m.linear.data(), sizeof m.linear), 0);
     EXPECT_EQ(back.y0, m.y0);
     EXPECT_EQ(back.description, m.description);

@@ -46,9 +46,12 @@ struct Range {
   double max;
 };
 
+// The implicit move assignment uses YAML::Node's, which is not noexcept; no ConfigNode is moved
+// where an exception could not propagate.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 class ConfigNode {
  public:
-  ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const std::string> file);
+  ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file);
 
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;                         ///< must exist and be a map

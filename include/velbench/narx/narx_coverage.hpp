@@ -65,7 +65,8 @@ struct OccupancyGrid {
   BinAxis pedal_pct, me_nm;
   std::vector<long long> counts;
   long long at(int pedal_bin, int me_bin) const {
-    return counts[static_cast<std::size_t>(pedal_bin * me_nm.bins + me_bin)];
+    return counts[static_cast<std::size_t>(pedal_bin) * static_cast<std::size_t>(me_nm.bins) +
+                  static_cast<std::size_t>(me_bin)];
   }
   int occupied_cells() const;
 };
