@@ -44,7 +44,7 @@ struct Args {
                "usage: %s [--seconds S] [--rate HZ] [--priority 0..99] [--cpu N] [--work N] [--default-system]"
                " [--no-cyclictest]\n",
                argv0);
-  std::exit(2);
+  std::exit(2);  // NOLINT(concurrency-mt-unsafe): the usage message, before any thread starts
 }
 
 Args Parse(int argc, char** argv) {

@@ -36,8 +36,6 @@
 #define VELBENCH_SCRIPTS_DIR "scripts"
 #endif
 
-extern char** environ;
-
 namespace velbench::app {
 namespace {
 
@@ -151,7 +149,7 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
 // Runs scripts/replay_report.py (matplotlib) on the run's CSV and summary. Returns its exit code.
 int WriteReport(const std::string& report, const std::string& csv, const nlohmann::json& summary) {
   namespace fs = std::filesystem;
-  const char* env = std::getenv("VELBENCH_SCRIPTS_DIR");
+  const char* env = std::getenv("VELBENCH_SCRIPTS_DIR");  // NOLINT(concurrency-mt-unsafe): nothing calls setenv
   const std::string script =
       std::string(env != nullptr && *env != '\0' ? env : VELBENCH_SCRIPTS_DIR) + "/replay_report.py";
   if (!fs::exists(script)) throw std::runtime_error("--report: " + script + " not found (set VELBENCH_SCRIPTS_DIR)");
@@ -163,6 +161,7 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
   }
   std::vector<std::string> args = {"python3", script, csv, "--summary", json_path, "-o", report};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   // The script's own messages go to stderr: stdout carries the summary, or the JSON with --json.

@@ -20,9 +20,6 @@ std::unique_ptr<CanBus> OpenSocketCanBus(const std::string& url, std::string_vie
 std::unique_ptr<CanBus> OpenUdpBus(const std::string& url, std::string_view rest);
 std::unique_ptr<CanBus> OpenLogBus(const std::string& url, std::string_view rest);
 
-/// strerror_r as a std::string (strerror is not thread-safe).
-std::string ErrnoText(int err);
-
 /// The reason Send refuses a frame (len > 8, bad id), or empty when it is classic CAN.
 std::string CheckClassicFrame(const can_frame& frame);
 

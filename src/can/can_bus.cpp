@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // OpenCanBus and the SocketCAN transport; the shared helpers of bus_impl.hpp.
 #include "velbench/can/can_bus.hpp"
+#include "velbench/core/errno_text.hpp"
 
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -23,19 +24,6 @@
 namespace velbench::can {
 
 namespace detail {
-namespace {
-
-// strerror_r comes in two flavours (GNU returns the text, POSIX fills the buffer); overloads
-// take whichever this libc has.
-[[maybe_unused]] std::string StrerrorResult(char* text, const char*) { return text; }
-[[maybe_unused]] std::string StrerrorResult(int rc, const char* buffer) { return rc == 0 ? buffer : "unknown error"; }
-
-}  // namespace
-
-std::string ErrnoText(int err) {
-  char buffer[256] = {};
-  return StrerrorResult(strerror_r(err, buffer, sizeof buffer), buffer);
-}
 
 std::string CheckClassicFrame(const can_frame& frame) {
   char text[128];
@@ -72,7 +60,7 @@ bool WaitReadable(const std::string& url, int fd, double deadline_s) {
     pollfd p{fd, POLLIN, 0};
     const int r = ppoll(&p, 1, &ts, nullptr);
     if (r > 0) return true;
-    if (r < 0 && errno != EINTR) throw CanBusError(url, "poll: " + ErrnoText(errno));
+    if (r < 0 && errno != EINTR) throw CanBusError(url, "poll: " + core::ErrnoText(errno));
   }
 }
 
@@ -80,7 +68,7 @@ namespace {
 
 // Why socket(AF_CAN) failed, in the words OpenCanBus and SocketCanAvailable share.
 std::string NoSocketCanReason(int err) {
-  const std::string call = "socket(AF_CAN): " + ErrnoText(err);
+  std::string call = "socket(AF_CAN): " + core::ErrnoText(err);
   if (err == EAFNOSUPPORT) return "this kernel has no SocketCAN support (" + call + ")";
   return call;
 }
@@ -95,7 +83,7 @@ class SocketCanBus final : public CanBus {
     if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
       const int err = errno;
       ::close(fd_);
-      std::string reason = "no network interface '" + iface + "' (SIOCGIFINDEX: " + ErrnoText(err) + ")";
+      std::string reason = "no network interface '" + iface + "' (SIOCGIFINDEX: " + core::ErrnoText(err) + ")";
       if (err == ENODEV)
         reason += "; a virtual one: ip link add dev " + iface + " type vcan && ip link set up " + iface;
       throw CanBusError(url, reason);
@@ -106,7 +94,7 @@ class SocketCanBus final : public CanBus {
     if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) < 0) {
       const int err = errno;
       ::close(fd_);
-      throw CanBusError(url, "cannot bind to '" + iface + "': " + ErrnoText(err));
+      throw CanBusError(url, "cannot bind to '" + iface + "': " + core::ErrnoText(err));
     }
   }
   ~SocketCanBus() override { ::close(fd_); }
@@ -124,7 +112,7 @@ class SocketCanBus final : public CanBus {
         sent_dropped_.fetch_add(1, std::memory_order_relaxed);
         return;
       }
-      throw CanBusError(url_, "write: " + ErrnoText(errno));
+      throw CanBusError(url_, "write: " + core::ErrnoText(errno));
     }
   }
 
@@ -144,7 +132,7 @@ class SocketCanBus final : public CanBus {
         continue;
       }
       if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) throw CanBusError(url_, "read: " + ErrnoText(errno));
+      if (errno != EAGAIN && errno != EWOULDBLOCK) throw CanBusError(url_, "read: " + core::ErrnoText(errno));
       if (n > 0 || !WaitReadable(url_, fd_, deadline)) break;
     }
     return n;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bus_impl.hpp"
+#include "velbench/core/errno_text.hpp"
 
 namespace velbench::can::detail {
 namespace {
@@ -65,13 +66,13 @@ class UdpBus final : public CanBus {
   UdpBus(const std::string& url, const sockaddr_in& listen, const std::string& listen_text, const sockaddr_in& peer)
       : url_(url), peer_(peer), datagram_(kMaxDatagram + 1), pending_(kMaxFramesPerDatagram) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw CanBusError(url, "socket(AF_INET, SOCK_DGRAM): " + ErrnoText(errno));
+    if (fd_ < 0) throw CanBusError(url, "socket(AF_INET, SOCK_DGRAM): " + core::ErrnoText(errno));
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &kReceiveBufferBytes, sizeof kReceiveBufferBytes);
     // No SO_REUSEADDR: a second bus on the same port must fail here, not share the datagrams.
     if (::bind(fd_, reinterpret_cast<const sockaddr*>(&listen), sizeof listen) < 0) {
       const int err = errno;
       ::close(fd_);
-      throw CanBusError(url, "udp: cannot bind " + listen_text + ": " + ErrnoText(err));
+      throw CanBusError(url, "udp: cannot bind " + listen_text + ": " + core::ErrnoText(err));
     }
   }
   ~UdpBus() override { ::close(fd_); }
@@ -92,7 +93,7 @@ class UdpBus final : public CanBus {
       // EBADF, EINVAL, ENOTSOCK...: this bus is broken. Everything else (queue full, network
       // unreachable for a moment) loses the datagram, as UDP may do anyway: counted.
       if (r < 0 && (errno == EBADF || errno == EINVAL || errno == ENOTSOCK || errno == EFAULT)) {
-        throw CanBusError(url_, "sendto: " + ErrnoText(errno));
+        throw CanBusError(url_, "sendto: " + core::ErrnoText(errno));
       }
       sent_dropped_.fetch_add(1, std::memory_order_relaxed);
       return;
@@ -116,7 +117,7 @@ class UdpBus final : public CanBus {
         continue;
       }
       if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) throw CanBusError(url_, "recvfrom: " + ErrnoText(errno));
+      if (errno != EAGAIN && errno != EWOULDBLOCK) throw CanBusError(url_, "recvfrom: " + core::ErrnoText(errno));
       if (n > 0 || !WaitReadable(url_, fd_, deadline)) return n;
     }
   }

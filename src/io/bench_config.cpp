@@ -190,7 +190,7 @@ BenchConfig LoadBenchConfig(const std::string& path) {
 bench::TwoWheelParams BenchConfig::TwoWheel() const { return {loop, loop, differential}; }
 
 std::string ConfigPath(const std::string& relative) {
-  const char* env = std::getenv("VELBENCH_CONFIG_DIR");
+  const char* env = std::getenv("VELBENCH_CONFIG_DIR");  // NOLINT(concurrency-mt-unsafe): nothing calls setenv
   const std::string dir = env != nullptr && *env != '\0' ? env : VELBENCH_CONFIG_DIR;
   return dir + "/" + relative;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/csv_writer.hpp"
+#include "velbench/core/errno_text.hpp"
 
+#include <cstdio>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,15 +14,18 @@ namespace velbench::io {
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
     : path_(std::move(path)), partial_(path_ + ".partial"), columns_(columns.size()) {
   file_ = std::fopen(partial_.c_str(), "w");
-  if (file_ == nullptr) throw std::runtime_error("cannot write " + partial_ + ": " + std::strerror(errno));
+  if (file_ == nullptr) throw std::runtime_error("cannot write " + partial_ + ": " + core::ErrnoText(errno));
   TextRow(columns);
 }
 
 CsvWriter::~CsvWriter() {
-  if (file_ != nullptr) {
+  if (file_ == nullptr) return;
+  try {
     Flush();
-    std::fclose(file_);
+  } catch (const std::exception& e) {  // a destructor must not throw; the file stays .partial
+    std::fprintf(stderr, "velbench: %s (the CSV stays %s)\n", e.what(), partial_.c_str());
   }
+  std::fclose(file_);
 }
 
 void CsvWriter::Append(double v) {
@@ -55,7 +60,7 @@ void CsvWriter::TextRow(const std::vector<std::string>& cells) {
 void CsvWriter::Flush() {
   if (file_ == nullptr || buffer_.empty()) return;
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0) {
-    throw std::runtime_error("write error on " + partial_ + ": " + std::strerror(errno));
+    throw std::runtime_error("write error on " + partial_ + ": " + core::ErrnoText(errno));
   }
   buffer_.clear();
 }
@@ -68,7 +73,7 @@ void CsvWriter::Commit() {
   }
   file_ = nullptr;
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + partial_ + " to " + path_ + ": " + std::strerror(errno));
+    throw std::runtime_error("cannot rename " + partial_ + " to " + path_ + ": " + core::ErrnoText(errno));
   }
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/io/lcm_log_writer.hpp"
+#include "velbench/core/errno_text.hpp"
 
 #include <lcm/eventlog.h>
 #include <unistd.h>
@@ -15,18 +16,14 @@
 // before lcm_eventlog_destroy, which ignores them, and the header needs no LCM include.
 
 namespace velbench::io {
-namespace {
-
-std::string ErrnoText(int err) { return err != 0 ? std::strerror(err) : "unknown error"; }
-
-}  // namespace
+namespace {}  // namespace
 
 LcmLogWriter::LcmLogWriter(std::string path) : path_(std::move(path)) {
   errno = 0;
   log_ = lcm_eventlog_create(path_.c_str(), "w");  // fopen(path, "wb") inside
   if (log_ == nullptr) {
     const int err = errno;
-    throw std::runtime_error("LcmLogWriter: cannot open '" + path_ + "' for writing: " + ErrnoText(err));
+    throw std::runtime_error("LcmLogWriter: cannot open '" + path_ + "' for writing: " + core::ErrnoText(err));
   }
 }
 
@@ -74,7 +71,7 @@ void LcmLogWriter::WriteEncoded(const std::string& channel, std::int64_t utime_u
   if (lcm_eventlog_write_event(log_, &event) != 0) {
     const int err = errno;
     throw std::runtime_error("LcmLogWriter: cannot write event " + std::to_string(events_) + " to '" + path_ +
-                             "': " + ErrnoText(err));
+                             "': " + core::ErrnoText(err));
   }
   ++events_;
 }
@@ -83,7 +80,7 @@ void LcmLogWriter::Flush() {
   if (log_ == nullptr) return;
   if (std::fflush(log_->f) != 0) {
     const int err = errno;
-    throw std::runtime_error("LcmLogWriter: cannot flush '" + path_ + "': " + ErrnoText(err));
+    throw std::runtime_error("LcmLogWriter: cannot flush '" + path_ + "': " + core::ErrnoText(err));
   }
 }
 
@@ -97,7 +94,7 @@ void LcmLogWriter::Close() {
   // lcm_eventlog_destroy = fflush + fclose + free, results ignored: the checks above are what
   // reports errors (fsync also reports deferred write-back errors that fclose would).
   lcm_eventlog_destroy(log);
-  if (err != 0) throw std::runtime_error("LcmLogWriter: cannot close '" + path_ + "': " + ErrnoText(err));
+  if (err != 0) throw std::runtime_error("LcmLogWriter: cannot close '" + path_ + "': " + core::ErrnoText(err));
 }
 
 }  // namespace velbench::io

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -24,14 +25,10 @@
 #include "velbench/loop_stats_t.hpp"
 #include "velbench/run_summary_t.hpp"
 #include "velbench/version.hpp"
+#include "velbench/core/errno_text.hpp"
 
 namespace velbench::rt {
 namespace {
-
-std::string ErrorText(int err) {
-  const char* name = strerrorname_np(err);
-  return std::string(name ? name : std::to_string(err).c_str()) + ": " + std::strerror(err);
-}
 
 std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -91,7 +88,7 @@ void CheckUdpmUrl(const std::string& url, std::string_view rest) {
   }
   // A connected UDP socket only looks up the route, it sends nothing.
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) Fail(url, "socket: " + ErrorText(errno));
+  if (fd < 0) Fail(url, "socket: " + core::ErrnoText(errno));
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_addr = group;
@@ -100,7 +97,7 @@ void CheckUdpmUrl(const std::string& url, std::string_view rest) {
   const int err = errno;
   close(fd);
   if (rc != 0) {
-    Fail(url, "no route to multicast group " + address + " (" + ErrorText(err) +
+    Fail(url, "no route to multicast group " + address + " (" + core::ErrnoText(err) +
                   "); add one, e.g. `ip route add 224.0.0.0/4 dev lo` for local use");
   }
 }
@@ -298,7 +295,7 @@ LcmPublisher::LcmPublisher(const LcmPublisherOptions& options) : options_(option
   lcm_ = lcm_create(options.url.empty() ? nullptr : options.url.c_str());
   if (lcm_ == nullptr) {
     const int err = errno;
-    Fail(options.url, "lcm_create failed" + (err != 0 ? " (" + ErrorText(err) + ")" : std::string()) +
+    Fail(options.url, "lcm_create failed" + (err != 0 ? " (" + core::ErrnoText(err) + ")" : std::string()) +
                           "; LCM printed the reason on stderr");
   }
   try {
@@ -313,7 +310,11 @@ LcmPublisher::LcmPublisher(const LcmPublisherOptions& options) : options_(option
 }
 
 LcmPublisher::~LcmPublisher() {
-  Stop();
+  try {
+    Stop();
+  } catch (const std::exception& e) {  // a destructor must not throw: say what is incomplete
+    std::fprintf(stderr, "velbench: LCM publisher did not stop cleanly: %s\n", e.what());
+  }
   lcm_destroy(lcm_);
 }
 
@@ -378,7 +379,7 @@ void LcmPublisher::PublishEncoded(std::size_t channel, std::int64_t utime, int s
     errors_[channel].fetch_add(1, std::memory_order_relaxed);
     std::lock_guard lock(error_mutex_);
     last_error_ =
-        "lcm_publish on " + channels_[channel] + " failed" + (err != 0 ? ": " + ErrorText(err) : std::string());
+        "lcm_publish on " + channels_[channel] + " failed" + (err != 0 ? ": " + core::ErrnoText(err) : std::string());
   }
   if (!log_) return;
   try {

@@ -6,7 +6,7 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <fcntl.h>
-#include <time.h>
+#include <ctime>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +17,7 @@
 #include <string>
 
 #include "velbench/core/flush_denormals.hpp"
+#include "velbench/core/errno_text.hpp"
 
 namespace velbench::rt {
 namespace {
@@ -40,11 +41,6 @@ void SleepUntilNs(std::int64_t deadline_ns) {
 }
 
 // "EPERM: Operation not permitted" (strerrorname_np is glibc >= 2.32).
-std::string ErrorText(int err) {
-  const char* name = strerrorname_np(err);
-  return std::string(name ? name : std::to_string(err).c_str()) + ": " + std::strerror(err);
-}
-
 // Touches a stack region once, so the loop's deepest calls do not take page faults later (with
 // mlockall(MCL_FUTURE) the touched pages then stay resident).
 [[gnu::noinline]] void PrefaultStack() {
@@ -128,13 +124,13 @@ void RtLoop::SetUpThread() {
     CPU_ZERO(&set);
     CPU_SET(options_.cpu, &set);
     if (const int err = pthread_setaffinity_np(self, sizeof(set), &set); err != 0) {
-      warnings_.push_back("CPU " + std::to_string(options_.cpu) + " affinity failed (" + ErrorText(err) +
+      warnings_.push_back("CPU " + std::to_string(options_.cpu) + " affinity failed (" + core::ErrnoText(err) +
                           "): running on any CPU");
     }
   }
   if (options_.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     const int err = errno;
-    std::string text = "mlockall failed (" + ErrorText(err) + ")";
+    std::string text = "mlockall failed (" + core::ErrnoText(err) + ")";
     rlimit limit{};
     if ((err == ENOMEM || err == EPERM) && getrlimit(RLIMIT_MEMLOCK, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
       text += ", RLIMIT_MEMLOCK " + std::to_string(limit.rlim_cur / 1024) + " KiB (ulimit -l)";
@@ -149,7 +145,7 @@ void RtLoop::SetUpThread() {
       const int err = errno;
       if (dma_latency_fd_ >= 0) close(dma_latency_fd_);
       dma_latency_fd_ = -1;
-      warnings_.push_back("cannot hold /dev/cpu_dma_latency at 0 (" + ErrorText(err) +
+      warnings_.push_back("cannot hold /dev/cpu_dma_latency at 0 (" + core::ErrnoText(err) +
                           "): CPU idle states may add wake-up latency");
     }
   }
@@ -158,8 +154,9 @@ void RtLoop::SetUpThread() {
     param.sched_priority = options_.priority;
     if (const int err = pthread_setschedparam(self, SCHED_FIFO, &param); err != 0) {
       const std::string prio = "SCHED_FIFO " + std::to_string(options_.priority);
-      warnings_.push_back(err == EPERM ? prio + " not permitted (EPERM): running with normal scheduling"
-                                       : prio + " failed (" + ErrorText(err) + "): running with normal scheduling");
+      warnings_.push_back(err == EPERM
+                              ? prio + " not permitted (EPERM): running with normal scheduling"
+                              : prio + " failed (" + core::ErrnoText(err) + "): running with normal scheduling");
     }
   }
 }

@@ -7,7 +7,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <signal.h>
+#include <csignal>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +68,7 @@ class Child {
       dup2(fd, 1);
       dup2(fd, 2);
       std::vector<char*> args;
+      args.reserve(argv.size() + 1);
       for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
       args.push_back(nullptr);
       execv(args[0], args.data());
@@ -165,7 +166,7 @@ class Telemetry {
 // A daemon configuration for the tests: the shipped one with this test's ports and rates.
 std::string WriteConfig(const std::string& name, double state_rate_hz, const std::string& can_url = DaemonBus(),
                         const std::string& dbc = Source("config/can/vehicle.dbc")) {
-  const std::string path = Temp(name + ".yaml");
+  std::string path = Temp(name + ".yaml");
   // Paths in a daemon configuration resolve against its own folder (here /tmp): absolute ones.
   std::ofstream(path) << "bench: " << Source("config/bench/default.yaml") << "\nvehicle: a_class_research_ev\n"
                       << "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
@@ -313,7 +314,7 @@ TEST(Hil, StartupErrorsAreClear) {
 TEST(Hil, PythonCanLogReplaysThroughTheDaemon) {
   const std::string log = Temp("python_can.log");
   const std::string cmd = "python3 " + Source("tests/integration/write_pedal_log.py") + " " + log + " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = std::system(cmd.c_str());  // NOLINT(concurrency-mt-unsafe): the test thread alone
   if (WIFEXITED(rc) && WEXITSTATUS(rc) == 77) GTEST_SKIP() << "python-can not installed";
   ASSERT_EQ(rc, 0);
   Telemetry tm(LcmUrl());

@@ -2,6 +2,7 @@
 // CAN transports: the UDP bus in both directions and on the wire (cannelloni version 2, checked
 // byte by byte with a plain UDP socket), malformed datagrams counted, helpful URL errors, log
 // replay paced and fast, SocketCAN where the kernel has it.
+#include "velbench/core/errno_text.hpp"
 #include "velbench/can/can_bus.hpp"
 
 #include <arpa/inet.h>
@@ -70,7 +71,8 @@ class RawUdp {
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     ::inet_pton(AF_INET, host, &addr.sin_addr);
-    EXPECT_EQ(::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+    EXPECT_EQ(::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0)
+        << velbench::core::ErrnoText(errno);
     socklen_t len = sizeof addr;
     ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
     port_ = ntohs(addr.sin_port);
@@ -239,7 +241,7 @@ TEST(UdpCanBus, CountsMalformedDatagramsAndKeepsReceiving) {
 
   std::vector<std::vector<uint8_t>> bad;
   bad.push_back({2, 0, 0});  // shorter than the header
-  bad.push_back({});         // empty
+  bad.emplace_back();        // empty
   {
     auto d = Header(1, /*version=*/1);
     Append(d, 0x100, 1, {0});
@@ -300,8 +302,8 @@ TEST(UdpCanBus, CountsMalformedDatagramsAndKeepsReceiving) {
 TEST(UdpCanBus, BusyPortIsAClearError) {
   RawUdp holder;
   const std::string url = UdpUrl(holder.port(), holder.port() == 65535 ? 65534 : holder.port() + 1);
-  EXPECT_TRUE(Contains(OpenError(url),
-                       "udp: cannot bind 127.0.0.1:" + std::to_string(holder.port()) + ": Address already in use"));
+  EXPECT_TRUE(Contains(OpenError(url), "udp: cannot bind 127.0.0.1:" + std::to_string(holder.port()) +
+                                           ": EADDRINUSE: Address already in use"));
 }
 
 TEST(UdpCanBus, RefusesFramesThatAreNotClassicCan) {
@@ -372,10 +374,10 @@ class LogCanBusTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text) {
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("velbench_canbus_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
-                                 .string();
+    std::string path = (std::filesystem::temp_directory_path() /
+                        ("velbench_canbus_" + std::to_string(::getpid()) + "_" +
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
+                           .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;
@@ -562,7 +564,9 @@ TEST(SocketCanBus, WithoutKernelSupportOpeningSaysSo) {
   }
   EXPECT_TRUE(Contains(why, "socket(AF_CAN): "));
   if (why.find("Address family not supported") != std::string::npos) {  // this machine's case
-    EXPECT_EQ(why, "this kernel has no SocketCAN support (socket(AF_CAN): Address family not supported by protocol)");
+    EXPECT_EQ(why,
+              "this kernel has no SocketCAN support (socket(AF_CAN): EAFNOSUPPORT: Address family not supported by "
+              "protocol)");
   }
   EXPECT_TRUE(Contains(OpenError("socketcan:vcan0"), why));
 }

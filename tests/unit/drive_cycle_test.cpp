@@ -26,13 +26,17 @@ namespace {
 class DriveCycleTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's own thread is the only one
     if (const char* old = std::getenv("VELBENCH_CONFIG_DIR")) saved_env_ = old;
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's own thread is the only one
     ::setenv("VELBENCH_CONFIG_DIR", testing::SourcePath("config").c_str(), 1);
   }
   void TearDown() override {
     if (saved_env_) {
+      // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's own thread is the only one
       ::setenv("VELBENCH_CONFIG_DIR", saved_env_->c_str(), 1);
     } else {
+      // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's own thread is the only one
       ::unsetenv("VELBENCH_CONFIG_DIR");
     }
     for (const auto& p : files_) std::filesystem::remove(p);
@@ -40,10 +44,10 @@ class DriveCycleTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text, const std::string& suffix = "") {
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("velbench_cycle_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix + ".csv"))
-                                 .string();
+    std::string path = (std::filesystem::temp_directory_path() /
+                        ("velbench_cycle_" + std::to_string(::getpid()) + "_" +
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix + ".csv"))
+                           .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;
@@ -169,6 +173,7 @@ TEST_F(DriveCycleTest, UnknownNameListsTheShippedOnes) {
 TEST_F(DriveCycleTest, ShippedNameHonoursTheConfigDirectory) {
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("velbench_nocfg_" + std::to_string(::getpid()))).string();
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's own thread is the only one
   ::setenv("VELBENCH_CONFIG_DIR", dir.c_str(), 1);
   try {
     (void)LoadDriveCycle("nedc");
