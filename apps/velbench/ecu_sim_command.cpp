@@ -7,7 +7,7 @@
 #include "velbench/ecu_sim_command.hpp"
 
 #include <CLI/CLI.hpp>
-#include <time.h>
+#include <ctime>
 
 #include <cerrno>
 #include <cmath>

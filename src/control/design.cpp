@@ -15,7 +15,7 @@ Vector5d PlaceObserver(const PlantModel& m, const Eigen::VectorXcd& poles, doubl
   Vector5d l = lt.transpose();
   if (error != nullptr) {
     const Eigen::VectorXcd got = SortedEigenvalues(m.A - l * m.C);
-    const Eigen::VectorXcd want = poles;
+    const Eigen::VectorXcd& want = poles;
     double worst = 0.0;
     for (Eigen::Index i = 0; i < want.size(); ++i) {
       double best = 1e300;

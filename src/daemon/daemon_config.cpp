@@ -46,7 +46,7 @@ std::string VehiclePath(const io::ConfigNode& n) {
 
 // `log:FILE[?options]`: FILE like every path in this file.
 std::string CanUrl(const io::ConfigNode& n, const std::string& fallback) {
-  const std::string url = n.TextOr("url", fallback, {});
+  std::string url = n.TextOr("url", fallback, {});
   if (url.rfind("log:", 0) != 0) return url;
   const std::size_t query = url.find('?');
   const std::string options = query == std::string::npos ? "" : url.substr(query);

@@ -225,7 +225,7 @@ void WritePlantLog(const std::string& path, const PlantLog& log, const std::vect
   std::vector<const std::vector<double>*> data = {&t, &log.machine_moment_nm, &log.side_moment_nm,
                                                   &log.omega_machine_rad_s};
   if (!log.omega_hub_rad_s.empty()) {
-    cols.push_back("omega_hub_rad_s");
+    cols.emplace_back("omega_hub_rad_s");
     data.push_back(&log.omega_hub_rad_s);
   }
   WriteLog(path, comments, cols, data);

@@ -84,8 +84,8 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& k
       line_(line),
       key_(key) {}
 
-ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<const std::string> file)
-    : node_(std::move(node)),
+ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file)
+    : node_(node),  // YAML::Node has no move constructor: a copy either way
       path_(std::move(path)),
       file_(std::move(file)),
       read_(std::make_shared<std::set<std::string>>()) {}
@@ -232,7 +232,7 @@ std::vector<double> ConfigNode::Numbers(const std::string& key, std::size_t size
 std::string ConfigNode::Text(const std::string& key, const std::vector<std::string>& allowed) const {
   const YAML::Node v = Get(key);
   if (!v.IsScalar()) Fail(key, "expected a text value");
-  const std::string s = v.Scalar();
+  std::string s = v.Scalar();
   if (!allowed.empty()) {
     bool ok = false;
     std::string list;

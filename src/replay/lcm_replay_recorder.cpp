@@ -35,7 +35,8 @@ LcmReplayRecorder::~LcmReplayRecorder() = default;
 
 long long LcmReplayRecorder::events() const { return log_->events(); }
 
-void LcmReplayRecorder::Record(const ReplaySample& x) {
+void LcmReplayRecorder::Record(const ReplaySample& sample) {
+  const ReplaySample& x = sample;
   // The daemon's message structs and their one conversion to the lcm types (rt::ToLcm), so a
   // replay's log and the daemon's carry the same fields.
   const std::int64_t utime = Microseconds(x.t_s);

@@ -23,11 +23,11 @@ constexpr EfficiencyCoefficients kSynchronousGenerator{0.942545, 0.000067,  0.00
 
 }  // namespace
 
-double MotorEfficiency(MotorType type, bool generating, double x) {
+double MotorEfficiency(MotorType type, bool generating, double load_fraction) {
   const EfficiencyCoefficients& k = type == MotorType::kInduction
                                         ? (generating ? kInductionGenerator : kInductionMotor)
                                         : (generating ? kSynchronousGenerator : kSynchronousMotor);
-  x = std::abs(x);
+  const double x = std::abs(load_fraction);
   if (x < 0.25) return (k.c1 * x + k.c2) / (x + k.c3);
   if (x < 0.75) return k.d1 * x + k.d2;
   return k.e1 * x + k.e2;
@@ -40,33 +40,34 @@ double RegenFactor(const PowertrainParams& p, double v) {
   return (av - p.regen_speed_low_m_s) / (p.regen_speed_high_m_s - p.regen_speed_low_m_s);
 }
 
-double MaxMotorTorque(const PowertrainParams& p, double w) {
-  const double aw = std::abs(w);
+double MaxMotorTorque(const PowertrainParams& p, double motor_speed_rad_s) {
+  const double aw = std::abs(motor_speed_rad_s);
   if (aw * 60.0 / (2.0 * std::numbers::pi) > p.max_speed_rpm) return 0.0;
   return aw > 0.0 ? std::min(p.peak_torque_nm, p.peak_power_w / aw) : p.peak_torque_nm;
 }
 
-PowerFlow ComputePowerFlow(const PowertrainParams& p, double wheel_w, double v, double motor_w, bool split_braking) {
+PowerFlow ComputePowerFlow(const PowertrainParams& p, double wheel_power_w, double vehicle_speed_m_s,
+                           double motor_speed_rad_s, bool split_braking) {
   PowerFlow f;
-  f.wheel_w = wheel_w;
+  f.wheel_w = wheel_power_w;
   f.aux_w = p.aux_power_w;
-  if (wheel_w >= 0.0) {
-    f.shaft_w = wheel_w / p.gear_efficiency;
+  if (wheel_power_w >= 0.0) {
+    f.shaft_w = wheel_power_w / p.gear_efficiency;
     f.motor_efficiency = MotorEfficiency(p.motor_type, false, f.shaft_w / p.rated_power_w);
     f.ac_w = f.shaft_w / (f.motor_efficiency * p.size_factor);
     f.dc_w = f.ac_w / p.inverter_efficiency;
-    f.loss_gear_w = f.shaft_w - wheel_w;
+    f.loss_gear_w = f.shaft_w - wheel_power_w;
     f.loss_motor_w = f.ac_w - f.shaft_w;
     f.loss_inverter_w = f.dc_w - f.ac_w;
   } else {
-    double offered = split_braking ? wheel_w * RegenFactor(p, v) : wheel_w;  // <= 0
+    double offered = split_braking ? wheel_power_w * RegenFactor(p, vehicle_speed_m_s) : wheel_power_w;  // <= 0
     // The motor cannot take more than its torque/power limits allow (spec §10.3).
-    const double max_shaft = MaxMotorTorque(p, motor_w) * std::abs(motor_w);
+    const double max_shaft = MaxMotorTorque(p, motor_speed_rad_s) * std::abs(motor_speed_rad_s);
     if (split_braking && -offered * p.gear_efficiency > max_shaft) {
       offered = -max_shaft / p.gear_efficiency;
       f.regen_limited = true;
     }
-    f.loss_brake_w = offered - wheel_w;  // >= 0: friction brakes
+    f.loss_brake_w = offered - wheel_power_w;  // >= 0: friction brakes
     f.shaft_w = offered * p.gear_efficiency;
     f.motor_efficiency = MotorEfficiency(p.motor_type, true, f.shaft_w / p.rated_power_w);
     f.ac_w = f.shaft_w * f.motor_efficiency * p.size_factor;

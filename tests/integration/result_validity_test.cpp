@@ -26,7 +26,7 @@ namespace core = velbench::core;
 namespace vehicle = velbench::vehicle;
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("velbench_validity_" + name)).string();
+  std::string path = (std::filesystem::temp_directory_path() / ("velbench_validity_" + name)).string();
   std::ofstream(path) << text;
   return path;
 }

@@ -28,10 +28,10 @@ class CandumpLogTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text) {
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              ("velbench_candump_" + std::to_string(::getpid()) + "_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
-                                 .string();
+    std::string path = (std::filesystem::temp_directory_path() /
+                        ("velbench_candump_" + std::to_string(::getpid()) + "_" +
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log"))
+                           .string();
     std::ofstream(path, std::ios::binary) << text;
     files_.push_back(path);
     return path;

@@ -68,7 +68,7 @@ class InputFilesTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest runs tests in parallel).
   std::string Write(const std::string& text, const std::string& suffix) {
-    const std::string path =
+    std::string path =
         (std::filesystem::temp_directory_path() /
          ("velbench_input_" + std::to_string(::getpid()) + "_" +
           ::testing::UnitTest::GetInstance()->current_test_info()->name() + std::to_string(files_.size()) + suffix))

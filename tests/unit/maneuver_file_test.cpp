@@ -32,7 +32,7 @@ class ManeuverFileTest : public ::testing::Test {
 
   // A temp file with the pid and the test name in its name (ctest may run tests in parallel).
   std::string Write(const std::string& text, const std::string& suffix = ".csv") {
-    const std::string path =
+    std::string path =
         (std::filesystem::temp_directory_path() /
          ("velbench_maneuver_" + std::to_string(::getpid()) + "_" +
           ::testing::UnitTest::GetInstance()->current_test_info()->name() + std::to_string(files_.size()) + suffix))
