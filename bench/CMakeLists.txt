@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 add_executable(velbench_core_bench core_loop_bench.cpp)
-target_link_libraries(velbench_core_bench PRIVATE velbench_core benchmark::benchmark velbench_warnings)
+target_link_libraries(velbench_core_bench PRIVATE velbench_loop benchmark::benchmark velbench_warnings)
 set_target_properties(velbench_core_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
 add_executable(velbench_two_wheel_bench two_wheel_bench.cpp)

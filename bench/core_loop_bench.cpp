@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "velbench/bench/single_wheel_loop.hpp"
+#include "velbench/loop/single_wheel_loop.hpp"
 #include "velbench/control/bench_analysis.hpp"
 #include "velbench/control/design.hpp"
 #include "velbench/control/speed_controllers.hpp"
@@ -36,11 +36,11 @@ BENCHMARK(BM_Floor_MatVec5x5);
 // One 100 us period of one wheel: LQI with observer + drive lag + plant + T_d and T_m delay lines.
 void BM_OneWheelStep_Lqi(benchmark::State& state) {
   control::LqiSpeedController lqi(Model(), control::DesignLqi(Model(), control::LqiWeights{}), 1e-4);
-  bench::SingleWheelLoop loop(bench::LoopParams{}, lqi);
+  loop::SingleWheelLoop loop(bench::LoopParams{}, lqi);
   long k = 0;
   for (auto _ : state) {
     const double ref = 50.0 + 10.0 * static_cast<double>(k & 1023) / 1024.0;  // keep it moving
-    const bench::LoopSample s = loop.Step(ref, 200.0);
+    const loop::LoopSample s = loop.Step(ref, 200.0);
     benchmark::DoNotOptimize(s.moment_ref_nm);
     ++k;
   }

@@ -12,14 +12,14 @@
 
 #include "velbench/fit/plant_fit.hpp"
 #include "velbench/fit/synthetic_logs.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 
 namespace {
 
 using velbench::bench::ThreeMassPlant;
 
 void BM_FitPlant10s10kHz(benchmark::State& state) {
-  const auto cfg = velbench::io::LoadBenchConfig(velbench::io::DefaultBenchConfigPath());
+  const auto cfg = velbench::loop::LoadBenchConfig(velbench::loop::DefaultBenchConfigPath());
   const auto truth = ThreeMassPlant<double>::FromTable(cfg.loop.plant);
   const velbench::fit::PlantLog log = velbench::fit::SynthesizePlantLog(truth, {});
   velbench::fit::PlantFitOptions options;

@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 
 namespace {
@@ -18,7 +18,7 @@ using namespace velbench;
 
 void BM_RollerNedc(benchmark::State& state, roller::RollerOptions::Friction friction) {
   const io::DriveCycle cycle = io::LoadDriveCycle("nedc");
-  const vehicle::VehicleParams v = io::LoadVehicle("a_class_research_ev");
+  const vehicle::VehicleParams v = vehicle::LoadVehicle("a_class_research_ev");
   roller::RollerOptions o;
   o.friction = friction;
   o.step_s = 1e-3;

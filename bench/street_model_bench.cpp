@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/vehicle/street_model.hpp"
 
 namespace {
@@ -17,7 +17,7 @@ using namespace velbench;
 
 void BM_StreetWltc3b(benchmark::State& state, vehicle::StreetOptions::Mode mode) {
   const io::DriveCycle cycle = io::LoadDriveCycle("wltc_class3b");
-  const vehicle::VehicleParams v = io::LoadVehicle("a_class_research_ev");
+  const vehicle::VehicleParams v = vehicle::LoadVehicle("a_class_research_ev");
   vehicle::StreetOptions o;
   o.mode = mode;
   o.step_s = static_cast<double>(state.range(0)) * 1e-3;

@@ -5,21 +5,19 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/scenario/scenario_library.hpp"
 
 namespace {
 
 using namespace velbench;
 
-scenario::BenchSetup Setup() {
-  return scenario::BenchSetup::FromConfig(io::LoadBenchConfig(io::DefaultBenchConfigPath()));
-}
+loop::BenchSetup Setup() { return loop::BenchSetup::FromConfig(loop::LoadBenchConfig(loop::DefaultBenchConfigPath())); }
 
 // One 100 us period of the axle: two LQI speed loops with observers, the moment loop, the safety
 // monitor, the differential friction and both simulated sides (lag + plant + dead times).
 void BM_TwoWheelStep_LqiStar(benchmark::State& state) {
-  const scenario::BenchSetup s = Setup();
+  const loop::BenchSetup s = Setup();
   bench::TwoWheelBench bench(s.bench);
   control::AxleController ctl(control::AxleControllerKind::kLqiStar, s.gains, s.limits, s.moment, s.step_s);
   bench::SafetyMonitor monitor(s.safety, s.step_s);
@@ -41,7 +39,7 @@ BENCHMARK(BM_TwoWheelStep_LqiStar);
 // The whole 10 s torque-inversion scenario (100,000 steps, both wheels, LQI*), recording the
 // 22-column time series at 1 kHz in memory, with its summary.
 void BM_Scenario10s_LqiStar(benchmark::State& state) {
-  const scenario::BenchSetup s = Setup();
+  const loop::BenchSetup s = Setup();
   const scenario::ScenarioSpec spec = scenario::TorqueInversion();
   scenario::RunOptions o;
   for (auto _ : state) {

@@ -11,9 +11,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay/bench_references.hpp"
 #include "velbench/replay/vel_replay.hpp"
 
@@ -26,8 +26,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 
 void BM_VelReplayWltc3bLevel2(benchmark::State& state) {
   const io::DriveCycle cycle = io::LoadDriveCycle("wltc_class3b");
-  const vehicle::VehicleParams v = io::LoadVehicle("a_class_research_ev");
-  const auto setup = scenario::BenchSetup::FromConfig(io::LoadBenchConfig(io::DefaultBenchConfigPath()));
+  const vehicle::VehicleParams v = vehicle::LoadVehicle("a_class_research_ev");
+  const auto setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(loop::DefaultBenchConfigPath()));
   const std::string csv = (std::filesystem::temp_directory_path() / "velbench_replay_bench.csv").string();
   double street_s = 0, bench_s = 0, csv_s = 0, steps = 0;
   for (auto _ : state) {

@@ -1,58 +1,20 @@
 # SPDX-License-Identifier: Apache-2.0
-add_library(velbench_core
-  core/dead_time.cpp
-  bench/driven_wheel.cpp
-  bench/encoder.cpp
-  control/zoh.cpp
-  control/care.cpp
-  control/pole_placement.cpp
-  control/design.cpp
-  control/speed_controllers.cpp
-  control/moment_controller.cpp
-  control/axle_controller.cpp
-  control/loop_analysis.cpp
-  control/bench_controllers.cpp
-  control/bench_analysis.cpp
-  io/config_reader.cpp
-  io/bench_config.cpp
-  io/csv_writer.cpp
-  io/text_fields.cpp
-  io/drive_cycle.cpp
-  bench/simulated_wheel.cpp
-  bench/safety_monitor.cpp
-)
+# One library per folder of src/ (docs/design-notes.md "Layers": which folder may include which;
+# the layering ctest fails on a cycle). From the bottom up:
+#   core -> io, ode -> bench -> control -> vehicle -> loop -> telemetry, scenario, replay, can, rt, daemon,
+#   narx, fit, roller.
+
+# --- core: dead times, ZOH, small numerics shared by everything; the version header.
+add_library(velbench_core core/dead_time.cpp core/zoh.cpp)
 target_include_directories(velbench_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # The version, from project(velbench VERSION ...) only: velbench/version.hpp (velbench::kVersion).
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/velbench/version.hpp @ONLY)
 target_include_directories(velbench_core PUBLIC ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(velbench_core PUBLIC Eigen3::Eigen PRIVATE velbench_warnings)
-target_link_libraries(velbench_core PUBLIC yaml-cpp)
-target_compile_definitions(velbench_core PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_CONFIG_DIR}")
 
-# Reference/stiff integration (SUNDIALS ARKODE): kept out of the loop library.
-add_library(velbench_ode core/arkode_integrator.cpp)
+# --- ode: reference/stiff integration (SUNDIALS ARKODE), kept out of the loop's libraries.
+add_library(velbench_ode ode/arkode_integrator.cpp)
 target_link_libraries(velbench_ode PUBLIC velbench_core SUNDIALS::arkode SUNDIALS::nvecserial PRIVATE velbench_warnings)
-
-# Scenarios (ch. 4.3.4-4.3.7): lockstep runs of the two-wheel bench, Monte Carlo studies.
-add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp)
-target_link_libraries(velbench_scenario PUBLIC velbench_core PRIVATE velbench_warnings)
-
-# Street vehicle and energy model (ch. 2).
-add_library(velbench_vehicle
-  vehicle/battery.cpp
-  vehicle/powertrain.cpp
-  vehicle/tire.cpp
-  vehicle/result_checks.cpp
-  vehicle/street_model.cpp
-  vehicle/energy_meter.cpp
-  vehicle/virtual_vehicle.cpp
-  io/vehicle_config.cpp
-)
-target_link_libraries(velbench_vehicle PUBLIC velbench_core velbench_ode PRIVATE velbench_warnings)
-
-# Replay of drive cycles on the VEL bench (model levels, ch. 5).
-add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
-target_link_libraries(velbench_replay PUBLIC velbench_scenario velbench_vehicle velbench_can velbench_narx PRIVATE velbench_lcm velbench_rt velbench_warnings)
 
 # LCM telemetry (liblcm-dev 1.3.1, no CMake config: pkg-config). Types in lcmtypes/velbench/*.lcm
 # are generated at build time: C++ headers for velbench_lcmtypes, Python for tests/peer scripts.
@@ -119,43 +81,73 @@ else()
   message(STATUS "velbench: no JDK or no /usr/share/java/lcm.jar (liblcm-java): LCM Java types not built")
 endif()
 
-add_library(velbench_lcm io/lcm_log_writer.cpp)
-target_link_libraries(velbench_lcm PUBLIC velbench_core velbench_lcmtypes PkgConfig::LCM PRIVATE velbench_warnings)
+# --- io: file formats and the configuration reader (YAML with file:line:key errors), drive
+# cycles, DBC databases, candump logs, maneuver files, the LCM log writer. No domain model.
+add_library(velbench_io io/config_reader.cpp io/config_path.cpp io/csv_writer.cpp io/text_fields.cpp io/drive_cycle.cpp
+            io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp io/lcm_log_writer.cpp)
+target_link_libraries(velbench_io PUBLIC velbench_core yaml-cpp velbench_lcmtypes PkgConfig::LCM PRIVATE velbench_warnings)
+target_compile_definitions(velbench_io PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_CONFIG_DIR}")
 
-# CAN: DBC databases, candump logs and maneuver files for replay (ch. 5, model level 1).
-add_library(velbench_can io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp)
-target_link_libraries(velbench_can PUBLIC velbench_core PRIVATE velbench_warnings)
+# --- bench: the plant side of the VEL bench (three-mass plant, drive lag, dead times, encoder,
+# differential, safety monitor) and BenchHardware, the seam a real bench plugs into.
+add_library(velbench_bench bench/driven_wheel.cpp bench/encoder.cpp bench/simulated_wheel.cpp bench/safety_monitor.cpp)
+target_link_libraries(velbench_bench PUBLIC velbench_core PRIVATE velbench_warnings)
 
-# The bench daemon's core (issue 6): virtual vehicle + bench + LQI* per period, no I/O.
-add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp)
-target_link_libraries(velbench_daemon PUBLIC velbench_scenario velbench_vehicle PRIVATE velbench_warnings)
+# --- control: PI/LQ/LQI speed controllers, the LQI* moment loop, designs and loop analysis.
+add_library(velbench_control control/care.cpp control/pole_placement.cpp control/design.cpp
+            control/speed_controllers.cpp control/moment_controller.cpp control/axle_controller.cpp
+            control/loop_analysis.cpp control/bench_controllers.cpp control/bench_analysis.cpp)
+target_link_libraries(velbench_control PUBLIC velbench_bench PRIVATE velbench_warnings)
 
-# CAN transports for the bench daemon (issue 6): SocketCAN, cannelloni UDP, candump log replay;
-# the receiver thread and the signal mailbox of the real-time loop.
-add_library(velbench_canbus can/can_bus.cpp can/udp_bus.cpp can/log_bus.cpp can/can_receiver.cpp can/can_sender.cpp)
-target_link_libraries(velbench_canbus PUBLIC velbench_can Threads::Threads PRIVATE velbench_warnings)
+# --- vehicle: street vehicle and energy model (ch. 2), vehicle files.
+add_library(velbench_vehicle vehicle/battery.cpp vehicle/powertrain.cpp vehicle/tire.cpp vehicle/result_checks.cpp
+            vehicle/street_model.cpp vehicle/energy_meter.cpp vehicle/virtual_vehicle.cpp vehicle/vehicle_config.cpp)
+target_link_libraries(velbench_vehicle PUBLIC velbench_io velbench_ode PRIVATE velbench_warnings)
 
-# Real-time machinery of the bench daemon (issue 6): RtLoop (SCHED_FIFO, absolute deadlines,
-# latency histograms) and the LCM publisher fed through a lock-free queue.
-add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher.cpp)
-target_link_libraries(velbench_rt PUBLIC velbench_core velbench_lcm Threads::Threads PRIVATE velbench_warnings)
+# --- loop: the closed loop of the bench (one period: references, hardware read, controller,
+# safety monitor, hardware write, energy meter), its setup and the bench configuration file.
+add_library(velbench_loop loop/bench_config.cpp loop/bench_setup.cpp)
+target_link_libraries(velbench_loop PUBLIC velbench_control velbench_vehicle velbench_io PRIVATE velbench_warnings)
 
-# NARX pedal-to-torque model of ch. 5.3 (issue 7 items 3-4): evaluator, model file, synthetic
-# control-unit data, training (Ceres LM).
+# --- telemetry: the LCM message structs and their one mapping from the loop's snapshot.
+add_library(velbench_telemetry telemetry/messages.cpp)
+target_link_libraries(velbench_telemetry PUBLIC velbench_loop velbench_io velbench_lcmtypes PRIVATE velbench_warnings)
+
+# --- scenario: lockstep runs of the two-wheel bench (ch. 4.3.4-4.3.7), Monte Carlo studies.
+add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp)
+target_link_libraries(velbench_scenario PUBLIC velbench_loop PRIVATE velbench_warnings)
+
+# --- narx: the NARX pedal-to-torque model of ch. 5.3 (evaluator, model file, training with Ceres).
 find_package(Ceres 2.1 REQUIRED)
-add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_data.cpp narx/narx_training.cpp narx/narx_coverage.cpp)
-target_link_libraries(velbench_narx PUBLIC velbench_core PRIVATE Ceres::ceres velbench_warnings)
+add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_data.cpp narx/narx_training.cpp
+            narx/narx_coverage.cpp)
+target_link_libraries(velbench_narx PUBLIC velbench_vehicle velbench_io PRIVATE Ceres::ceres velbench_warnings)
 
-# Offline identification with Ceres (issue 7 items 1-2): three-mass plant (multiple shooting),
-# 2-RC battery circuit, coast-down road load; their CSV logs and synthetic-log generators.
-if(NOT TARGET Ceres::ceres)
-  find_package(Ceres 2.1 REQUIRED)
-endif()
+# --- replay: drive cycles and maneuvers on the VEL bench (model levels, ch. 5), its LCM log.
+add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
+target_link_libraries(velbench_replay PUBLIC velbench_loop velbench_narx PRIVATE velbench_telemetry velbench_warnings)
+
+# --- can: CAN transports behind one interface (SocketCAN, cannelloni UDP, candump log replay),
+# the receiver thread, the sender and the signal mailbox of the real-time loop.
+add_library(velbench_can can/can_bus.cpp can/bus_helpers.cpp can/socketcan_bus.cpp can/udp_bus.cpp can/log_bus.cpp
+            can/can_receiver.cpp can/can_sender.cpp)
+target_link_libraries(velbench_can PUBLIC velbench_io Threads::Threads PRIVATE velbench_warnings)
+
+# --- rt: RtLoop (SCHED_FIFO, absolute deadlines, latency histograms) and the LCM publisher fed
+# through a lock-free queue.
+add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher.cpp)
+target_link_libraries(velbench_rt PUBLIC velbench_telemetry Threads::Threads PRIVATE velbench_warnings)
+
+# --- daemon: what the bench daemon computes every period (virtual vehicle + closed loop), its
+# configuration.
+add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp)
+target_link_libraries(velbench_daemon PUBLIC velbench_loop PRIVATE velbench_warnings)
+
+# --- fit: offline identification with Ceres (three-mass plant, 2-RC battery, coast-down road load).
 add_library(velbench_fit fit/fit_log.cpp fit/fit_types.cpp fit/plant_fit.cpp fit/battery_fit.cpp
             fit/coastdown_fit.cpp fit/synthetic_logs.cpp)
-target_link_libraries(velbench_fit PUBLIC velbench_core velbench_vehicle PRIVATE Ceres::ceres velbench_warnings)
+target_link_libraries(velbench_fit PUBLIC velbench_loop PRIVATE Ceres::ceres velbench_warnings)
 
-# Chassis roller dynamometer of ch. 3 (issue 8): roller-adapted LuGre tire friction, roller
-# rolling-resistance and patch corrections, restraint load transfer, the roller-dyno cycle run.
+# --- roller: the chassis roller dynamometer of ch. 3 with LuGre tire-roller friction.
 add_library(velbench_roller roller/lugre.cpp roller/roller_dyno.cpp)
 target_link_libraries(velbench_roller PUBLIC velbench_vehicle PRIVATE velbench_warnings)

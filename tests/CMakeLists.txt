@@ -26,7 +26,7 @@ add_executable(integration_test integration/single_wheel_loop_test.cpp integrati
                integration/scenarios_test.cpp integration/cli_scenario_test.cpp
                integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp
                integration/cli_bench_replay_test.cpp integration/result_validity_test.cpp)
-target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_lcm nlohmann_json::nlohmann_json
+target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_io nlohmann_json::nlohmann_json
                       GTest::gtest_main velbench_warnings)
 target_compile_definitions(integration_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -37,10 +37,10 @@ gtest_discover_tests(integration_test PROPERTIES LABELS integration DISCOVERY_TI
 # LCM telemetry: log writer unit test, and a Python (lcm.EventLog) decode of a log written by
 # the small lcm_log_sample tool, with the generated Python bindings on PYTHONPATH.
 add_executable(lcm_test unit/lcm_log_writer_test.cpp)
-target_link_libraries(lcm_test PRIVATE velbench_lcm GTest::gtest_main velbench_warnings)
+target_link_libraries(lcm_test PRIVATE velbench_io GTest::gtest_main velbench_warnings)
 gtest_discover_tests(lcm_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(lcm_log_sample integration/lcm_log_sample.cpp)
-target_link_libraries(lcm_log_sample PRIVATE velbench_lcm velbench_warnings)
+target_link_libraries(lcm_log_sample PRIVATE velbench_io velbench_warnings)
 find_program(VELBENCH_PYTHON3 python3 REQUIRED)
 add_test(NAME lcm_log_decode_py
          COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/lcm_log_decode.py
@@ -51,11 +51,11 @@ set_tests_properties(lcm_log_decode_py PROPERTIES LABELS integration SKIP_RETURN
 # CAN I/O: DBC, candump and maneuver-file unit tests, and a cross-check of the DBC decoding
 # against cantools (the script encodes random values, dbc_decode_tool decodes them).
 add_executable(can_io_test unit/dbc_test.cpp unit/candump_log_test.cpp unit/maneuver_file_test.cpp)
-target_link_libraries(can_io_test PRIVATE velbench_can GTest::gtest_main velbench_warnings)
+target_link_libraries(can_io_test PRIVATE velbench_io GTest::gtest_main velbench_warnings)
 target_compile_definitions(can_io_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(can_io_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(dbc_decode_tool integration/dbc_decode_tool.cpp)
-target_link_libraries(dbc_decode_tool PRIVATE velbench_can velbench_warnings)
+target_link_libraries(dbc_decode_tool PRIVATE velbench_io velbench_warnings)
 find_program(VELBENCH_PYTHON3 python3 REQUIRED)
 add_test(NAME dbc_crosscheck_cantools
          COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/dbc_crosscheck.py
@@ -95,11 +95,11 @@ gtest_discover_tests(hil_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
 # support), the receiver thread and the signal mailbox; Python peers check config/can/vehicle.dbc
 # against cantools and the log: transport against python-can's candump writer, via canbus_tool.
 add_executable(canbus_test unit/can_bus_test.cpp unit/can_receiver_test.cpp)
-target_link_libraries(canbus_test PRIVATE velbench_canbus GTest::gtest_main velbench_warnings)
+target_link_libraries(canbus_test PRIVATE velbench_can GTest::gtest_main velbench_warnings)
 target_compile_definitions(canbus_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(canbus_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(canbus_tool integration/canbus_tool.cpp)
-target_link_libraries(canbus_tool PRIVATE velbench_canbus velbench_warnings)
+target_link_libraries(canbus_tool PRIVATE velbench_can velbench_warnings)
 add_test(NAME vehicle_dbc_crosscheck_cantools
          COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/vehicle_dbc_crosscheck.py
                  --tool $<TARGET_FILE:canbus_tool> --dbc ${PROJECT_SOURCE_DIR}/config/can/vehicle.dbc
@@ -182,7 +182,7 @@ gtest_discover_tests(cli_narx_test PROPERTIES LABELS integration DISCOVERY_TIMEO
 # Issue 14 input files: degenerate and malformed inputs of every line reader (maneuver, candump,
 # DBC, fit log, NARX model, drive cycle, log: CAN bus) rejected or reported with file and line.
 add_executable(input_files_test unit/input_files_validation_test.cpp)
-target_link_libraries(input_files_test PRIVATE velbench_canbus velbench_fit velbench_narx velbench_replay GTest::gtest_main velbench_warnings)
+target_link_libraries(input_files_test PRIVATE velbench_can velbench_fit velbench_narx velbench_replay GTest::gtest_main velbench_warnings)
 target_compile_definitions(input_files_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(input_files_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_dependencies(velbench_unit_tests input_files_test)

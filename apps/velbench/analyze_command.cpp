@@ -12,7 +12,7 @@
 #include <string>
 
 #include "velbench/control/bench_analysis.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/json_format.hpp"
 #include "velbench/app/summary_json.hpp"
 
@@ -90,7 +90,7 @@ nlohmann::json GainsJson(const control::LoopController& c) {
   return {};
 }
 
-nlohmann::json AnalysisJson(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
+nlohmann::json AnalysisJson(const loop::BenchConfig& cfg, const control::BenchControllers& ctl,
                             const control::BenchAnalysis& a) {
   nlohmann::json j;
   j["config"] = cfg.source_file;
@@ -133,7 +133,7 @@ nlohmann::json AnalysisJson(const io::BenchConfig& cfg, const control::BenchCont
   return j;
 }
 
-void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl, const control::BenchAnalysis& a) {
+void PrintText(const loop::BenchConfig& cfg, const control::BenchControllers& ctl, const control::BenchAnalysis& a) {
   const auto& p = cfg.loop.plant;
   std::printf("velbench analyze: %s\n  config %s\n\n", cfg.name.c_str(), cfg.source_file.c_str());
   std::printf("Plant (one driven side): J_T %.4f, J_W %.4f, J_Pt2W %.5f kg·m²\n", p.J_T_kgm2(), p.J_W_kgm2,
@@ -181,8 +181,8 @@ void PrintText(const io::BenchConfig& cfg, const control::BenchControllers& ctl,
 }  // namespace
 
 int RunAnalyze(const AnalyzeOptions& options) {
-  const std::string path = options.config.empty() ? io::DefaultBenchConfigPath() : options.config;
-  const io::BenchConfig cfg = io::LoadBenchConfig(path);
+  const std::string path = options.config.empty() ? loop::DefaultBenchConfigPath() : options.config;
+  const loop::BenchConfig cfg = loop::LoadBenchConfig(path);
   const control::BenchControllers ctl = cfg.Controllers();  // a failed design: file:line error, exit 2
   const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
   const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);

@@ -15,12 +15,13 @@
 #include <optional>
 #include <stdexcept>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
+#include "velbench/io/config_path.hpp"
 #include "velbench/io/candump_log.hpp"
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/io/maneuver_file.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay/bench_references.hpp"
 #include "velbench/replay/lcm_replay_recorder.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
@@ -188,9 +189,10 @@ int RunBenchReplay(const ReplayOptions& o) {
     throw std::invalid_argument("replay --bench vel: --narx FILE goes with --level 3 (and only there)");
   const double rate_hz = o.rate_hz == 0.0 ? 100.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
-  const scenario::BenchSetup setup =
-      scenario::BenchSetup::FromConfig(io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config));
+  const vehicle::VehicleParams vehicle =
+      vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
+  const loop::BenchSetup setup =
+      loop::BenchSetup::FromConfig(loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config));
 
   // References: level 2 from the street model on a cycle, level 1 from a maneuver file.
   replay::BenchReferences refs;

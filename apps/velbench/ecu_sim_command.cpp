@@ -5,6 +5,7 @@
 // at 50 Hz. With --clock sim each 10 ms tick ends with a SIM_Clock frame carrying the tick's time,
 // which is how the daemon in lockstep knows how far it may run (the last one has EndOfManeuver).
 #include "velbench/ecu_sim_command.hpp"
+#include "velbench/io/config_path.hpp"
 
 #include <CLI/CLI.hpp>
 #include <ctime>
@@ -18,11 +19,11 @@
 #include <stdexcept>
 
 #include "velbench/can/can_bus.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/candump_log.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/vehicle/street_model.hpp"
 
@@ -102,7 +103,8 @@ int RunEcuSim(const EcuSimOptions& o) {
 
   if (!o.cycle.empty()) {
     // The street model's driver and powertrain make the car's signals.
-    const vehicle::VehicleParams v = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
+    const vehicle::VehicleParams v =
+        vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
     io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
     if (o.duration_s > 0.0 && o.duration_s < cycle.duration_s()) cycle = cycle.Truncated(o.duration_s, cycle.name);
     vehicle::ReferenceTrace trace;

@@ -15,7 +15,7 @@
 #include "velbench/fit/fit_log.hpp"
 #include "velbench/fit/plant_fit.hpp"
 #include "velbench/fit/synthetic_logs.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/text_fields.hpp"
 #include "velbench/json_format.hpp"
 #include "velbench/app/summary_json.hpp"
@@ -80,7 +80,7 @@ int PrintVerdict(const fit::SolverReport& s, const fit::Conditioning& c) {
 int FitPlantCommand(const FitCommandOptions& o) {
   const fit::PlantLog log = fit::ReadPlantLog(o.log);
   fit::PlantFitOptions options;
-  const io::BenchConfig cfg = io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config);
+  const loop::BenchConfig cfg = loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config);
   options.initial = bench::ThreeMassPlant<double>::FromTable(cfg.loop.plant);
   options.segment_s = o.segment_s;
   options.use_hub_speed = !o.no_hub;
@@ -181,8 +181,8 @@ int FitCoastdownCommand(const FitCommandOptions& o) {
 int SynthCommand(const FitCommandOptions& o) {
   const std::string seed = std::to_string(o.seed);
   if (o.synth_kind == "plant") {
-    const std::string config = o.config.empty() ? io::DefaultBenchConfigPath() : o.config;
-    const io::BenchConfig cfg = io::LoadBenchConfig(config);
+    const std::string config = o.config.empty() ? loop::DefaultBenchConfigPath() : o.config;
+    const loop::BenchConfig cfg = loop::LoadBenchConfig(config);
     fit::PlantSynthOptions so;
     so.seed = o.seed;
     if (o.noise) so.noise_rad_s = *o.noise;

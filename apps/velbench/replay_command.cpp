@@ -13,8 +13,8 @@
 
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/bench_config.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/loop/bench_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/vehicle/street_model.hpp"
 #include "velbench/app/summary_json.hpp"
 
@@ -111,7 +111,8 @@ int RunReplay(const ReplayOptions& o) {
   if (!o.bench.empty()) throw std::invalid_argument("replay: --bench must be vel or roller");
   if (o.model != "street") throw std::invalid_argument("replay: --model must be street (or use --bench vel)");
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
+  const vehicle::VehicleParams vehicle =
+      vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
   vehicle::StreetOptions opt;
   if (o.mode != "backward" && o.mode != "forward") throw std::invalid_argument("--mode must be backward or forward");
   opt.mode = o.mode == "forward" ? vehicle::StreetOptions::Mode::kForward : vehicle::StreetOptions::Mode::kBackward;

@@ -14,7 +14,7 @@
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/text_fields.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 #include "velbench/run_verdict.hpp"
@@ -107,7 +107,8 @@ int RunRollerReplay(const ReplayOptions& o) {
   opt.compare_street = !o.no_street;
   opt.stop = o.stop;
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(o.vehicle.empty() ? io::DefaultVehiclePath() : o.vehicle);
+  const vehicle::VehicleParams vehicle =
+      vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
   const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
   opt.record_interval_s = 1.0 / rate_hz;

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/json_format.hpp"
 #include "velbench/scenario/scenario_library.hpp"
@@ -76,7 +76,7 @@ void PrintSummary(const RunSummary& r) {
                         : "");
 }
 
-int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
+int RunSingle(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
               const scenario::RunOptions& run) {
   scenario::TimeSeries series;
   const RunSummary r = scenario::RunScenario(setup, spec, run, o.csv.empty() ? nullptr : &series);
@@ -93,8 +93,8 @@ int RunSingle(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& s
   return r.interrupted ? kExitInterrupted : 0;
 }
 
-int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
-                  const ScenarioCommandOptions& o, const scenario::RunOptions& run, TerminalProgress& progress) {
+int RunDelaySweep(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
+                  const scenario::RunOptions& run, TerminalProgress& progress) {
   const int requested_draws = o.draws > 0 ? o.draws : 200;
   const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
   progress.Done();
@@ -156,8 +156,8 @@ int RunDelaySweep(const scenario::BenchSetup& setup, const scenario::ScenarioSpe
   return interrupted ? kExitInterrupted : 0;
 }
 
-int RunUncertainty(const scenario::BenchSetup& setup, const scenario::ScenarioSpec& spec,
-                   const ScenarioCommandOptions& o, const scenario::RunOptions& run, TerminalProgress& progress) {
+int RunUncertainty(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
+                   const scenario::RunOptions& run, TerminalProgress& progress) {
   const int draws = o.draws > 0 ? o.draws : 50;
   const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
   progress.Done();
@@ -244,8 +244,8 @@ int RunScenarioCommand(const ScenarioCommandOptions& o) {
   if (o.name.empty()) throw std::invalid_argument("scenario: give a scenario name (velbench scenario --list)");
   const scenario::ScenarioEntry* entry = scenario::FindScenario(o.name);
   if (entry == nullptr) throw std::invalid_argument("unknown scenario '" + o.name + "' (velbench scenario --list)");
-  const io::BenchConfig cfg = io::LoadBenchConfig(o.config.empty() ? io::DefaultBenchConfigPath() : o.config);
-  scenario::BenchSetup setup = scenario::BenchSetup::FromConfig(cfg);
+  const loop::BenchConfig cfg = loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config);
+  loop::BenchSetup setup = loop::BenchSetup::FromConfig(cfg);
   if (entry->adjust) entry->adjust(setup);
   const scenario::ScenarioSpec spec = entry->make();
   scenario::RunOptions run;

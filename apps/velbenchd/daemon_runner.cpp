@@ -22,9 +22,9 @@
 #include "velbench/can/can_sender.hpp"
 #include "velbench/controller_status_t.hpp"
 #include "velbench/daemon/bench_core.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/dbc.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/rt/rt_loop.hpp"
 #include "velbench/app/summary_json.hpp"
@@ -167,12 +167,12 @@ std::int8_t ControllerCode(control::AxleControllerKind k) {
 int RunDaemon(const DaemonRunOptions& o) {
   const daemon::DaemonConfig& c = o.config;
   // --- Start-up: everything that can fail fails here, with its reason, before the loop runs.
-  const auto setup = scenario::BenchSetup::FromConfig(io::LoadBenchConfig(c.bench_config));
+  const auto setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(c.bench_config));
   if (std::abs(setup.step_s - c.realtime.period_s) > 1e-12) {
     throw std::runtime_error(c.source_file + ": realtime.period_s (" + std::to_string(c.realtime.period_s) +
                              ") differs from the bench's step_s (" + std::to_string(setup.step_s) + ")");
   }
-  const vehicle::VehicleParams vehicle = io::LoadVehicle(c.vehicle);
+  const vehicle::VehicleParams vehicle = vehicle::LoadVehicle(c.vehicle);
   const double ratio = vehicle.driveline.total_ratio();
   const io::DbcDatabase dbc = io::LoadDbc(c.dbc);
   can::SignalMailbox mailbox(dbc, kSignals);
@@ -291,7 +291,7 @@ int RunDaemon(const DaemonRunOptions& o) {
     const std::int64_t utime = Micros(s.t_s);
 
     if (info.step % state_every == 0) {
-      rt::BenchState b;
+      telemetry::BenchState b;
       b.utime = utime;
       b.step = s.step;
       b.omega_ref_rad_s = s.omega_ref_rad_s;
@@ -305,7 +305,7 @@ int RunDaemon(const DaemonRunOptions& o) {
       b.vehicle_speed_m_s = s.vehicle_speed_m_s;
       b.pedal = s.pedal;
       publisher.Post(b);
-      rt::EnergyState e;
+      telemetry::EnergyState e;
       e.utime = utime;
       e.soc = s.soc;
       e.battery_voltage_v = s.battery_voltage_v;
@@ -315,7 +315,7 @@ int RunDaemon(const DaemonRunOptions& o) {
       e.mech_power_w = s.mech_power_w;
       e.distance_m = s.distance_m;
       publisher.Post(e);
-      rt::ControllerStatus cs;
+      telemetry::ControllerStatus cs;
       cs.utime = utime;
       cs.controller = ControllerCode(core.controller().kind());
       for (int i = 0; i < 2; ++i) {
@@ -329,7 +329,7 @@ int RunDaemon(const DaemonRunOptions& o) {
       cs.tripped = s.tripped;
       cs.trip_reason.Set(s.watchdog_tripped ? "CAN watchdog" : bench::ToString(s.trip_reason));
       publisher.Post(cs);
-      rt::CanInputs ci;
+      telemetry::CanInputs ci;
       ci.utime = utime;
       ci.accel_pedal_pct = mailbox[kPedal].value;
       ci.brake_pressure_bar = mailbox[kBrakePressure].value;
@@ -361,7 +361,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   rt::RtLoop loop(lo, step);
   loop_ptr = &loop;
   {
-    rt::BenchStatus st;
+    telemetry::BenchStatus st;
     st.state = velbench::bench_status_t::RUNNING;
     publisher.Post(st);
   }
@@ -376,7 +376,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   const rt::LoopStatistics stats = loop.Stats();
   if (loop.exit_reason() == rt::ExitReason::kMaxSteps) end_reason = "duration reached";
   const bool tripped_by_fault = core.faulted();
-  rt::RunSummary sum;
+  telemetry::RunSummary sum;
   sum.utime = Micros(s.t_s);
   sum.duration_s = s.t_s;
   sum.steps = stats.steps;
@@ -389,7 +389,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   sum.latency = rt::ToLatencies(stats);
   sum.lcm_dropped = publisher.dropped();
   publisher.Post(sum);
-  rt::BenchStatus st;
+  telemetry::BenchStatus st;
   st.utime = sum.utime;
   st.state = tripped_by_fault ? velbench::bench_status_t::TRIPPED
              : core.stop_requested() && !input_ended && std::string(end_reason) != "duration reached"

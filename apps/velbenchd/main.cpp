@@ -9,10 +9,11 @@
 
 #include "daemon_runner.hpp"
 #include "velbench/core/exit_codes.hpp"
+#include "velbench/io/config_path.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/can/can_receiver.hpp"
 #include "velbench/daemon/daemon_config.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/config_reader.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/version.hpp"

@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-#include "velbench/control/zoh.hpp"
+#include "velbench/core/zoh.hpp"
 
 namespace velbench::bench {
 
@@ -24,7 +24,7 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> DrivenWheel::ContinuousModel(const T
 DrivenWheel::DrivenWheel(const ThreeMassPlant<double>& plant, const DriveLagParams& lag, double step_s)
     : plant_(plant), step_s_(step_s) {
   const auto [a, b] = ContinuousModel(plant, lag);
-  const auto [phi, gamma] = control::ZohDiscretize(a, b, step_s);
+  const auto [phi, gamma] = core::ZohDiscretize(a, b, step_s);
   phi_ = phi;
   gamma_ = gamma;
 }

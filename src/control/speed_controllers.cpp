@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "velbench/control/zoh.hpp"
+#include "velbench/core/zoh.hpp"
 
 namespace velbench::control {
 
@@ -52,7 +52,7 @@ DiscreteObserver::DiscreteObserver(const PlantModel& model, const Vector5d& L, d
   Eigen::MatrixXd b(5, 2);
   b.col(0) = model.B1;
   b.col(1) = L;
-  const auto [phi, gamma] = ZohDiscretize(model.A - L * model.C, b, step_s);
+  const auto [phi, gamma] = core::ZohDiscretize(model.A - L * model.C, b, step_s);
   phi_ = phi;
   gamma_u_ = gamma.col(0);
   gamma_y_ = gamma.col(1);

@@ -6,8 +6,7 @@
 
 namespace velbench::daemon {
 
-BenchCore::BenchCore(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
-                     const BenchCoreOptions& o)
+BenchCore::BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& o)
     : setup_(setup),
       vehicle_(vehicle),
       o_(o),

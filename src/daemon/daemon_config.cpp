@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/daemon/daemon_config.hpp"
+#include "velbench/io/config_path.hpp"
 
 #include <filesystem>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/config_reader.hpp"
 
 namespace velbench::daemon {
@@ -37,7 +38,7 @@ std::string FilePath(const io::ConfigNode& n, const std::string& key, const std:
   return ExistingFile(n, key, n.Text(key, {}), "file");
 }
 
-// `vehicle`: a shipped vehicle's name (io::LoadVehicle), else a vehicle file.
+// `vehicle`: a shipped vehicle's name (vehicle::LoadVehicle), else a vehicle file.
 std::string VehiclePath(const io::ConfigNode& n) {
   const std::string name = n.TextOr("vehicle", "a_class_research_ev", {});
   const bool shipped = name.find('/') == std::string::npos && fs::exists(io::ConfigPath("vehicles/" + name + ".yaml"));

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "velbench/control/zoh.hpp"
+#include "velbench/core/zoh.hpp"
 #include "velbench/core/random.hpp"
 #include "velbench/vehicle/battery.hpp"
 #include "velbench/vehicle/road_load.hpp"
@@ -78,7 +78,7 @@ PlantLog SynthesizePlantLog(const bench::ThreeMassPlant<double>& truth, const Pl
   // Exact ZOH of the plant with u = [M_M, M_Sx + M_F/2] (B columns 0 and 1).
   const Eigen::MatrixXd a = truth.A();
   const Eigen::MatrixXd b = truth.B().leftCols<2>();
-  const auto [phi, gamma] = control::ZohDiscretize(a, b, o.step_s);
+  const auto [phi, gamma] = core::ZohDiscretize(a, b, o.step_s);
   Eigen::Matrix<double, 5, 5> phi5 = phi;
   Eigen::Matrix<double, 5, 2> gamma5 = gamma;
   Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <string_view>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/io/config_path.hpp"
 #include "velbench/io/physical_limits.hpp"
 
 namespace velbench::io {

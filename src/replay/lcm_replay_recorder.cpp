@@ -7,7 +7,7 @@
 #include "velbench/bench_status_t.hpp"
 #include "velbench/energy_state_t.hpp"
 #include "velbench/io/lcm_log_writer.hpp"
-#include "velbench/rt/lcm_publisher.hpp"
+#include "velbench/telemetry/messages.hpp"
 
 namespace velbench::replay {
 namespace {
@@ -16,11 +16,11 @@ std::int64_t Microseconds(double t_s) { return std::llround(t_s * 1e6); }
 
 void WriteStatus(io::LcmLogWriter& log, std::int64_t utime, long long& seq, std::int8_t state,
                  const std::string& message) {
-  rt::BenchStatus st;
+  telemetry::BenchStatus st;
   st.utime = utime;
   st.state = state;
   st.message.Set(message);
-  velbench::bench_status_t s = rt::ToLcm(st);
+  velbench::bench_status_t s = telemetry::ToLcm(st);
   s.seq = seq++;
   log.Write(io::kStatusChannel, utime, s);
 }
@@ -37,10 +37,10 @@ long long LcmReplayRecorder::events() const { return log_->events(); }
 
 void LcmReplayRecorder::Record(const ReplaySample& sample) {
   const ReplaySample& x = sample;
-  // The daemon's message structs and their one conversion to the lcm types (rt::ToLcm), so a
+  // The daemon's message structs and their one conversion to the lcm types (telemetry::ToLcm), so a
   // replay's log and the daemon's carry the same fields.
   const std::int64_t utime = Microseconds(x.t_s);
-  rt::BenchState b;
+  telemetry::BenchState b;
   b.utime = utime;
   b.step = x.step;
   b.omega_ref_rad_s = x.omega_ref_rad_s;
@@ -53,10 +53,10 @@ void LcmReplayRecorder::Record(const ReplaySample& sample) {
   b.brake_moment_nm = x.brake_moment_nm;
   b.vehicle_speed_m_s = x.speed_m_s;
   b.pedal = x.pedal;
-  velbench::bench_state_t s = rt::ToLcm(b);
+  velbench::bench_state_t s = telemetry::ToLcm(b);
   s.seq = state_seq_++;
   log_->Write(io::kStateChannel, utime, s);
-  rt::EnergyState e;
+  telemetry::EnergyState e;
   e.utime = utime;
   e.soc = x.soc_bench;
   e.battery_voltage_v = x.battery_voltage_v;
@@ -65,7 +65,7 @@ void LcmReplayRecorder::Record(const ReplaySample& sample) {
   e.energy_j = x.bench_energy_j;
   e.mech_power_w = x.power_bench_w;
   e.distance_m = x.distance_m;
-  velbench::energy_state_t m = rt::ToLcm(e);
+  velbench::energy_state_t m = telemetry::ToLcm(e);
   m.seq = energy_seq_++;
   log_->Write(io::kEnergyChannel, utime, m);
   last_utime_us_ = utime;

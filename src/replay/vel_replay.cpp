@@ -80,7 +80,7 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
   return m;
 }
 
-VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
+VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
                              const BenchReferences& ref, const VelReplayOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   const core::ScopedFlushDenormals flush_denormals;  // a braked stop decays to subnormals

@@ -80,7 +80,7 @@ ScenarioSpec TorqueInversion() {
   return s;
 }
 
-void MakeDelaysIdeal(BenchSetup& setup) {
+void MakeDelaysIdeal(loop::BenchSetup& setup) {
   setup.ForBothSides([](bench::LoopParams& p) {
     p.T_d_s = 0.0;
     p.T_m_s = 0.0;
@@ -88,7 +88,7 @@ void MakeDelaysIdeal(BenchSetup& setup) {
   });
 }
 
-void ScalePlant(BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale) {
+void ScalePlant(loop::BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale) {
   setup.ForBothSides([&](bench::LoopParams& p) {
     p.plant.J_Ax_kgm2 *= J_Pt2W_scale;
     p.plant.J_D_kgm2 *= J_Pt2W_scale;
@@ -116,7 +116,7 @@ const std::vector<ScenarioEntry>& ScenarioLibrary() {
        ScenarioKind::kSingleRun, TwoWheelManeuver},
       {"mismatch", "S1 with the published gains on the Table 4.2 hub inertia J_W = 0.464 (unstable, spec ch4a §3.3)",
        ScenarioKind::kSingleRun, Mismatch,
-       [](BenchSetup& s) {
+       [](loop::BenchSetup& s) {
          s.ForBothSides([](bench::LoopParams& p) { p.plant.J_W_kgm2 = 0.464; });
          s.gains.lq = control::PublishedLq();
          s.gains.lqi = control::PublishedLqi();
@@ -131,7 +131,7 @@ const ScenarioEntry* FindScenario(const std::string& name) {
   return nullptr;
 }
 
-std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
+std::vector<DelayDraw> RunDelaySweep(const loop::BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
                                      int draws, double T_m_min_s, double T_m_max_s) {
   core::Random rng(options.seed);
   std::vector<DelayDraw> out;
@@ -142,7 +142,7 @@ std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec
     if (options.stop != nullptr && options.stop->requested()) break;
     if (options.progress != nullptr) options.progress->Update(static_cast<double>(i) / draws);
     const double tm = rng.Uniform(T_m_min_s, T_m_max_s);
-    BenchSetup s = setup;
+    loop::BenchSetup s = setup;
     s.ForBothSides([tm](bench::LoopParams& p) { p.T_m_s = tm; });
     run.seed = options.seed + static_cast<std::uint64_t>(i) + 1;
     out.push_back({tm, RunScenario(s, base, run)});
@@ -150,19 +150,19 @@ std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec
   return out;
 }
 
-std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, const ScenarioSpec& base,
+std::vector<UncertaintyDraw> RunParameterUncertainty(const loop::BenchSetup& setup, const ScenarioSpec& base,
                                                      const RunOptions& options, int draws_per_group, double spread) {
   core::Random rng(options.seed);
   RunOptions run = options;
   run.record_every = 0;
   const double rating = setup.limits.machine_moment_nm;
-  BenchSetup unlimited = setup;
+  loop::BenchSetup unlimited = setup;
   unlimited.limits.machine_moment_nm = std::numeric_limits<double>::infinity();
   unlimited.limits.drive_moment_nm = std::numeric_limits<double>::infinity();
   unlimited.safety.machine_moment_limit_nm = std::numeric_limits<double>::infinity();
   std::vector<UncertaintyDraw> out;
   auto add = [&](const std::string& group, double j, double k) {
-    BenchSetup s = unlimited;
+    loop::BenchSetup s = unlimited;
     ScalePlant(s, j, k);
     UncertaintyDraw d{group, j, k, RunScenario(s, base, run)};
     d.over_rating = d.run.max_machine_moment_nm > rating;

@@ -51,18 +51,7 @@ const std::vector<std::string> kColumns = {"t_s",
 
 }  // namespace
 
-BenchSetup BenchSetup::FromConfig(const io::BenchConfig& cfg) {
-  BenchSetup s;
-  s.bench = cfg.TwoWheel();
-  s.gains = cfg.Controllers();
-  s.limits = cfg.limits;
-  s.moment = cfg.moment;
-  s.safety = cfg.safety;
-  s.step_s = cfg.loop.step_s;
-  return s;
-}
-
-RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,
+RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,
                        TimeSeries* series) {
   if (!(spec.duration_s > 0.0)) throw std::invalid_argument("scenario duration must be > 0");
   const auto wall_start = std::chrono::steady_clock::now();

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "velbench/core/arkode_integrator.hpp"
+#include "velbench/ode/arkode_integrator.hpp"
 #include "velbench/core/flush_denormals.hpp"
 #include "velbench/core/friction_brake.hpp"
 #include "velbench/core/step_count.hpp"
@@ -279,14 +279,14 @@ StreetSummary StreetModel::Run(const io::DriveCycle& cycle, core::TimeSeries* se
 
   WheelTireSystem wheels(v_, forward);
   RollingResistance rolling(v_.rolling, v_.ambient_K);
-  std::unique_ptr<core::ArkodeIntegrator> ode;
+  std::unique_ptr<ode::ArkodeIntegrator> ode;
   StepInputs in;
   if (o_.wheel_integrator == StreetOptions::WheelIntegrator::kArkode) {
-    core::ArkodeOptions opt;
-    opt.method = core::ArkodeOptions::Method::kImplicit;
+    ode::ArkodeOptions opt;
+    opt.method = ode::ArkodeOptions::Method::kImplicit;
     opt.relative_tolerance = 1e-8;
     opt.absolute_tolerance = 1e-9;
-    ode = std::make_unique<core::ArkodeIntegrator>(
+    ode = std::make_unique<ode::ArkodeIntegrator>(
         5, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { dx = wheels.Rhs(State(x), in); }, opt);
   }
 

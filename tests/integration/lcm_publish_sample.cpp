@@ -15,6 +15,7 @@
 #include "velbench/rt/rt_loop.hpp"
 
 namespace rt = velbench::rt;
+namespace telemetry = velbench::telemetry;
 
 int main(int argc, char** argv) {
   rt::LcmPublisherOptions po;
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
     rt::RtLoop* self = nullptr;
     rt::RtLoop loop(lo, [&](const rt::StepInfo& s) {
       const std::int64_t utime = std::llround(s.t_s * 1e6);
-      rt::BenchState b;
+      telemetry::BenchState b;
       b.utime = utime;
       b.step = s.step;
       b.omega_ref_rad_s = {0.01 * static_cast<double>(s.step), 0.01 * static_cast<double>(s.step)};
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
     for (const auto& w : loop.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
     loop.Join();
     const rt::LoopStatistics st = loop.Stats();
-    rt::RunSummary summary;
+    telemetry::RunSummary summary;
     summary.utime = static_cast<std::int64_t>(seconds * 1e6);
     summary.duration_s = seconds;
     summary.steps = st.steps;
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
     summary.exit_reason.Set("finished");
     summary.latency = rt::ToLatencies(st);
     summary.lcm_dropped = pub.dropped();
-    rt::BenchStatus done;
+    telemetry::BenchStatus done;
     done.utime = summary.utime;
     done.state = 4;  // bench_status_t::FINISHED
     done.message.Set("finished");

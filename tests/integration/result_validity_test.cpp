@@ -13,7 +13,7 @@
 #include "velbench/core/exit_codes.hpp"
 #include "velbench/core/step_count.hpp"
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/vehicle/battery.hpp"
 #include "velbench/vehicle/result_checks.hpp"
 #include "velbench/vehicle/street_model.hpp"

@@ -8,8 +8,10 @@
 #include <cstring>
 #include <map>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/scenario/scenario_library.hpp"
+
+using velbench::loop::BenchSetup;
 
 namespace velbench::scenario {
 namespace {
@@ -17,7 +19,7 @@ namespace {
 using control::AxleControllerKind;
 
 BenchSetup DefaultSetup() {
-  return BenchSetup::FromConfig(io::LoadBenchConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/bench/default.yaml"));
+  return BenchSetup::FromConfig(loop::LoadBenchConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/bench/default.yaml"));
 }
 
 RunSummary RunNamed(const std::string& name, AxleControllerKind kind, TimeSeries* series = nullptr,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // One driven side in closed loop at 10 kHz with the dead times as sample buffers, in lockstep time.
-#include "velbench/bench/single_wheel_loop.hpp"
+#include "velbench/loop/single_wheel_loop.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "velbench/control/speed_controllers.hpp"
+
+using velbench::loop::LoopSample;
+using velbench::loop::SingleWheelLoop;
 
 namespace velbench::bench {
 namespace {

@@ -9,14 +9,14 @@
 
 #include "velbench/io/config_reader.hpp"
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/vehicle/street_model.hpp"
 
 namespace velbench::vehicle {
 namespace {
 
 VehicleParams Vehicle(const std::string& name) {
-  return io::LoadVehicleConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/vehicles/" + name + ".yaml");
+  return vehicle::LoadVehicleConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/vehicles/" + name + ".yaml");
 }
 
 // Issue 4: battery energy = wheel energy + every loss + auxiliary energy, to 1e-6, over WLTC 3b.
@@ -94,7 +94,7 @@ TEST(StreetModel, LeafConsumptionWithinTenPercentOfPublishedWltp) {
 }
 
 TEST(VehicleConfig, BadValuesNameFileLineAndKey) {
-  EXPECT_THROW(io::LoadVehicle("no_such_vehicle"), io::ConfigError);
+  EXPECT_THROW(vehicle::LoadVehicle("no_such_vehicle"), io::ConfigError);
   std::ifstream in(std::string(VELBENCH_SOURCE_DIR) + "/config/vehicles/a_class_research_ev.yaml");
   std::string line, text;
   int mass_line = 0, n = 0;
@@ -110,7 +110,7 @@ TEST(VehicleConfig, BadValuesNameFileLineAndKey) {
       (std::filesystem::temp_directory_path() / ("velbench_vehicle_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << text;
   try {
-    io::LoadVehicleConfig(path);
+    vehicle::LoadVehicleConfig(path);
     ADD_FAILURE() << "expected ConfigError";
   } catch (const io::ConfigError& e) {
     EXPECT_EQ(e.line(), mass_line);

@@ -13,9 +13,9 @@
 
 #include <filesystem>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
 
 namespace velbench::replay {
@@ -23,11 +23,11 @@ namespace {
 
 std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 
-scenario::BenchSetup DefaultSetup() {
-  return scenario::BenchSetup::FromConfig(io::LoadBenchConfig(Source("config/bench/default.yaml")));
+loop::BenchSetup DefaultSetup() {
+  return loop::BenchSetup::FromConfig(loop::LoadBenchConfig(Source("config/bench/default.yaml")));
 }
 vehicle::VehicleParams DefaultVehicle() {
-  return io::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml"));
+  return vehicle::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml"));
 }
 
 VelReplayResult RunShort() {
@@ -108,7 +108,7 @@ TEST(VelReplay, Level3Wltc3bWithTheNarxPowertrain) {
 // (hub +-0.16 rad/s, brake +-471 N*m, drive moment +-29 N*m) that the battery booked as +0.38 %.
 TEST(VelReplay, BrakedStandstillStaysAtRestWithoutDeadTimes) {
   const auto vehicle = DefaultVehicle();
-  scenario::BenchSetup setup = DefaultSetup();
+  loop::BenchSetup setup = DefaultSetup();
   for (auto* side : {&setup.bench.left, &setup.bench.right}) side->T_m_s = side->T_d_s = 0.0;
   const auto cycle = io::LoadDriveCycle("wltc_class3b").Truncated(120.0, "wltc3b_120s");
   const VelReplayResult r = RunVelReplay(setup, vehicle, StreetReferences(vehicle, cycle, 1e-3, nullptr), {});

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/core/arkode_integrator.hpp"
+#include "velbench/ode/arkode_integrator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace velbench::core {
+namespace velbench::ode {
 namespace {
 
 TEST(ArkodeIntegrator, ExplicitMatchesExponentialDecay) {
@@ -38,4 +38,4 @@ TEST(ArkodeIntegrator, RejectsTimeGoingBackwards) {
 }
 
 }  // namespace
-}  // namespace velbench::core
+}  // namespace velbench::ode

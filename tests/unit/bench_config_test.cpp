@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Bad configuration gets a clear error naming file, line and key.
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,9 @@
 
 #include "test_support.hpp"
 #include "velbench/io/config_reader.hpp"
+
+using velbench::loop::BenchConfig;
+using velbench::loop::LoadBenchConfig;
 
 namespace velbench::io {
 namespace {

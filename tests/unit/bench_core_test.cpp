@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "velbench/io/bench_config.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/loop/bench_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 
 // Counting operator new (tests/unit/counting_new.hpp): the paths under test must not allocate.
 #include "counting_new.hpp"
@@ -22,8 +22,8 @@ namespace {
 std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 
 BenchCore MakeCore() {
-  const auto setup = scenario::BenchSetup::FromConfig(io::LoadBenchConfig(Source("config/bench/default.yaml")));
-  return BenchCore(setup, io::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")), {});
+  const auto setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(Source("config/bench/default.yaml")));
+  return BenchCore(setup, vehicle::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")), {});
 }
 
 CarInputs Fresh(double pedal_pct) {

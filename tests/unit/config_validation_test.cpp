@@ -10,9 +10,14 @@
 
 #include "test_support.hpp"
 #include "velbench/daemon/daemon_config.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/io/config_reader.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
+
+using velbench::loop::BenchConfig;
+using velbench::loop::LoadBenchConfig;
+using velbench::vehicle::LoadVehicle;
+using velbench::vehicle::LoadVehicleConfig;
 
 namespace velbench::io {
 namespace {

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "velbench/bench/driven_wheel.hpp"
-#include "velbench/core/arkode_integrator.hpp"
+#include "velbench/ode/arkode_integrator.hpp"
 
 namespace velbench::bench {
 namespace {
@@ -37,7 +37,7 @@ TEST(DrivenWheel, ZohMatchesArkodeReferenceOverTorqueSteps) {
   const auto& a = model.first;  // not a structured binding: clang 14 (clang-tidy) cannot capture those in a lambda
   const auto& b = model.second;
   Inputs held{0, 0, 0};
-  core::ArkodeIntegrator ode(6, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+  ode::ArkodeIntegrator ode(6, [&](double, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     dx = a * x + b * Eigen::Vector3d(held.moment_ref, held.side, held.friction);
   });
   ode.Reset(0.0, Eigen::VectorXd::Zero(6));

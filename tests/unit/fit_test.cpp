@@ -16,13 +16,13 @@
 #include "velbench/fit/fit_log.hpp"
 #include "velbench/fit/plant_fit.hpp"
 #include "velbench/fit/synthetic_logs.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 
 namespace velbench::fit {
 namespace {
 
 bench::ThreeMassPlant<double> DefaultTruth() {
-  const io::BenchConfig cfg = io::LoadBenchConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/bench/default.yaml");
+  const loop::BenchConfig cfg = loop::LoadBenchConfig(std::string(VELBENCH_SOURCE_DIR) + "/config/bench/default.yaml");
   return bench::ThreeMassPlant<double>::FromTable(cfg.loop.plant);
 }
 

@@ -27,7 +27,7 @@
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
 #include "velbench/io/text_fields.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/narx/narx_model.hpp"
 #include "velbench/replay/bench_references.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
@@ -212,8 +212,8 @@ TEST_F(InputFilesTest, ModelWithoutItsUnitsStopsTheLevel3ReferencesNamingTheFile
   replay::NarxMotorModel model = replay::LoadNarxMotorModel(path, vehicle::StreetOptions{}.load_step_s);
   const io::DriveCycle cycle = io::LoadDriveCycle("nedc").Truncated(200.0, "nedc_200s");
   try {
-    (void)replay::StreetReferences(io::LoadVehicle(io::DefaultVehiclePath()), cycle, 1e-3, nullptr, nullptr, nullptr,
-                                   &model);
+    (void)replay::StreetReferences(vehicle::LoadVehicle(vehicle::DefaultVehiclePath()), cycle, 1e-3, nullptr, nullptr,
+                                   nullptr, &model);
     FAIL() << "the references were made";
   } catch (const narx::NarxFileError& e) {
     EXPECT_EQ(e.file(), path);

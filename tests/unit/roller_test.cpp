@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/roller/lugre.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 
@@ -141,7 +141,7 @@ TEST(RollerCorrections, RollingResistanceOnTheRollerIs15PercentAboveTheRoadSecti
   RollerOptions o;
   o.compare_street = false;
   o.record_interval_s = 0.0;
-  const RollerSummary s = RunRollerDyno(io::LoadVehicle("a_class_research_ev"), io::LoadDriveCycle("nedc"), o);
+  const RollerSummary s = RunRollerDyno(vehicle::LoadVehicle("a_class_research_ev"), io::LoadDriveCycle("nedc"), o);
   EXPECT_NEAR(s.rr_roller_j / s.rr_flat_j, factor, 1e-12);
   std::printf("NEDC driven-tire RR work: roller %.1f kJ, flat %.1f kJ (+%.2f %%)\n", s.rr_roller_j / 1e3,
               s.rr_flat_j / 1e3, 100 * (s.rr_roller_j / s.rr_flat_j - 1));
@@ -177,7 +177,7 @@ struct CycleResult {
 CycleResult RunBoth(const std::string& name,
                     RollerOptions::RoadLoadSource source = RollerOptions::RoadLoadSource::kStreetFit,
                     core::TimeSeries* lugre_series = nullptr) {
-  const vehicle::VehicleParams v = io::LoadVehicle("a_class_research_ev");
+  const vehicle::VehicleParams v = vehicle::LoadVehicle("a_class_research_ev");
   const io::DriveCycle c = io::LoadDriveCycle(name);
   RollerOptions o;
   o.road_load_source = source;

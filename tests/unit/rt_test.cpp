@@ -34,6 +34,14 @@
 // must not allocate, while other threads (the publisher's) may.
 #include "counting_new.hpp"
 
+using velbench::telemetry::BenchState;
+using velbench::telemetry::BenchStatus;
+using velbench::telemetry::CanInputs;
+using velbench::telemetry::ControllerStatus;
+using velbench::telemetry::EnergyState;
+using velbench::telemetry::FixedText;
+using velbench::telemetry::RunSummary;
+
 namespace velbench::rt {
 namespace {
 

@@ -68,7 +68,7 @@ struct BenchCoreState {
 
 class BenchCore {
  public:
-  BenchCore(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& options);
+  BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& options);
 
   void Step(const CarInputs& in);
   /// The operator's stop (SIGINT/SIGTERM): the safe state from the next step on, as a trip; the
@@ -94,7 +94,7 @@ class BenchCore {
   double MomentRmse() const;
 
  private:
-  scenario::BenchSetup setup_;
+  loop::BenchSetup setup_;
   vehicle::VehicleParams vehicle_;
   BenchCoreOptions o_;
   double h_, ratio_, j_behind_hubs_;

@@ -19,7 +19,7 @@ namespace velbench::daemon {
 struct DaemonConfig {
   std::string source_file;
   std::string bench_config;  ///< resolved path of the bench YAML
-  std::string vehicle;       ///< a shipped vehicle's name or a resolved path (io::LoadVehicle)
+  std::string vehicle;       ///< a shipped vehicle's name or a resolved path (vehicle::LoadVehicle)
   control::AxleControllerKind controller = control::AxleControllerKind::kLqiStar;
   // CAN
   std::string can_url = "udp:listen=127.0.0.1:5001,peer=127.0.0.1:5002";

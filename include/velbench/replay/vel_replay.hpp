@@ -90,7 +90,7 @@ struct VelReplayResult {
   core::TimeSeries series;  ///< at record_rate_hz
 };
 
-VelReplayResult RunVelReplay(const scenario::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
+VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
                              const BenchReferences& references, const VelReplayOptions& options);
 
 /// The validity checks of vehicle/result_checks.hpp on the bench's energy booking, and every

@@ -31,7 +31,7 @@
 // Usage:
 //   RollerOptions o;  o.friction = RollerOptions::Friction::kLugre;
 //   core::TimeSeries series;
-//   RollerSummary s = RunRollerDyno(io::LoadVehicle("a_class_research_ev"),
+//   RollerSummary s = RunRollerDyno(vehicle::LoadVehicle("a_class_research_ev"),
 //                                   io::LoadDriveCycle("nedc"), o, &series);
 
 #include <optional>

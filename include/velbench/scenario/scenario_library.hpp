@@ -6,7 +6,7 @@
 //
 // Usage:
 //   const ScenarioEntry* e = FindScenario("torque-inversion");
-//   BenchSetup setup = ...; e->adjust(setup); ScenarioSpec spec = e->make();
+//   loop::BenchSetup setup = ...; e->adjust(setup); ScenarioSpec spec = e->make();
 
 #include <functional>
 #include <string>
@@ -22,8 +22,8 @@ struct ScenarioEntry {
   std::string name;
   std::string description;
   ScenarioKind kind = ScenarioKind::kSingleRun;
-  std::function<ScenarioSpec()> make;                 ///< references and events
-  std::function<void(BenchSetup&)> adjust = nullptr;  ///< changes to the bench (may be empty)
+  std::function<ScenarioSpec()> make;                       ///< references and events
+  std::function<void(loop::BenchSetup&)> adjust = nullptr;  ///< changes to the bench (may be empty)
 };
 
 const std::vector<ScenarioEntry>& ScenarioLibrary();
@@ -34,10 +34,10 @@ const ScenarioEntry* FindScenario(const std::string& name);  ///< nullptr if unk
 ScenarioSpec TorqueInversion();
 
 /// Ideal loop for comparison: no dead times, drive lag removed (G_Delta = 1).
-void MakeDelaysIdeal(BenchSetup& setup);
+void MakeDelaysIdeal(loop::BenchSetup& setup);
 
 /// Scales J_Pt2W (through J_Ax, J_D, J_E, J_g) and K_Ax of the simulated plant on both sides.
-void ScalePlant(BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale);
+void ScalePlant(loop::BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale);
 
 // --- Monte Carlo -----------------------------------------------------------------------------
 
@@ -47,7 +47,7 @@ struct DelayDraw {
 };
 
 /// T_m uniform in [T_m_min, T_m_max] (4.3.5: 0.5-5 ms), `draws` runs of `base`; T_d unchanged.
-std::vector<DelayDraw> RunDelaySweep(const BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
+std::vector<DelayDraw> RunDelaySweep(const loop::BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,
                                      int draws, double T_m_min_s = 0.5e-3, double T_m_max_s = 5e-3);
 
 struct UncertaintyDraw {
@@ -62,7 +62,7 @@ struct UncertaintyDraw {
 /// Like the dissertation's study, the loops run without moment limits (a saturating ramp would
 /// measure the limit, not the controller); runs that need more than the machine rating are
 /// flagged `over_rating` instead (spec ch4b §12.16).
-std::vector<UncertaintyDraw> RunParameterUncertainty(const BenchSetup& setup, const ScenarioSpec& base,
+std::vector<UncertaintyDraw> RunParameterUncertainty(const loop::BenchSetup& setup, const ScenarioSpec& base,
                                                      const RunOptions& options, int draws_per_group,
                                                      double spread = 0.5);
 

@@ -4,7 +4,7 @@
 // every period), with the chosen axle controller and the safety monitor, and summarises it.
 //
 // Usage:
-//   BenchSetup setup = BenchSetup::FromConfig(io::LoadBenchConfig(path));
+//   loop::BenchSetup setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(path));
 //   ScenarioSpec spec = FindScenario("torque-inversion")->make(setup);
 //   TimeSeries series;
 //   RunSummary s = RunScenario(setup, spec, {.controller = AxleControllerKind::kLqi}, &series);
@@ -19,28 +19,10 @@
 #include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_setup.hpp"
 #include "velbench/scenario/smooth_profile.hpp"
 
 namespace velbench::scenario {
-
-/// Everything a run needs, resolved once (gains designed) so that Monte Carlo draws only
-/// change the plant.
-struct BenchSetup {
-  bench::TwoWheelParams bench;
-  control::BenchControllers gains;
-  control::AxleLimits limits;
-  control::MomentControllerParams moment;
-  bench::SafetyParams safety;
-  double step_s = 1e-4;
-  static BenchSetup FromConfig(const io::BenchConfig& cfg);
-  /// Applies f to both sides' loop parameters (the controllers keep their design model).
-  template <typename F>
-  void ForBothSides(F&& f) {
-    f(bench.left);
-    f(bench.right);
-  }
-};
 
 struct ScenarioSpec {
   std::string name;
@@ -97,7 +79,7 @@ struct RunSummary {
   bool interrupted = false;  ///< stopped early on request: metrics cover the simulated part
 };
 
-RunSummary RunScenario(const BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,
+RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,
                        TimeSeries* series = nullptr);
 
 }  // namespace velbench::scenario

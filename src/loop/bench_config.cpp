@@ -1,17 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/io/bench_config.hpp"
+#include "velbench/loop/bench_config.hpp"
 
-#include <cstdlib>
 #include <sstream>
 
+#include "velbench/io/config_path.hpp"
 #include "velbench/io/config_reader.hpp"
 
-#ifndef VELBENCH_CONFIG_DIR
-#define VELBENCH_CONFIG_DIR "config"
-#endif
-
-namespace velbench::io {
+namespace velbench::loop {
 namespace {
+
+using io::ConfigError;
+using io::ConfigFile;
+using io::ConfigNode;
+using io::Range;
 
 // The physical ranges a bench engineer would accept (docs/configuration.md lists them): generous,
 // but they keep 1e308 or 1e-300 out of the design and the simulation.
@@ -189,12 +190,6 @@ BenchConfig LoadBenchConfig(const std::string& path) {
 
 bench::TwoWheelParams BenchConfig::TwoWheel() const { return {loop, loop, differential}; }
 
-std::string ConfigPath(const std::string& relative) {
-  const char* env = std::getenv("VELBENCH_CONFIG_DIR");  // NOLINT(concurrency-mt-unsafe): nothing calls setenv
-  const std::string dir = env != nullptr && *env != '\0' ? env : VELBENCH_CONFIG_DIR;
-  return dir + "/" + relative;
-}
+std::string DefaultBenchConfigPath() { return io::ConfigPath("bench/default.yaml"); }
 
-std::string DefaultBenchConfigPath() { return ConfigPath("bench/default.yaml"); }
-
-}  // namespace velbench::io
+}  // namespace velbench::loop

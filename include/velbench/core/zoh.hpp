@@ -5,14 +5,14 @@
 // Uses Eigen's MatrixExponential (Pade approximant with scaling and squaring).
 //
 // Usage:
-//   auto [phi, gamma] = velbench::control::ZohDiscretize(A, B, 1e-4);
+//   auto [phi, gamma] = velbench::core::ZohDiscretize(A, B, 1e-4);
 
 #include <Eigen/Core>
 #include <utility>
 
-namespace velbench::control {
+namespace velbench::core {
 
 std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                           double step_s);
 
-}  // namespace velbench::control
+}  // namespace velbench::core

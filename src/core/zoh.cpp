@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/control/zoh.hpp"
+#include "velbench/core/zoh.hpp"
 
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
-namespace velbench::control {
+namespace velbench::core {
 
 std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                           double step_s) {
@@ -21,4 +21,4 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> ZohDiscretize(const Eigen::MatrixXd&
   return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
 }
 
-}  // namespace velbench::control
+}  // namespace velbench::core

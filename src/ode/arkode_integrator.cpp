@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/core/arkode_integrator.hpp"
+#include "velbench/ode/arkode_integrator.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace velbench::core {
+namespace velbench::ode {
 
 struct ArkodeIntegrator::Impl {
   int n = 0;
@@ -113,4 +113,4 @@ ArkodeSummary ArkodeIntegrator::Summary() const {
   return s;
 }
 
-}  // namespace velbench::core
+}  // namespace velbench::ode

@@ -6,17 +6,17 @@
 // vehicle (Table 2.8). Keys: docs/vehicles.md.
 //
 // Usage:
-//   vehicle::VehicleParams v = LoadVehicleConfig(ConfigPath("vehicles/a_class_research_ev.yaml"));
+//   VehicleParams v = LoadVehicleConfig(ConfigPath("vehicles/a_class_research_ev.yaml"));
 
 #include <string>
 
 #include "velbench/vehicle/vehicle_params.hpp"
 
-namespace velbench::io {
+namespace velbench::vehicle {
 
-vehicle::VehicleParams LoadVehicleConfig(const std::string& path);
+VehicleParams LoadVehicleConfig(const std::string& path);
 /// A shipped vehicle by name (config/vehicles/NAME.yaml) or a path.
-vehicle::VehicleParams LoadVehicle(const std::string& name_or_path);
+VehicleParams LoadVehicle(const std::string& name_or_path);
 std::string DefaultVehiclePath();
 
-}  // namespace velbench::io
+}  // namespace velbench::vehicle

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/io/vehicle_config.hpp"
+#include "velbench/vehicle/vehicle_config.hpp"
 
 #include <filesystem>
 
-#include "velbench/io/bench_config.hpp"
+#include "velbench/io/config_path.hpp"
 #include "velbench/io/config_reader.hpp"
 
-namespace velbench::io {
+namespace velbench::vehicle {
 namespace {
+
+using io::ConfigFile;
+using io::ConfigNode;
+using io::Range;
 
 // Each section's numbers against their physical ranges (docs/vehicles.md lists them); in an
 // optional section a key missing keeps the default object's value.
@@ -134,13 +138,13 @@ vehicle::VehicleParams LoadVehicleConfig(const std::string& path) {
   return v;
 }
 
-std::string DefaultVehiclePath() { return ConfigPath("vehicles/a_class_research_ev.yaml"); }
+std::string DefaultVehiclePath() { return io::ConfigPath("vehicles/a_class_research_ev.yaml"); }
 
 vehicle::VehicleParams LoadVehicle(const std::string& name_or_path) {
-  const std::string shipped = ConfigPath("vehicles/" + name_or_path + ".yaml");
+  const std::string shipped = io::ConfigPath("vehicles/" + name_or_path + ".yaml");
   if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped))
     return LoadVehicleConfig(shipped);
   return LoadVehicleConfig(name_or_path);
 }
 
-}  // namespace velbench::io
+}  // namespace velbench::vehicle

@@ -18,7 +18,7 @@
 #include "velbench/control/axle_controller.hpp"
 #include "velbench/control/bench_controllers.hpp"
 
-namespace velbench::io {
+namespace velbench::loop {
 
 struct BenchConfig {
   std::string source_file;
@@ -43,7 +43,6 @@ struct BenchConfig {
 BenchConfig LoadBenchConfig(const std::string& path);
 
 /// $VELBENCH_CONFIG_DIR (or the source tree's config/) + relative path.
-std::string ConfigPath(const std::string& relative);
 std::string DefaultBenchConfigPath();
 
-}  // namespace velbench::io
+}  // namespace velbench::loop

@@ -15,7 +15,7 @@
 #include <functional>
 #include <memory>
 
-namespace velbench::core {
+namespace velbench::ode {
 
 struct ArkodeOptions {
   enum class Method { kExplicit, kImplicit } method = Method::kExplicit;
@@ -49,4 +49,4 @@ class ArkodeIntegrator {
   double t_ = 0.0;
 };
 
-}  // namespace velbench::core
+}  // namespace velbench::ode

@@ -10,18 +10,18 @@
 #include "velbench/bench/simulated_wheel.hpp"
 #include "velbench/control/speed_controllers.hpp"
 
-namespace velbench::bench {
+namespace velbench::loop {
 
 struct LoopSample {
   double omega_ref_rad_s;
-  double omega_meas_rad_s;   ///< what the controller saw
-  double moment_ref_nm;      ///< controller output u
-  const DrivenWheel* wheel;  ///< true states after the step
+  double omega_meas_rad_s;          ///< what the controller saw
+  double moment_ref_nm;             ///< controller output u
+  const bench::DrivenWheel* wheel;  ///< true states after the step
 };
 
 class SingleWheelLoop {
  public:
-  SingleWheelLoop(const LoopParams& params, control::SpeedController& controller)
+  SingleWheelLoop(const bench::LoopParams& params, control::SpeedController& controller)
       : controller_(controller), wheel_(params) {}
 
   LoopSample Step(double omega_ref_rad_s, double side_moment_nm, double friction_moment_nm = 0.0,
@@ -32,11 +32,11 @@ class SingleWheelLoop {
     return {omega_ref_rad_s, y, u, &wheel_.wheel()};
   }
 
-  const DrivenWheel& wheel() const { return wheel_.wheel(); }
+  const bench::DrivenWheel& wheel() const { return wheel_.wheel(); }
 
  private:
   control::SpeedController& controller_;
-  SimulatedWheel wheel_;
+  bench::SimulatedWheel wheel_;
 };
 
-}  // namespace velbench::bench
+}  // namespace velbench::loop
