@@ -90,7 +90,7 @@ target_compile_definitions(velbench_io PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_C
 
 # --- bench: the plant side of the VEL bench (three-mass plant, drive lag, dead times, encoder,
 # differential, safety monitor) and BenchHardware, the seam a real bench plugs into.
-add_library(velbench_bench bench/driven_wheel.cpp bench/encoder.cpp bench/simulated_wheel.cpp bench/safety_monitor.cpp)
+add_library(velbench_bench bench/bench_hardware.cpp bench/driven_wheel.cpp bench/encoder.cpp bench/simulated_wheel.cpp bench/safety_monitor.cpp)
 target_link_libraries(velbench_bench PUBLIC velbench_core PRIVATE velbench_warnings)
 
 # --- control: PI/LQ/LQI speed controllers, the LQI* moment loop, designs and loop analysis.
@@ -106,11 +106,11 @@ target_link_libraries(velbench_vehicle PUBLIC velbench_io velbench_ode PRIVATE v
 
 # --- loop: the closed loop of the bench (one period: references, hardware read, controller,
 # safety monitor, hardware write, energy meter), its setup and the bench configuration file.
-add_library(velbench_loop loop/bench_config.cpp loop/bench_setup.cpp)
+add_library(velbench_loop loop/bench_config.cpp loop/bench_setup.cpp loop/bench_loop.cpp)
 target_link_libraries(velbench_loop PUBLIC velbench_control velbench_vehicle velbench_io PRIVATE velbench_warnings)
 
 # --- telemetry: the LCM message structs and their one mapping from the loop's snapshot.
-add_library(velbench_telemetry telemetry/messages.cpp)
+add_library(velbench_telemetry telemetry/messages.cpp telemetry/snapshot_messages.cpp)
 target_link_libraries(velbench_telemetry PUBLIC velbench_loop velbench_io velbench_lcmtypes PRIVATE velbench_warnings)
 
 # --- scenario: lockstep runs of the two-wheel bench (ch. 4.3.4-4.3.7), Monte Carlo studies.

@@ -20,6 +20,8 @@ const char* ToString(TripReason reason) {
       return "non-finite";
     case TripReason::kExternal:
       return "external";
+    case TripReason::kDriveFault:
+      return "drive fault";
   }
   return "?";
 }

@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "velbench/core/flush_denormals.hpp"
+#include "velbench/bench/simulated_bench.hpp"
+#include "velbench/loop/bench_loop.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
 
 namespace velbench::replay {
@@ -80,6 +82,94 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
   return m;
 }
 
+namespace {
+
+// The references of the period at t: the wheel speeds and their slope, the moment at the wheels,
+// the brakes' magnitude, the vehicle's speed and the pedal.
+loop::LoopReferences ReferencesAt(const BenchReferences& ref, double t) {
+  loop::LoopReferences r;
+  r.omega_ref_rad_s = {At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
+  r.omega_ref_slope_rad_s2 =
+      0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
+  r.drive_moment_ref_nm = At(ref.drive_moment_nm, ref.step_s, t);
+  r.brake_moment_nm = At(ref.brake_moment_nm, ref.step_s, t);
+  r.vehicle_speed_m_s = At(ref.speed_m_s, ref.step_s, t);
+  r.pedal = At(ref.pedal, ref.step_s, t);
+  return r;
+}
+
+// Street side (s_) and bench side (b_) at the comparison rate.
+struct Comparison {
+  std::vector<double> s_wl, s_wr, s_m, s_p, b_wl, b_wr, b_m, b_p;
+  double drive_moment_peak_nm = 0.0;
+
+  Comparison(std::size_t samples, const std::string& what) {
+    core::RequireFitsInMemory(8.0 * sizeof(double) * static_cast<double>(samples), what);
+    for (auto* v : {&s_wl, &s_wr, &s_m, &s_p, &b_wl, &b_wr, &b_m, &b_p}) v->reserve(samples);
+  }
+  void Add(const loop::BenchSnapshot& x, double ratio, double p_street) {
+    const loop::LoopReferences& r = x.references;
+    s_wl.push_back(r.omega_ref_rad_s[0]);
+    s_wr.push_back(r.omega_ref_rad_s[1]);
+    b_wl.push_back(x.measured.side[0].hub_speed_rad_s);
+    b_wr.push_back(x.measured.side[1].hub_speed_rad_s);
+    s_m.push_back(r.drive_moment_ref_nm / ratio);  // motor-level driving moment: street vs bench command
+    b_m.push_back(x.command.drive_moment_nm / ratio);
+    s_p.push_back(p_street);
+    b_p.push_back(x.mech_power_w);
+    drive_moment_peak_nm = std::max(drive_moment_peak_nm, std::abs(r.drive_moment_ref_nm / ratio));
+  }
+  void Summarize(VelReplayResult& out) const {
+    out.wheel_speed_fl = Compare(s_wl, b_wl);
+    out.wheel_speed_fr = Compare(s_wr, b_wr);
+    out.drive_moment = Compare(s_m, b_m);
+    out.mech_power = Compare(s_p, b_p);
+    out.drive_moment_peak_nm = drive_moment_peak_nm;
+  }
+};
+
+// One row of VelReplayResult::series (ReplaySeriesColumns).
+void AppendRow(const loop::BenchSnapshot& x, double p_street, double soc_street, core::TimeSeries& series) {
+  const loop::LoopReferences& r = x.references;
+  const double row[] = {x.t_s,
+                        r.vehicle_speed_m_s,
+                        r.pedal,
+                        r.omega_ref_rad_s[0],
+                        r.omega_ref_rad_s[1],
+                        x.measured.side[0].hub_speed_rad_s,
+                        x.measured.side[1].hub_speed_rad_s,
+                        r.drive_moment_ref_nm,
+                        x.command.drive_moment_nm,
+                        x.hub_moment_sum_nm,
+                        x.brake_moment_nm,
+                        x.command.machine_moment_nm[0],
+                        x.command.machine_moment_nm[1],
+                        p_street,
+                        x.mech_power_w,
+                        soc_street,
+                        x.soc};
+  static_assert(std::size(row) == 17);
+  series.values.insert(series.values.end(), std::begin(row), std::end(row));
+}
+
+// The energy figures of the run from the bench's meter and the references' chain.
+void BookEnergies(const loop::BenchLoop& loop, const vehicle::EnergyMeter& reference_meter, const BenchReferences& ref,
+                  long long planned_steps, VelReplayResult& r) {
+  const vehicle::EnergyMeter& bench_meter = loop.meter();
+  r.bench_energy_j = bench_meter.energy().battery_j;
+  r.bench_energy = bench_meter.energy();
+  r.bench_meter_stats = bench_meter.stats();
+  r.final_soc_bench = bench_meter.battery().soc;
+  r.reference_chain_energy_j = reference_meter.energy().battery_j;
+  const bool whole_street_run = ref.has_street_energy && r.steps == planned_steps && !ref.interrupted;
+  r.street_energy_j = whole_street_run ? ref.street_energy_j : r.reference_chain_energy_j;
+  r.final_soc_street = !ref.soc.empty() ? At(ref.soc, ref.step_s, r.duration_s) : reference_meter.battery().soc;
+  r.energy_diff_pct =
+      r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;
+}
+
+}  // namespace
+
 VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
                              const BenchReferences& ref, const VelReplayOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -92,35 +182,22 @@ VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::Vehic
 
   const double h = setup.step_s;
   const double ratio = vehicle.driveline.total_ratio();
-  // The hub torque sensors see what crosses the hubs: on the street that is the powertrain moment
-  // less what accelerates the powertrain and the hubs; the bench's own powertrain (J_Pt2W) and hub
-  // (J_W) take the rest, so the moment loop's reference is the street's moment at the hubs.
-  const double j_behind_hubs = vehicle.driveline.powertrain_inertia_at_wheels_kgm2() + setup.bench.left.plant.J_W_kgm2 +
-                               setup.bench.right.plant.J_W_kgm2;
-  bench::TwoWheelBench bench(setup.bench);
-  control::AxleController ctl(o.controller, setup.gains, setup.limits, setup.moment, h);
-  bench::SafetyMonitor monitor(setup.safety, h);
-  // The energy chain on the bench's quantities (the friction brakes took their share physically),
-  // and the same chain on the references' (level 1 has no other; level 2 checks the street
-  // model's own figure with it and uses it when the run is stopped early).
-  const vehicle::EnergyMeterOptions meter_options{.split_braking = false};
-  vehicle::EnergyMeter bench_meter(vehicle, h, meter_options);
-  vehicle::EnergyMeter reference_meter(vehicle, h, meter_options);
+  bench::SimulatedTwoWheelBench hardware(setup.bench);
+  hardware.Configure();
+  hardware.Activate();
+  // The energy chain on the bench's quantities (in the loop; the friction brakes took their share
+  // physically), and the same chain on the references' (level 1 has no other; level 2 checks the
+  // street model's own figure with it and uses it when the run is stopped early).
+  loop::BenchLoop loop(setup, hardware, {.controller = o.controller, .vehicle = &vehicle});
+  vehicle::EnergyMeter reference_meter(vehicle, h, {.split_braking = false});
   const bool reference_soc = !ref.soc.empty();
-  const double duration = ref.duration_s;
-  const long long steps = core::StepCount(duration, h, "bench replay of '" + ref.name + "'");
+  const long long steps = core::StepCount(ref.duration_s, h, "bench replay of '" + ref.name + "'");
   const long long compare_every = EverySteps(o.compare_rate_hz, h);
   const long long record_every = EverySteps(o.record_rate_hz, h);
-  // Street side (s_) and bench side (b_) at the comparison rate.
-  std::vector<double> s_wl, s_wr, s_m, s_p, b_wl, b_wr, b_m, b_p;
-  const auto samples = static_cast<std::size_t>(steps / compare_every + 1);
-  core::RequireFitsInMemory(8.0 * sizeof(double) * static_cast<double>(samples), "bench replay of '" + ref.name + "'");
-  for (auto* v : {&s_wl, &s_wr, &s_m, &s_p, &b_wl, &b_wr, &b_m, &b_p}) v->reserve(samples);
-  const auto& columns = ReplaySeriesColumns();
-  r.series.columns = columns;
-  r.series.values.reserve(static_cast<std::size_t>(steps / record_every + 1) * columns.size());
+  Comparison comparison(static_cast<std::size_t>(steps / compare_every + 1), "bench replay of '" + ref.name + "'");
+  r.series.columns = ReplaySeriesColumns();
+  r.series.values.reserve(static_cast<std::size_t>(steps / record_every + 1) * r.series.columns.size());
   long long phase_compare = 0, phase_record = 0;
-  ReplaySample x;
 
   for (long long k = 0; k < steps; ++k) {
     if (o.stop != nullptr && o.stop->requested()) {
@@ -129,111 +206,28 @@ VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::Vehic
     }
     core::ReportProgress(o.progress, k, steps);
     const double t = static_cast<double>(k) * h;
-    const std::array<double, 2> w_ref{At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
-    const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
-    const double m_ref = At(ref.drive_moment_nm, ref.step_s, t);
-    const double m_brake = bench.brake_moment_nm(At(ref.brake_moment_nm, ref.step_s, t));
-    const double speed = At(ref.speed_m_s, ref.step_s, t);
-    const double dw_ref =
-        0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
-    const double m_hub_ref = m_ref - j_behind_hubs * dw_ref;
-    control::AxleReferences refs{w_ref, m_hub_ref};
-    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
-                                  bench.side(bench::kRight).measured_speed_rad_s()};
-    // The moment loop sees the powertrain's share of the hub moments: the brake moment is known
-    // on the bench (its pressure is measured).
-    const double m_hub = bench.hub_moment_sum_nm();
-    const bench::AxleCommands cmd = monitor.Apply(ctl.Update(refs, y, m_hub + m_brake), {refs.omega_ref_rad_s, y}, k);
-    const auto& left = bench.side(bench::kLeft).wheel();
-    const auto& right = bench.side(bench::kRight).wheel();
-    const double w_side = 0.5 * (left.omega_side_shaft_rad_s() + right.omega_side_shaft_rad_s());
-    const double p_bench = cmd.drive_moment_nm * w_side;  // powertrain power on the bench
-    const double p_street = m_ref * w_ref_mean;
     const bool last = k + 1 == steps;
-    bench_meter.Step(p_bench, speed, ratio * w_side, last);
-    reference_meter.Step(p_street, speed, ratio * w_ref_mean, last);
-
-    if (phase_compare == 0) {
-      s_wl.push_back(w_ref[0]);
-      s_wr.push_back(w_ref[1]);
-      b_wl.push_back(left.omega_hub_rad_s());
-      b_wr.push_back(right.omega_hub_rad_s());
-      s_m.push_back(m_ref / ratio);  // motor-level driving moment: street vs bench command
-      b_m.push_back(cmd.drive_moment_nm / ratio);
-      s_p.push_back(p_street);
-      b_p.push_back(p_bench);
-      r.drive_moment_peak_nm = std::max(r.drive_moment_peak_nm, std::abs(m_ref / ratio));
-    }
+    const loop::BenchSnapshot& x = loop.Step(ReferencesAt(ref, t), last);
+    const std::array<double, 2>& w_ref = x.references.omega_ref_rad_s;
+    const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
+    const double p_street = x.references.drive_moment_ref_nm * w_ref_mean;
+    reference_meter.Step(p_street, x.references.vehicle_speed_m_s, ratio * w_ref_mean, last);
+    if (phase_compare == 0) comparison.Add(x, ratio, p_street);
     if (++phase_compare == compare_every) phase_compare = 0;
     if (phase_record == 0) {
-      const vehicle::BatteryStep& bb = bench_meter.battery();
-      x.step = k;
-      x.t_s = t;
-      x.speed_m_s = speed;
-      x.pedal = At(ref.pedal, ref.step_s, t);
-      x.omega_ref_rad_s = w_ref;
-      x.omega_hub_rad_s = {left.omega_hub_rad_s(), right.omega_hub_rad_s()};
-      x.omega_machine_rad_s = {left.omega_machine_rad_s(), right.omega_machine_rad_s()};
-      x.machine_moment_nm = cmd.machine_moment_nm;
-      x.hub_moment_nm = {bench.side(bench::kLeft).hub_drive_moment_nm(),
-                         bench.side(bench::kRight).hub_drive_moment_nm()};
-      x.drive_moment_ref_nm = m_ref;
-      x.drive_moment_bench_nm = cmd.drive_moment_nm;
-      x.hub_moment_sum_nm = m_hub;
-      x.brake_moment_nm = m_brake;
-      x.power_street_w = p_street;
-      x.power_bench_w = p_bench;
-      x.soc_street = reference_soc ? At(ref.soc, ref.step_s, t) : reference_meter.battery().soc;
-      x.soc_bench = bb.soc;
-      x.battery_voltage_v = bb.voltage_v;
-      x.battery_current_a = bb.current_a;
-      x.battery_power_w = bb.power_w;
-      x.bench_energy_j = bench_meter.energy().battery_j;
-      x.distance_m = bench_meter.stats().distance_m;
-      const double row[] = {t,
-                            speed,
-                            x.pedal,
-                            w_ref[0],
-                            w_ref[1],
-                            x.omega_hub_rad_s[0],
-                            x.omega_hub_rad_s[1],
-                            m_ref,
-                            cmd.drive_moment_nm,
-                            m_hub,
-                            m_brake,
-                            cmd.machine_moment_nm[0],
-                            cmd.machine_moment_nm[1],
-                            p_street,
-                            p_bench,
-                            x.soc_street,
-                            x.soc_bench};
-      static_assert(std::size(row) == 17);
-      r.series.values.insert(r.series.values.end(), std::begin(row), std::end(row));
+      AppendRow(x, p_street, reference_soc ? At(ref.soc, ref.step_s, t) : reference_meter.battery().soc, r.series);
       if (o.recorder != nullptr) o.recorder->Record(x);
     }
     if (++phase_record == record_every) phase_record = 0;
-    bench.Step(cmd.machine_moment_nm, cmd.drive_moment_nm, m_brake);
     r.steps = k + 1;
   }
-  bench_meter.Finish();
+  loop.Finish();
   reference_meter.Finish();
   r.duration_s = static_cast<double>(r.steps) * h;
-  r.wheel_speed_fl = Compare(s_wl, b_wl);
-  r.wheel_speed_fr = Compare(s_wr, b_wr);
-  r.drive_moment = Compare(s_m, b_m);
-  r.mech_power = Compare(s_p, b_p);
-  r.bench_energy_j = bench_meter.energy().battery_j;
-  r.bench_energy = bench_meter.energy();
-  r.bench_meter_stats = bench_meter.stats();
-  r.final_soc_bench = bench_meter.battery().soc;
-  r.reference_chain_energy_j = reference_meter.energy().battery_j;
-  const bool whole_street_run = ref.has_street_energy && r.steps == steps && !ref.interrupted;
-  r.street_energy_j = whole_street_run ? ref.street_energy_j : r.reference_chain_energy_j;
-  r.final_soc_street = reference_soc ? At(ref.soc, ref.step_s, r.duration_s) : reference_meter.battery().soc;
-  r.energy_diff_pct =
-      r.street_energy_j != 0.0 ? 100.0 * (r.bench_energy_j - r.street_energy_j) / r.street_energy_j : 0.0;
-  r.tripped = monitor.tripped();
-  r.trip_reason = bench::ToString(monitor.reason());
+  comparison.Summarize(r);
+  BookEnergies(loop, reference_meter, ref, steps, r);
+  r.tripped = loop.monitor().tripped();
+  r.trip_reason = bench::ToString(loop.monitor().reason());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/core/random.hpp"
+#include "velbench/loop/bench_loop.hpp"
 
 namespace velbench::scenario {
 namespace {
@@ -49,6 +51,161 @@ const std::vector<std::string> kColumns = {"t_s",
                                            "twist_ax_right_rad",
                                            "tripped"};
 
+// The scenario's measurement noise as a hardware decorator: uniform noise on each encoder speed,
+// drawn left then right every period, before the loop sees it.
+class NoisyEncoders final : public bench::BenchHardware {
+ public:
+  NoisyEncoders(bench::BenchHardware& inner, core::Random& rng, double amplitude_rad_s)
+      : inner_(inner), rng_(rng), a_(amplitude_rad_s) {}
+  bool Configure() override { return inner_.Configure(); }
+  bool Activate() override { return inner_.Activate(); }
+  void Deactivate() override { inner_.Deactivate(); }
+  bench::HardwareState state() const override { return inner_.state(); }
+  const std::string& error() const override { return inner_.error(); }
+  void Read(bench::BenchMeasurements& out) override {
+    inner_.Read(out);
+    for (bench::SideMeasurement& m : out.side) m.encoder_speed_rad_s += rng_.Uniform(-a_, a_);
+  }
+  void Write(const bench::BenchCommands& c) override { inner_.Write(c); }
+
+ private:
+  bench::BenchHardware& inner_;
+  core::Random& rng_;
+  double a_;
+};
+
+// The run's metrics, accumulated from each period's snapshot (the state at t_k, before the step).
+class ScenarioMetrics {
+ public:
+  ScenarioMetrics(const ScenarioSpec& spec, double duration_s, double step_s) : h_(step_s) {
+    const double T = duration_s;
+    has_event_ = spec.event_time_s >= 0.0;
+    t_ev_ = has_event_ ? spec.event_time_s : 0.0;
+    before_ = {t_ev_ - 0.5, t_ev_};
+    end_ = {T - 0.5, T + 1.0};
+    early_ = {t_ev_ + 1.0, t_ev_ + 2.0};
+    late_ = {T - 1.0, T + 1.0};
+    moment_end_ = {T - 1.0, T + 1.0};
+    drive_err_ = {T - 0.5, T + 1.0};
+    if (!has_event_) early_ = {1.0, 2.0};
+    if (spec.stability_reference_s >= 0.0) early_ = {spec.stability_reference_s, spec.stability_reference_s + 1.0};
+    // Recovery: the last time after the event at which |e - e_end| >= 0.1; e_end is known only at
+    // the end, so record e after the event at the recording-independent 1 kHz decimation.
+    if (has_event_) after_event_.reserve(static_cast<std::size_t>(std::max(0.0, T - t_ev_) / 1e-3) + 2);
+    recovery_decimation_ = std::max(1, static_cast<int>(std::llround(1e-3 / h_)));
+  }
+
+  void Add(const loop::BenchSnapshot& x, RunSummary& r) {
+    const double t = x.t_s;
+    const bench::SideMeasurement& wl = x.measured.side[0];
+    const bench::SideMeasurement& wr = x.measured.side[1];
+    const double el = wl.machine_speed_rad_s - x.references.omega_ref_rad_s[0];
+    const double er = wr.machine_speed_rad_s - x.references.omega_ref_rad_s[1];
+    const double e_max = std::max(std::abs(el), std::abs(er));
+    if (!std::isfinite(e_max)) r.stable = false;
+    r.peak_error_rad_s = std::max(r.peak_error_rad_s, e_max);
+    sum_e2_ += 0.5 * (el * el + er * er);
+    if (has_event_ && t >= t_ev_) {
+      sum_e2_after_ += 0.5 * (el * el + er * er);
+      ++n_after_;
+      r.peak_error_after_event_rad_s = std::max(r.peak_error_after_event_rad_s, e_max);
+      if (x.step % recovery_decimation_ == 0) after_event_.push_back(el);
+    }
+    before_.Add(t, el);
+    end_.Add(t, el);
+    early_.Add(t, el);
+    late_.Add(t, el);
+    moment_end_.Add(t, wl.machine_moment_nm);
+    drive_err_.Add(t, x.references.drive_moment_ref_nm - x.hub_moment_sum_nm);
+    r.max_command_nm = std::max(
+        {r.max_command_nm, std::abs(x.command.machine_moment_nm[0]), std::abs(x.command.machine_moment_nm[1])});
+    const double mm = std::max(std::abs(wl.machine_moment_nm), std::abs(wr.machine_moment_nm));
+    r.max_machine_moment_nm = std::max(r.max_machine_moment_nm, mm);
+    sum_m2_ += 0.5 * (wl.machine_moment_nm * wl.machine_moment_nm + wr.machine_moment_nm * wr.machine_moment_nm);
+  }
+
+  void Finish(std::int64_t steps, RunSummary& r) const {
+    r.offset_before_event_rad_s = has_event_ ? before_.mean() : 0.0;
+    r.offset_end_rad_s = end_.mean();
+    r.rms_error_rad_s = std::sqrt(sum_e2_ / static_cast<double>(std::max<std::int64_t>(steps, 1)));
+    r.rms_error_after_event_rad_s = n_after_ > 0 ? std::sqrt(sum_e2_after_ / static_cast<double>(n_after_)) : 0.0;
+    r.rms_machine_moment_nm = std::sqrt(sum_m2_ / static_cast<double>(std::max<std::int64_t>(steps, 1)));
+    r.machine_moment_std_end_nm = moment_end_.stddev();
+    r.drive_moment_error_end_nm = drive_err_.mean();
+    r.oscillation_early_rad_s = early_.stddev();
+    r.oscillation_late_rad_s = late_.stddev();
+    if (has_event_) {
+      double last_out = -1.0;
+      for (std::size_t i = 0; i < after_event_.size(); ++i) {
+        if (std::abs(after_event_[i] - r.offset_end_rad_s) >= 0.1)
+          last_out = static_cast<double>(i) * recovery_decimation_ * h_;
+      }
+      r.recovery_time_s = last_out < 0.0 ? 0.0 : last_out + recovery_decimation_ * h_;
+    }
+  }
+
+ private:
+  double h_;
+  bool has_event_ = false;
+  double t_ev_ = 0.0;
+  WindowStats before_, end_, early_, late_, moment_end_, drive_err_;
+  std::vector<double> after_event_;
+  int recovery_decimation_ = 1;
+  double sum_m2_ = 0.0, sum_e2_ = 0.0, sum_e2_after_ = 0.0;
+  std::int64_t n_after_ = 0;
+};
+
+// The simulation's truths at t_k that no sensor reports: the shaft twists and the differential
+// friction (held from the previous period), read before the step.
+struct PlantTruth {
+  Eigen::Matrix<double, 5, 1> left, right;
+  double friction_nm = 0.0;
+};
+PlantTruth TruthOf(const bench::TwoWheelBench& b) {
+  return {b.side(bench::kLeft).wheel().plant_state(), b.side(bench::kRight).wheel().plant_state(),
+          b.friction_moment_nm()};
+}
+
+void AppendRow(const loop::BenchSnapshot& x, const PlantTruth& p, TimeSeries& series) {
+  const bench::SideMeasurement& wl = x.measured.side[0];
+  const bench::SideMeasurement& wr = x.measured.side[1];
+  const std::array<double, 2>& w_ref = x.references.omega_ref_rad_s;
+  const double row[] = {x.t_s,
+                        w_ref[0],
+                        w_ref[1],
+                        wl.machine_speed_rad_s,
+                        wr.machine_speed_rad_s,
+                        wl.encoder_speed_rad_s,
+                        wr.encoder_speed_rad_s,
+                        wl.machine_speed_rad_s - w_ref[0],
+                        wr.machine_speed_rad_s - w_ref[1],
+                        x.command.machine_moment_nm[0],
+                        x.command.machine_moment_nm[1],
+                        wl.machine_moment_nm,
+                        wr.machine_moment_nm,
+                        x.references.drive_moment_ref_nm,
+                        x.command.drive_moment_nm,
+                        x.hub_moment_sum_nm,
+                        p.friction_nm,
+                        p.left[bench::kTwistS],
+                        p.left[bench::kTwistAx],
+                        p.right[bench::kTwistS],
+                        p.right[bench::kTwistAx],
+                        x.tripped ? 1.0 : 0.0};
+  series.values.insert(series.values.end(), std::begin(row), std::end(row));
+}
+
+// Unstable: tripped, non-finite, the error oscillation grew by more than 20 % between the early
+// window and the last second (measurement noise alone keeps the ratio near 1), or it is sustained
+// at more than 0.5 rad/s RMS (five times the recovery band): an unstable loop that the moment
+// limit holds in a limit cycle.
+void JudgeStability(RunSummary& r) {
+  const double early_std = r.oscillation_early_rad_s, late_std = r.oscillation_late_rad_s;
+  const bool growing = late_std > 1e-4 && late_std > 1.2 * early_std;
+  const bool sustained = late_std > 0.5 && late_std > 0.8 * early_std;
+  r.stable = r.stable && !r.tripped && !growing && !sustained;
+}
+
 }  // namespace
 
 RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, const RunOptions& options,
@@ -56,10 +213,14 @@ RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, 
   if (!(spec.duration_s > 0.0)) throw std::invalid_argument("scenario duration must be > 0");
   const auto wall_start = std::chrono::steady_clock::now();
   const double h = setup.step_s;
-  bench::TwoWheelBench bench(setup.bench);
-  control::AxleController controller(options.controller, setup.gains, setup.limits, setup.moment, h);
-  bench::SafetyMonitor monitor(setup.safety, h);
+  bench::SimulatedTwoWheelBench sim(setup.bench);
   core::Random rng(options.seed);
+  NoisyEncoders noisy(sim, rng, spec.noise_amplitude_rad_s);
+  bench::BenchHardware& hardware = spec.noise_amplitude_rad_s > 0.0 ? static_cast<bench::BenchHardware&>(noisy)
+                                                                    : static_cast<bench::BenchHardware&>(sim);
+  hardware.Configure();
+  hardware.Activate();
+  loop::BenchLoop loop(setup, hardware, {.controller = options.controller});
 
   RunSummary r;
   r.scenario = spec.name;
@@ -68,27 +229,12 @@ RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, 
   const auto steps = static_cast<std::int64_t>(std::llround(spec.duration_s / h));
   r.steps = steps;
   r.duration_s = static_cast<double>(steps) * h;
-  const double T = r.duration_s;
-  const bool has_event = spec.event_time_s >= 0.0;
-  const double t_ev = has_event ? spec.event_time_s : 0.0;
-
-  WindowStats before{t_ev - 0.5, t_ev}, end{T - 0.5, T + 1.0}, early{t_ev + 1.0, t_ev + 2.0}, late{T - 1.0, T + 1.0},
-      moment_end{T - 1.0, T + 1.0}, drive_err{T - 0.5, T + 1.0};
-  if (!has_event) early = {1.0, 2.0};
-  if (spec.stability_reference_s >= 0.0) early = {spec.stability_reference_s, spec.stability_reference_s + 1.0};
-  // Recovery: the last time after the event at which |e - e_end| >= 0.1; e_end is known only at
-  // the end, so record e after the event at the recording-independent 1 kHz decimation.
-  std::vector<double> after_event;
-  if (has_event) after_event.reserve(static_cast<std::size_t>(std::max(0.0, T - t_ev) / 1e-3) + 2);
-  const int recovery_decimation = std::max(1, static_cast<int>(std::llround(1e-3 / h)));
-  double sum_m2 = 0.0, sum_e2 = 0.0, sum_e2_after = 0.0;
-  std::int64_t n_after = 0;
-
+  ScenarioMetrics metrics(spec, r.duration_s, h);
+  const bool record = series != nullptr && options.record_every > 0;
   if (series != nullptr) {
     series->columns = kColumns;
     series->values.clear();
-    if (options.record_every > 0)
-      series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / options.record_every + 1));
+    if (record) series->values.reserve(kColumns.size() * static_cast<std::size_t>(steps / options.record_every + 1));
   }
 
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -99,106 +245,22 @@ RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, 
       break;
     }
     const double t = static_cast<double>(k) * h;
-    control::AxleReferences ref;
+    loop::LoopReferences ref;
     ref.omega_ref_rad_s = {spec.speed_left(t), spec.speed_right(t)};
     ref.drive_moment_ref_nm = spec.drive_moment(t);
-    std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
-                            bench.side(bench::kRight).measured_speed_rad_s()};
-    if (spec.noise_amplitude_rad_s > 0.0) {
-      for (double& v : y) v += rng.Uniform(-spec.noise_amplitude_rad_s, spec.noise_amplitude_rad_s);
-    }
-    const double m_sum = bench.hub_moment_sum_nm();
-    const bench::AxleCommands proposed = controller.Update(ref, y, m_sum);
-    const bench::AxleCommands cmd = monitor.Apply(proposed, {ref.omega_ref_rad_s, y}, k);
-
-    // Metrics on the state at t_k (before this period's step).
-    const auto& wl = bench.side(bench::kLeft).wheel();
-    const auto& wr = bench.side(bench::kRight).wheel();
-    const double el = wl.omega_machine_rad_s() - ref.omega_ref_rad_s[0];
-    const double er = wr.omega_machine_rad_s() - ref.omega_ref_rad_s[1];
-    const double e_max = std::max(std::abs(el), std::abs(er));
-    if (!std::isfinite(e_max)) r.stable = false;
-    r.peak_error_rad_s = std::max(r.peak_error_rad_s, e_max);
-    sum_e2 += 0.5 * (el * el + er * er);
-    if (has_event && t >= t_ev) {
-      sum_e2_after += 0.5 * (el * el + er * er);
-      ++n_after;
-    }
-    if (has_event && t >= t_ev) {
-      r.peak_error_after_event_rad_s = std::max(r.peak_error_after_event_rad_s, e_max);
-      if (k % recovery_decimation == 0) after_event.push_back(el);
-    }
-    before.Add(t, el);
-    end.Add(t, el);
-    early.Add(t, el);
-    late.Add(t, el);
-    moment_end.Add(t, wl.machine_moment_nm());
-    drive_err.Add(t, ref.drive_moment_ref_nm - m_sum);
-    r.max_command_nm =
-        std::max({r.max_command_nm, std::abs(cmd.machine_moment_nm[0]), std::abs(cmd.machine_moment_nm[1])});
-    const double mm = std::max(std::abs(wl.machine_moment_nm()), std::abs(wr.machine_moment_nm()));
-    r.max_machine_moment_nm = std::max(r.max_machine_moment_nm, mm);
-    sum_m2 += 0.5 * (wl.machine_moment_nm() * wl.machine_moment_nm() + wr.machine_moment_nm() * wr.machine_moment_nm());
-
-    if (series != nullptr && options.record_every > 0 && k % options.record_every == 0) {
-      const auto xl = wl.plant_state();
-      const auto xr = wr.plant_state();
-      const double row[] = {t,
-                            ref.omega_ref_rad_s[0],
-                            ref.omega_ref_rad_s[1],
-                            wl.omega_machine_rad_s(),
-                            wr.omega_machine_rad_s(),
-                            y[0],
-                            y[1],
-                            el,
-                            er,
-                            cmd.machine_moment_nm[0],
-                            cmd.machine_moment_nm[1],
-                            wl.machine_moment_nm(),
-                            wr.machine_moment_nm(),
-                            ref.drive_moment_ref_nm,
-                            cmd.drive_moment_nm,
-                            m_sum,
-                            bench.friction_moment_nm(),
-                            xl[bench::kTwistS],
-                            xl[bench::kTwistAx],
-                            xr[bench::kTwistS],
-                            xr[bench::kTwistAx],
-                            monitor.tripped() ? 1.0 : 0.0};
-      series->values.insert(series->values.end(), std::begin(row), std::end(row));
-    }
-    bench.Step(cmd.machine_moment_nm, cmd.drive_moment_nm);
+    const bool record_row = record && k % options.record_every == 0;
+    const PlantTruth truth = record_row ? TruthOf(sim.bench()) : PlantTruth{};
+    const loop::BenchSnapshot& x = loop.Step(ref);
+    metrics.Add(x, r);
+    if (record_row) AppendRow(x, truth, *series);
   }
 
-  r.offset_before_event_rad_s = has_event ? before.mean() : 0.0;
-  r.offset_end_rad_s = end.mean();
-  r.rms_error_rad_s = std::sqrt(sum_e2 / static_cast<double>(std::max<std::int64_t>(steps, 1)));
-  r.rms_error_after_event_rad_s = n_after > 0 ? std::sqrt(sum_e2_after / static_cast<double>(n_after)) : 0.0;
-  r.rms_machine_moment_nm = std::sqrt(sum_m2 / static_cast<double>(std::max<std::int64_t>(steps, 1)));
-  r.machine_moment_std_end_nm = moment_end.stddev();
-  r.drive_moment_error_end_nm = drive_err.mean();
-  r.oscillation_early_rad_s = early.stddev();
-  r.oscillation_late_rad_s = late.stddev();
-  if (has_event) {
-    double last_out = -1.0;
-    for (std::size_t i = 0; i < after_event.size(); ++i) {
-      if (std::abs(after_event[i] - r.offset_end_rad_s) >= 0.1)
-        last_out = static_cast<double>(i) * recovery_decimation * h;
-    }
-    r.recovery_time_s = last_out < 0.0 ? 0.0 : last_out + recovery_decimation * h;
-  }
+  metrics.Finish(steps, r);
   r.saturated = r.max_command_nm >= setup.limits.machine_moment_nm;
-  r.tripped = monitor.tripped();
-  r.trip_reason = monitor.reason();
-  r.trip_time_s = r.tripped ? static_cast<double>(monitor.trip_step()) * h : -1.0;
-  // Unstable: tripped, non-finite, the error oscillation grew by more than 20 % between the early
-  // window and the last second (measurement noise alone keeps the ratio near 1), or it is
-  // sustained at more than 0.5 rad/s RMS (five times the recovery band): an unstable loop that the
-  // moment limit holds in a limit cycle.
-  const double early_std = r.oscillation_early_rad_s, late_std = r.oscillation_late_rad_s;
-  const bool growing = late_std > 1e-4 && late_std > 1.2 * early_std;
-  const bool sustained = late_std > 0.5 && late_std > 0.8 * early_std;
-  r.stable = r.stable && !r.tripped && !growing && !sustained;
+  r.tripped = loop.monitor().tripped();
+  r.trip_reason = loop.monitor().reason();
+  r.trip_time_s = r.tripped ? static_cast<double>(loop.monitor().trip_step()) * h : -1.0;
+  JudgeStability(r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }

@@ -40,13 +40,13 @@ TEST(BenchCore, BenchFollowsThePedalDrivenCar) {
     const double t = k * 1e-4;
     core.Step(Fresh(30.0 * std::clamp(std::min(t, 4.0 - t), 0.0, 1.0)));
   }
-  const BenchCoreState& s = core.state();
+  const loop::BenchSnapshot& s = core.snapshot();
   EXPECT_FALSE(s.tripped);
-  EXPECT_GT(s.vehicle_speed_m_s, 2.0);
-  EXPECT_GT(s.distance_m, 5.0);
+  EXPECT_GT(s.references.vehicle_speed_m_s, 2.0);
+  EXPECT_GT(core.state().distance_m, 5.0);
   EXPECT_LT(core.SpeedRmse(0), 0.2);
   EXPECT_LT(core.SpeedRmse(1), 0.2);
-  EXPECT_NEAR(s.omega_hub_rad_s[0], s.omega_ref_rad_s[0], 0.2);
+  EXPECT_NEAR(s.measured.side[0].hub_speed_rad_s, s.references.omega_ref_rad_s[0], 0.2);
   EXPECT_GT(s.energy_j, 0.0);
 }
 
@@ -57,8 +57,8 @@ TEST(BenchCore, TorqueRequestDrivesTheCarWhenSent) {
   in.torque_req_age_s = 0.001;
   for (int k = 0; k < 10000; ++k) core.Step(in);
   EXPECT_TRUE(core.state().using_torque_request);
-  EXPECT_NEAR(core.state().drive_moment_ref_nm, 100.0 * 10.0 * 0.97, 1e-9);  // T i eta_g
-  EXPECT_GT(core.state().vehicle_speed_m_s, 1.0);
+  EXPECT_NEAR(core.snapshot().references.drive_moment_ref_nm, 100.0 * 10.0 * 0.97, 1e-9);  // T i eta_g
+  EXPECT_GT(core.snapshot().references.vehicle_speed_m_s, 1.0);
 }
 
 // Pedal frames stop: once their age passes the 50 ms timeout the safe state holds from the next
@@ -66,15 +66,15 @@ TEST(BenchCore, TorqueRequestDrivesTheCarWhenSent) {
 TEST(BenchCore, WatchdogTripsWithinOnePeriodOfTheTimeout) {
   BenchCore core = MakeCore();
   for (int k = 0; k < 20000; ++k) core.Step(Fresh(40.0));
-  ASSERT_FALSE(core.state().tripped);
+  ASSERT_FALSE(core.snapshot().tripped);
   const double h = core.step_s();
   CarInputs in = Fresh(40.0);
   long long first_safe = -1;
-  const long long silence_start = core.state().step;
+  const long long silence_start = core.state().steps;
   for (int k = 0; k < 3000; ++k) {
     in.pedal_age_s = in.brake_age_s = static_cast<double>(k) * h;  // last frame at silence_start
     core.Step(in);
-    if (first_safe < 0 && core.state().tripped) first_safe = core.state().step - 1;
+    if (first_safe < 0 && core.snapshot().tripped) first_safe = core.snapshot().step;
   }
   ASSERT_GE(first_safe, 0);
   const double detected_after_s = static_cast<double>(first_safe - silence_start) * h;
@@ -82,18 +82,18 @@ TEST(BenchCore, WatchdogTripsWithinOnePeriodOfTheTimeout) {
   EXPECT_LE(detected_after_s, 0.05 + h + 1e-9);
   EXPECT_TRUE(core.state().watchdog_tripped);
   EXPECT_EQ(core.state().torque_command_nm, 0.0);
-  EXPECT_EQ(core.state().trip_reason, bench::TripReason::kExternal);
+  EXPECT_EQ(core.snapshot().trip_reason, bench::TripReason::kExternal);
   // 0.25 s after the trip at 25 kN·m/s the machine moments are at zero.
-  EXPECT_EQ(core.state().machine_moment_nm[0], 0.0);
-  EXPECT_EQ(core.state().machine_moment_nm[1], 0.0);
+  EXPECT_EQ(core.snapshot().command.machine_moment_nm[0], 0.0);
+  EXPECT_EQ(core.snapshot().command.machine_moment_nm[1], 0.0);
 }
 
 // Before the car's first pedal frame the watchdog is not armed: the bench holds standstill.
 TEST(BenchCore, WatchdogArmsWithTheFirstPedalFrame) {
   BenchCore core = MakeCore();
   for (int k = 0; k < 5000; ++k) core.Step(CarInputs{});  // nothing received yet
-  EXPECT_FALSE(core.state().tripped);
-  EXPECT_EQ(core.state().vehicle_speed_m_s, 0.0);
+  EXPECT_FALSE(core.snapshot().tripped);
+  EXPECT_EQ(core.snapshot().references.vehicle_speed_m_s, 0.0);
   CarInputs late = Fresh(10.0);
   late.pedal_age_s = 0.2;  // received once, long ago
   core.Step(late);

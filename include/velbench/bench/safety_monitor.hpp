@@ -6,7 +6,8 @@
 //
 // Trips: overspeed (|w_meas| above the limit), divergence (|w_meas - w_ref| above the limit: the
 // loop has lost the reference, as an unstable loop does), sustained saturation (a machine command
-// at its limit for longer than allowed), non-finite values, and external trips (watchdogs).
+// at its limit for longer than allowed), non-finite values, external trips (watchdogs) and drive faults (the
+// hardware reports one: BenchHardware).
 //
 // Usage:
 //   SafetyMonitor monitor(params, step_s);
@@ -26,7 +27,7 @@ struct SafetyParams {
   double ramp_nm_per_s = 25000.0;           ///< safe-state ramp rate: 2500 N·m -> 0 in 0.1 s
 };
 
-enum class TripReason { kNone, kOverspeed, kDivergence, kSaturation, kNonFinite, kExternal };
+enum class TripReason { kNone, kOverspeed, kDivergence, kSaturation, kNonFinite, kExternal, kDriveFault };
 const char* ToString(TripReason reason);
 
 struct AxleCommands {

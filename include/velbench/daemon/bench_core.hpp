@@ -17,17 +17,17 @@
 //
 // Usage:
 //   BenchCore core(setup, vehicle, {});
-//   core.Step(inputs);                      // 10 kHz
-//   const BenchCoreState& s = core.state();  // publish; s.torque_command_nm goes on CAN
+//   core.Step(inputs);                                  // 10 kHz
+//   Publish(core.snapshot());  core.state().torque_command_nm goes on CAN
 
 #include <array>
 #include <limits>
 
 #include "velbench/bench/safety_monitor.hpp"
-#include "velbench/bench/two_wheel_bench.hpp"
+#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
-#include "velbench/scenario/scenario_runner.hpp"
-#include "velbench/vehicle/energy_meter.hpp"
+#include "velbench/loop/bench_loop.hpp"
+#include "velbench/loop/bench_setup.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 #include "velbench/vehicle/virtual_vehicle.hpp"
 
@@ -46,21 +46,13 @@ struct CarInputs {
   double pedal_age_s = kNever, brake_age_s = kNever, torque_req_age_s = kNever;
 };
 
+/// What the daemon adds to the closed loop's snapshot (BenchCore::snapshot()) every period.
 struct BenchCoreState {
-  long long step = 0;
-  double t_s = 0.0;
-  std::array<double, 2> omega_ref_rad_s{}, omega_hub_rad_s{}, omega_machine_rad_s{};
-  std::array<double, 2> machine_moment_nm{}, hub_moment_nm{};
-  double drive_moment_ref_nm = 0.0;  ///< the virtual vehicle's powertrain moment at the wheels
-  double drive_moment_nm = 0.0;      ///< M*_drive of the moment loop
-  double torque_command_nm = 0.0;    ///< what goes back to the car: M*_drive, 0 when tripped
-  double brake_moment_nm = 0.0, vehicle_speed_m_s = 0.0, pedal = 0.0, distance_m = 0.0;
-  double soc = 0.0, battery_voltage_v = 0.0, battery_current_a = 0.0, battery_power_w = 0.0;
-  double energy_j = 0.0, mech_power_w = 0.0;
+  long long steps = 0;                ///< periods run
+  double torque_command_nm = 0.0;     ///< what goes back to the car: M*_drive, 0 when tripped
+  double distance_m = 0.0;            ///< the virtual vehicle's distance
   bool using_torque_request = false;  ///< the car sends MotorTorqueReq (else the pedal map)
   bool watchdog_tripped = false;
-  bool tripped = false;
-  bench::TripReason trip_reason = bench::TripReason::kNone;
   // Tracking over the run (for the summary).
   double sum_sq_speed_error[2] = {0.0, 0.0}, sum_sq_moment_error = 0.0;
   long long tracked_steps = 0;
@@ -75,36 +67,42 @@ class BenchCore {
   /// machine moments ramp to zero, the torque command is zero. ramped_down() once they are.
   void RequestSafeStop() {
     if (stop_requested_) return;
-    faulted_before_stop_ = s_.tripped;
-    if (!s_.tripped) monitor_.Trip(bench::TripReason::kExternal, s_.step);
+    faulted_before_stop_ = tripped();
+    if (!tripped()) loop_.Trip(bench::TripReason::kExternal);
     stop_requested_ = true;
   }
+  bool tripped() const { return loop_.monitor().tripped(); }
   /// A trip (watchdog or safety monitor) that was not the operator's stop.
-  bool faulted() const { return s_.tripped && (!stop_requested_ || faulted_before_stop_); }
+  bool faulted() const { return tripped() && (!stop_requested_ || faulted_before_stop_); }
   bool ramped_down() const {
-    return s_.tripped && s_.machine_moment_nm[0] == 0.0 && s_.machine_moment_nm[1] == 0.0 && s_.drive_moment_nm == 0.0;
+    const bench::AxleCommands& c = loop_.snapshot().command;
+    return tripped() && c.machine_moment_nm[0] == 0.0 && c.machine_moment_nm[1] == 0.0 && c.drive_moment_nm == 0.0;
   }
   bool stop_requested() const { return stop_requested_; }
 
   const BenchCoreState& state() const { return s_; }
-  const control::AxleController& controller() const { return ctl_; }
+  /// The closed loop's last period (references, measurements, commands, energy, trip).
+  const loop::BenchSnapshot& snapshot() const { return loop_.snapshot(); }
+  const control::AxleController& controller() const { return loop_.controller(); }
+  /// The simulated bench behind the loop (a real bench's drives plug in as BenchHardware).
+  const bench::SimulatedTwoWheelBench& hardware() const { return hardware_; }
   double step_s() const { return h_; }
   /// RMS tracking errors since the start (wheel speed per side, drive moment).
   double SpeedRmse(int side) const;
   double MomentRmse() const;
 
  private:
-  loop::BenchSetup setup_;
+  void StepVehicle(const CarInputs& in);
+  void Track(const loop::BenchSnapshot& s);
+
   vehicle::VehicleParams vehicle_;
   BenchCoreOptions o_;
-  double h_, ratio_, j_behind_hubs_;
+  double h_, ratio_;
   long long vehicle_every_, vehicle_phase_ = 0;
-  bench::TwoWheelBench bench_;
-  control::AxleController ctl_;
-  bench::SafetyMonitor monitor_;
+  bench::SimulatedTwoWheelBench hardware_;
+  loop::BenchLoop loop_;
   vehicle::VirtualVehicle car_;
-  vehicle::EnergyMeter meter_;
-  double omega_ref_prev_ = 0.0, domega_ref_ = 0.0;
+  double omega_ref_prev_ = 0.0, domega_ref_ = 0.0, pedal_ = 0.0;
   bool stop_requested_ = false, faulted_before_stop_ = false;
   BenchCoreState s_;
 };

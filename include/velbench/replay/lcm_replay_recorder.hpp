@@ -28,7 +28,7 @@ class LcmReplayRecorder : public ReplayRecorder {
  public:
   explicit LcmReplayRecorder(const std::string& path);
   ~LcmReplayRecorder() override;
-  void Record(const ReplaySample& sample) override;
+  void Record(const loop::BenchSnapshot& snapshot) override;
   /// Writes the final status from the result, then flushes and closes.
   void Finish(const VelReplayResult& result);
   long long events() const;

@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Replay on the simulated VEL bench (dissertation ch. 5 §3-§4, spec ch5 §2.8): the two-wheel
-// bench with LQI* follows BenchReferences (level 1: a maneuver file, level 2: the street model in
-// forward mode) at 10 kHz with its dead times and encoder: the speed loops drive the loading
-// machines to the wheel-speed references, the moment loop sets the powertrain moment M*_drive so
-// that the hub moments (plus the known brake moment) follow M_drive,ref. The energy model then
-// runs on the bench's quantities (M*_drive x side-shaft speed, the same loss chain and battery as
-// the street model), and bench and street are compared: Pearson and RMSE at `compare_rate_hz`,
-// energy difference in %.
+// Replay on the simulated VEL bench (dissertation ch. 5 §3-§4, spec ch5 §2.8): the closed loop
+// (loop/bench_loop.hpp) on the simulated two-wheel bench with LQI* follows BenchReferences (level 1: a maneuver file,
+// level 2: the street model in forward mode) at 10 kHz with its dead times and encoder: the speed loops drive the
+// loading machines to the wheel-speed references, the moment loop sets the powertrain moment M*_drive so that the hub
+// moments (plus the known brake moment) follow M_drive,ref. The energy model then runs on the bench's quantities
+// (M*_drive x side-shaft speed, the same loss chain and battery as the street model), and bench and street are
+// compared: Pearson and RMSE at `compare_rate_hz`, energy difference in %.
 //
 // Outputs: `result.series` at `record_rate_hz` (the CSV columns, docs/replay.md), and the same
 // samples to an optional ReplayRecorder as they happen (the LCM log). A stop request ends the run
@@ -26,32 +25,19 @@
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/replay/bench_references.hpp"
-#include "velbench/scenario/scenario_runner.hpp"
+#include "velbench/control/axle_controller.hpp"
+#include "velbench/loop/bench_setup.hpp"
+#include "velbench/loop/bench_snapshot.hpp"
 #include "velbench/vehicle/result_checks.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::replay {
 
-/// One recorded instant of a replay (index 0 = FL/left, 1 = FR/right).
-struct ReplaySample {
-  long long step = 0;
-  double t_s = 0.0;
-  double speed_m_s = 0.0, pedal = 0.0;
-  std::array<double, 2> omega_ref_rad_s{}, omega_hub_rad_s{}, omega_machine_rad_s{};
-  std::array<double, 2> machine_moment_nm{}, hub_moment_nm{};
-  double drive_moment_ref_nm = 0.0;    ///< street / maneuver, total at the wheels
-  double drive_moment_bench_nm = 0.0;  ///< M*_drive of the moment loop
-  double hub_moment_sum_nm = 0.0, brake_moment_nm = 0.0;
-  double power_street_w = 0.0, power_bench_w = 0.0;  ///< powertrain power at the wheels
-  double soc_street = 0.0, soc_bench = 0.0;
-  double battery_voltage_v = 0.0, battery_current_a = 0.0, battery_power_w = 0.0;  ///< bench side
-  double bench_energy_j = 0.0, distance_m = 0.0;
-};
-
+/// Receives the closed loop's snapshot at `record_rate_hz` as the replay runs (the LCM log).
 class ReplayRecorder {
  public:
   virtual ~ReplayRecorder() = default;
-  virtual void Record(const ReplaySample& sample) = 0;
+  virtual void Record(const loop::BenchSnapshot& snapshot) = 0;
 };
 
 struct VelReplayOptions {
