@@ -52,7 +52,7 @@ def main():
     parser.add_argument("--cycle", default="wltc_class1")
     parser.add_argument("--duration", default="60")
     parser.add_argument("--speed", default="5", help="ecu-sim --speed (slow enough that no datagram is lost)")
-    parser.add_argument("--port", type=int, default=61990, help="this recorder's UDP port (ecu-sim uses +1)")
+    parser.add_argument("--port", type=int, default=65500, help="this recorder's UDP port (ecu-sim uses +1)")
     o = parser.parse_args()
 
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
