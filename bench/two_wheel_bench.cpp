@@ -5,7 +5,9 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/loop/bench_config.hpp"
+#include "velbench/loop/bench_loop.hpp"
 #include "velbench/scenario/scenario_library.hpp"
 
 namespace {
@@ -14,23 +16,24 @@ using namespace velbench;
 
 loop::BenchSetup Setup() { return loop::BenchSetup::FromConfig(loop::LoadBenchConfig(loop::DefaultBenchConfigPath())); }
 
-// One 100 us period of the axle: two LQI speed loops with observers, the moment loop, the safety
-// monitor, the differential friction and both simulated sides (lag + plant + dead times).
+// One 100 us period of the axle through the one closed-loop step (loop::BenchLoop::Step): the
+// hardware read of the simulated bench, two LQI speed loops with observers, the moment loop, the
+// safety monitor, the hardware write (differential friction and both simulated sides: lag + plant
+// + dead times). Same work as before the BenchHardware seam (issue 15), now through the interface.
 void BM_TwoWheelStep_LqiStar(benchmark::State& state) {
   const loop::BenchSetup s = Setup();
-  bench::TwoWheelBench bench(s.bench);
-  control::AxleController ctl(control::AxleControllerKind::kLqiStar, s.gains, s.limits, s.moment, s.step_s);
-  bench::SafetyMonitor monitor(s.safety, s.step_s);
+  bench::SimulatedTwoWheelBench hardware(s.bench);
+  hardware.Configure();
+  hardware.Activate();
+  loop::BenchLoop loop(s, hardware, {.controller = control::AxleControllerKind::kLqiStar});
   std::int64_t k = 0;
+  loop::LoopReferences r;
+  r.drive_moment_ref_nm = 400.0;
   for (auto _ : state) {
     const double ref = 50.0 + 5.0 * static_cast<double>(k & 1023) / 1024.0;
-    control::AxleReferences r{{ref, ref + 0.5}, 400.0};
-    const std::array<double, 2> y{bench.side(bench::kLeft).measured_speed_rad_s(),
-                                  bench.side(bench::kRight).measured_speed_rad_s()};
-    const bench::AxleCommands cmd =
-        monitor.Apply(ctl.Update(r, y, bench.hub_moment_sum_nm()), {r.omega_ref_rad_s, y}, k);
-    bench.Step(cmd.machine_moment_nm, cmd.drive_moment_nm);
-    benchmark::DoNotOptimize(cmd.drive_moment_nm);
+    r.omega_ref_rad_s = {ref, ref + 0.5};
+    const loop::BenchSnapshot& x = loop.Step(r);
+    benchmark::DoNotOptimize(x.command.drive_moment_nm);
     ++k;
   }
 }

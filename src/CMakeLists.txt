@@ -95,18 +95,18 @@ target_link_libraries(velbench_bench PUBLIC velbench_core PRIVATE velbench_warni
 
 # --- control: PI/LQ/LQI speed controllers, the LQI* moment loop, designs and loop analysis.
 add_library(velbench_control control/care.cpp control/pole_placement.cpp control/design.cpp
-            control/speed_controllers.cpp control/moment_controller.cpp control/axle_controller.cpp
+            control/speed_controllers.cpp control/moment_controller.cpp control/axle_controller.cpp control/controller_registry.cpp
             control/loop_analysis.cpp control/bench_controllers.cpp control/bench_analysis.cpp)
 target_link_libraries(velbench_control PUBLIC velbench_bench PRIVATE velbench_warnings)
 
 # --- vehicle: street vehicle and energy model (ch. 2), vehicle files.
 add_library(velbench_vehicle vehicle/battery.cpp vehicle/powertrain.cpp vehicle/tire.cpp vehicle/result_checks.cpp
-            vehicle/street_model.cpp vehicle/energy_meter.cpp vehicle/virtual_vehicle.cpp vehicle/vehicle_config.cpp)
+            vehicle/street_model.cpp vehicle/energy_meter.cpp vehicle/longitudinal_vehicle.cpp vehicle/cycle_driver.cpp vehicle/virtual_vehicle.cpp vehicle/vehicle_config.cpp)
 target_link_libraries(velbench_vehicle PUBLIC velbench_io velbench_ode PRIVATE velbench_warnings)
 
 # --- loop: the closed loop of the bench (one period: references, hardware read, controller,
 # safety monitor, hardware write, energy meter), its setup and the bench configuration file.
-add_library(velbench_loop loop/bench_config.cpp loop/bench_setup.cpp loop/bench_loop.cpp)
+add_library(velbench_loop loop/bench_config.cpp loop/bench_setup.cpp)
 target_link_libraries(velbench_loop PUBLIC velbench_control velbench_vehicle velbench_io PRIVATE velbench_warnings)
 
 # --- telemetry: the LCM message structs and their one mapping from the loop's snapshot.
@@ -114,7 +114,7 @@ add_library(velbench_telemetry telemetry/messages.cpp telemetry/snapshot_message
 target_link_libraries(velbench_telemetry PUBLIC velbench_loop velbench_io velbench_lcmtypes PRIVATE velbench_warnings)
 
 # --- scenario: lockstep runs of the two-wheel bench (ch. 4.3.4-4.3.7), Monte Carlo studies.
-add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp)
+add_library(velbench_scenario scenario/smooth_profile.cpp scenario/scenario_runner.cpp scenario/scenario_library.cpp scenario/monte_carlo_summary.cpp)
 target_link_libraries(velbench_scenario PUBLIC velbench_loop PRIVATE velbench_warnings)
 
 # --- narx: the NARX pedal-to-torque model of ch. 5.3 (evaluator, model file, training with Ceres).
@@ -124,13 +124,13 @@ add_library(velbench_narx narx/narx_model.cpp narx/narx_evaluator.cpp narx/narx_
 target_link_libraries(velbench_narx PUBLIC velbench_vehicle velbench_io PRIVATE Ceres::ceres velbench_warnings)
 
 # --- replay: drive cycles and maneuvers on the VEL bench (model levels, ch. 5), its LCM log.
-add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp)
+add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp replay/lcm_replay_recorder.cpp replay/dissertation_targets.cpp)
 target_link_libraries(velbench_replay PUBLIC velbench_loop velbench_narx PRIVATE velbench_telemetry velbench_warnings)
 
 # --- can: CAN transports behind one interface (SocketCAN, cannelloni UDP, candump log replay),
 # the receiver thread, the sender and the signal mailbox of the real-time loop.
 add_library(velbench_can can/can_bus.cpp can/bus_helpers.cpp can/socketcan_bus.cpp can/udp_bus.cpp can/log_bus.cpp
-            can/can_receiver.cpp can/can_sender.cpp)
+            can/can_receiver.cpp can/can_sender.cpp can/frame_encoder.cpp can/lockstep_input.cpp)
 target_link_libraries(velbench_can PUBLIC velbench_io Threads::Threads PRIVATE velbench_warnings)
 
 # --- rt: RtLoop (SCHED_FIFO, absolute deadlines, latency histograms) and the LCM publisher fed
@@ -140,8 +140,8 @@ target_link_libraries(velbench_rt PUBLIC velbench_telemetry Threads::Threads PRI
 
 # --- daemon: what the bench daemon computes every period (virtual vehicle + closed loop), its
 # configuration.
-add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp)
-target_link_libraries(velbench_daemon PUBLIC velbench_loop PRIVATE velbench_warnings)
+add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp daemon/car_can_link.cpp daemon/daemon_run.cpp)
+target_link_libraries(velbench_daemon PUBLIC velbench_loop velbench_can velbench_telemetry PRIVATE velbench_warnings)
 
 # --- fit: offline identification with Ceres (three-mass plant, 2-RC battery, coast-down road load).
 add_library(velbench_fit fit/fit_log.cpp fit/fit_types.cpp fit/plant_fit.cpp fit/battery_fit.cpp

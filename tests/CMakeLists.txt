@@ -20,12 +20,14 @@ velbench_unit_test(io_test unit/bench_config_test.cpp unit/csv_writer_test.cpp u
                    unit/config_validation_test.cpp)
 target_link_libraries(io_test PRIVATE velbench_daemon)  # config_validation_test reads daemon configurations
 velbench_unit_test(vehicle_test unit/battery_test.cpp unit/vehicle_blocks_test.cpp)
+velbench_unit_test(controller_registry_test unit/controller_registry_test.cpp)
+target_link_libraries(controller_registry_test PRIVATE velbench_daemon velbench_lcmtypes)  # BenchCore, controller_status_t
 
 # Integration tests: closed loops in lockstep time and the CLI as a separate process.
 add_executable(integration_test integration/single_wheel_loop_test.cpp integration/cli_analyze_test.cpp
                integration/scenarios_test.cpp integration/cli_scenario_test.cpp
                integration/street_model_test.cpp integration/cli_replay_test.cpp integration/vel_replay_test.cpp
-               integration/cli_bench_replay_test.cpp integration/result_validity_test.cpp)
+               integration/cli_bench_replay_test.cpp integration/result_validity_test.cpp unit/dissertation_targets_test.cpp unit/monte_carlo_summary_test.cpp)
 target_link_libraries(integration_test PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_io nlohmann_json::nlohmann_json
                       GTest::gtest_main velbench_warnings)
 target_compile_definitions(integration_test PRIVATE
@@ -70,6 +72,10 @@ set_tests_properties(replay_report_py PROPERTIES LABELS integration)
 add_test(NAME golden_summaries
          COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/golden_summaries_test.py --cli $<TARGET_FILE:velbench>)
 set_tests_properties(golden_summaries PROPERTIES LABELS integration)
+# The layering of src/ folders (docs/design-notes.md "Layers"): no include outside the table, no cycle.
+add_test(NAME layering COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/layering_test.py
+         --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS integration)
 # The ideal-bench bound of the moment loop (scripts/moment_loop_bound.py): eq. 4.30 vs closed form.
 add_test(NAME moment_loop_bound_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/moment_loop_bound_test.py)
 set_tests_properties(moment_loop_bound_py PROPERTIES LABELS integration)
@@ -79,6 +85,11 @@ add_executable(daemon_core_test unit/bench_core_test.cpp)
 target_link_libraries(daemon_core_test PRIVATE velbench_daemon GTest::gtest_main velbench_warnings)
 target_compile_definitions(daemon_core_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(daemon_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# The one closed-loop step behind BenchHardware (its own executable: it counts allocations too).
+add_executable(bench_loop_test unit/bench_loop_test.cpp)
+target_link_libraries(bench_loop_test PRIVATE velbench_loop velbench_telemetry GTest::gtest_main velbench_warnings)
+target_compile_definitions(bench_loop_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(bench_loop_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # HIL style: velbenchd and `velbench ecu-sim` as processes over the UDP CAN bus and LCM.
 add_executable(hil_test integration/hil_test.cpp)
@@ -94,7 +105,7 @@ gtest_discover_tests(hil_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
 # CAN transports (issue 6): UDP/cannelloni, log replay, SocketCAN (skipped without kernel
 # support), the receiver thread and the signal mailbox; Python peers check config/can/vehicle.dbc
 # against cantools and the log: transport against python-can's candump writer, via canbus_tool.
-add_executable(canbus_test unit/can_bus_test.cpp unit/can_receiver_test.cpp)
+add_executable(canbus_test unit/can_bus_test.cpp unit/can_receiver_test.cpp unit/lockstep_input_test.cpp unit/frame_encoder_test.cpp)
 target_link_libraries(canbus_test PRIVATE velbench_can GTest::gtest_main velbench_warnings)
 target_compile_definitions(canbus_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(canbus_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -145,7 +156,7 @@ set_tests_properties(narx_numpy_reference PROPERTIES LABELS integration SKIP_RET
 
 # Everything the unit label needs, so the sanitizer build compiles only that (scripts/test.sh).
 add_custom_target(velbench_unit_tests)
-add_dependencies(velbench_unit_tests bench_test can_io_test canbus_test control_test core_test daemon_core_test fit_test io_test lcm_test narx_test rt_test vehicle_test)
+add_dependencies(velbench_unit_tests bench_loop_test bench_test can_io_test canbus_test control_test core_test daemon_core_test fit_test io_test lcm_test narx_test rt_test vehicle_test)
 
 # Roller dynamometer (ch. 3, issue 8): LuGre closed form vs distributed, spec §9 values, roller
 # corrections, restraint traction limit, roller-dyno runs on NEDC and WLTC class 2 (3 phases).

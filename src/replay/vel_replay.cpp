@@ -153,9 +153,8 @@ void AppendRow(const loop::BenchSnapshot& x, double p_street, double soc_street,
 }
 
 // The energy figures of the run from the bench's meter and the references' chain.
-void BookEnergies(const loop::BenchLoop& loop, const vehicle::EnergyMeter& reference_meter, const BenchReferences& ref,
-                  long long planned_steps, VelReplayResult& r) {
-  const vehicle::EnergyMeter& bench_meter = loop.meter();
+void BookEnergies(const vehicle::EnergyMeter& bench_meter, const vehicle::EnergyMeter& reference_meter,
+                  const BenchReferences& ref, long long planned_steps, VelReplayResult& r) {
   r.bench_energy_j = bench_meter.energy().battery_j;
   r.bench_energy = bench_meter.energy();
   r.bench_meter_stats = bench_meter.stats();
@@ -225,7 +224,7 @@ VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::Vehic
   reference_meter.Finish();
   r.duration_s = static_cast<double>(r.steps) * h;
   comparison.Summarize(r);
-  BookEnergies(loop, reference_meter, ref, steps, r);
+  BookEnergies(loop.meter(), reference_meter, ref, steps, r);
   r.tripped = loop.monitor().tripped();
   r.trip_reason = bench::ToString(loop.monitor().reason());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -51,25 +51,28 @@ const std::vector<std::string> kColumns = {"t_s",
                                            "twist_ax_right_rad",
                                            "tripped"};
 
-// The scenario's measurement noise as a hardware decorator: uniform noise on each encoder speed,
-// drawn left then right every period, before the loop sees it.
-class NoisyEncoders final : public bench::BenchHardware {
+// The simulated bench with the scenario's measurement noise: uniform noise on each encoder speed,
+// drawn left then right every period before the loop sees it (none at amplitude 0).
+class NoisySimulatedBench final : public bench::BenchHardware {
  public:
-  NoisyEncoders(bench::BenchHardware& inner, core::Random& rng, double amplitude_rad_s)
-      : inner_(inner), rng_(rng), a_(amplitude_rad_s) {}
-  bool Configure() override { return inner_.Configure(); }
-  bool Activate() override { return inner_.Activate(); }
-  void Deactivate() override { inner_.Deactivate(); }
-  bench::HardwareState state() const override { return inner_.state(); }
-  const std::string& error() const override { return inner_.error(); }
+  NoisySimulatedBench(const bench::TwoWheelParams& params, core::Random& rng, double amplitude_rad_s)
+      : sim_(params), rng_(rng), a_(amplitude_rad_s) {}
+  bool Configure() override { return sim_.Configure(); }
+  bool Activate() override { return sim_.Activate(); }
+  void Deactivate() override { sim_.Deactivate(); }
+  bench::HardwareState state() const override { return sim_.state(); }
+  const std::string& error() const override { return sim_.error(); }
   void Read(bench::BenchMeasurements& out) override {
-    inner_.Read(out);
-    for (bench::SideMeasurement& m : out.side) m.encoder_speed_rad_s += rng_.Uniform(-a_, a_);
+    sim_.Read(out);
+    if (a_ > 0.0) {
+      for (bench::SideMeasurement& m : out.side) m.encoder_speed_rad_s += rng_.Uniform(-a_, a_);
+    }
   }
-  void Write(const bench::BenchCommands& c) override { inner_.Write(c); }
+  void Write(const bench::BenchCommands& c) override { sim_.Write(c); }
+  const bench::TwoWheelBench& bench() const { return sim_.bench(); }
 
  private:
-  bench::BenchHardware& inner_;
+  bench::SimulatedTwoWheelBench sim_;
   core::Random& rng_;
   double a_;
 };
@@ -213,11 +216,8 @@ RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, 
   if (!(spec.duration_s > 0.0)) throw std::invalid_argument("scenario duration must be > 0");
   const auto wall_start = std::chrono::steady_clock::now();
   const double h = setup.step_s;
-  bench::SimulatedTwoWheelBench sim(setup.bench);
   core::Random rng(options.seed);
-  NoisyEncoders noisy(sim, rng, spec.noise_amplitude_rad_s);
-  bench::BenchHardware& hardware = spec.noise_amplitude_rad_s > 0.0 ? static_cast<bench::BenchHardware&>(noisy)
-                                                                    : static_cast<bench::BenchHardware&>(sim);
+  NoisySimulatedBench hardware(setup.bench, rng, spec.noise_amplitude_rad_s);
   hardware.Configure();
   hardware.Activate();
   loop::BenchLoop loop(setup, hardware, {.controller = options.controller});
@@ -249,7 +249,7 @@ RunSummary RunScenario(const loop::BenchSetup& setup, const ScenarioSpec& spec, 
     ref.omega_ref_rad_s = {spec.speed_left(t), spec.speed_right(t)};
     ref.drive_moment_ref_nm = spec.drive_moment(t);
     const bool record_row = record && k % options.record_every == 0;
-    const PlantTruth truth = record_row ? TruthOf(sim.bench()) : PlantTruth{};
+    const PlantTruth truth = record_row ? TruthOf(hardware.bench()) : PlantTruth{};
     const loop::BenchSnapshot& x = loop.Step(ref);
     metrics.Add(x, r);
     if (record_row) AppendRow(x, truth, *series);

@@ -100,7 +100,7 @@ class BenchCore {
   double h_, ratio_;
   long long vehicle_every_, vehicle_phase_ = 0;
   bench::SimulatedTwoWheelBench hardware_;
-  loop::BenchLoop loop_;
+  loop::BenchLoop<bench::SimulatedTwoWheelBench> loop_;
   vehicle::VirtualVehicle car_;
   double omega_ref_prev_ = 0.0, domega_ref_ = 0.0, pedal_ = 0.0;
   bool stop_requested_ = false, faulted_before_stop_ = false;

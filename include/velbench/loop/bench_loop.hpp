@@ -19,7 +19,8 @@
 // one there is neither energy booking nor inertia compensation (J_behind = 0), as in the scenarios.
 //
 // Step does not allocate, lock or make a system call (beyond what the hardware backend does):
-// everything is built in the constructor.
+// everything is built in the constructor. It is in this header so that a loop over a concrete
+// backend (the simulated bench) compiles to direct, inlined calls: 10 kHz x two sides.
 //
 // Usage:
 //   bench::SimulatedTwoWheelBench hw(setup.bench);
@@ -28,11 +29,13 @@
 //   for (k...) { const BenchSnapshot& s = loop.Step(refs);  ...s.command.drive_moment_nm... }
 //   loop.Finish();   // books the energy meter's open intervals
 
+#include <array>
 #include <optional>
 
 #include "velbench/bench/bench_hardware.hpp"
 #include "velbench/bench/safety_monitor.hpp"
 #include "velbench/control/axle_controller.hpp"
+#include "velbench/core/friction_brake.hpp"
 #include "velbench/loop/bench_setup.hpp"
 #include "velbench/loop/bench_snapshot.hpp"
 #include "velbench/vehicle/energy_meter.hpp"
@@ -47,15 +50,72 @@ struct BenchLoopOptions {
   const vehicle::VehicleParams* vehicle = nullptr;
 };
 
+/// `Hardware`: the backend's concrete class when it is known at compile time (the calls are then
+/// direct and inline: the simulated bench at 10 kHz), or bench::BenchHardware for one chosen at
+/// run time. Deduced from the constructor: `BenchLoop loop(setup, hw, {})`.
+template <class Hardware = bench::BenchHardware>
 class BenchLoop {
  public:
   /// `hardware` must outlive the loop and be kActive when Step runs.
-  BenchLoop(const BenchSetup& setup, bench::BenchHardware& hardware, const BenchLoopOptions& options);
+  BenchLoop(const BenchSetup& setup, Hardware& hardware, const BenchLoopOptions& o)
+      : hardware_(hardware),
+        h_(setup.step_s),
+        controller_(o.controller, setup.gains, setup.limits, setup.moment, setup.step_s),
+        monitor_(setup.safety, setup.step_s) {
+    if (o.vehicle != nullptr) {
+      const vehicle::VehicleParams& v = *o.vehicle;
+      ratio_ = v.driveline.total_ratio();
+      j_behind_hubs_kgm2_ = v.driveline.powertrain_inertia_at_wheels_kgm2() + setup.bench.left.plant.J_W_kgm2 +
+                            setup.bench.right.plant.J_W_kgm2;
+      meter_.emplace(v, setup.step_s, vehicle::EnergyMeterOptions{.split_braking = false});
+      s_.soc = meter_->battery().soc;
+    }
+  }
 
   /// Period k (k = the number of Steps before). `last_step` closes the energy meter's intervals.
-  const BenchSnapshot& Step(const LoopReferences& references, bool last_step = false);
+  const BenchSnapshot& Step(const LoopReferences& refs, bool last_step = false) {
+    const long long k = step_;
+    bench::BenchMeasurements& m = s_.measured;
+    hardware_.Read(m);
+    const std::array<double, 2> y{m.side[0].encoder_speed_rad_s, m.side[1].encoder_speed_rad_s};
+    const double w_side = 0.5 * (m.side[0].side_shaft_speed_rad_s + m.side[1].side_shaft_speed_rad_s);
+    // The brakes oppose the side shafts' rotation (collocated with the side-shaft moments they
+    // load, bench/two_wheel_bench.hpp); without braking no tanh in the 10 kHz path.
+    const double m_brake =
+        refs.brake_moment_nm != 0.0 ? refs.brake_moment_nm * core::FrictionBrakeDirection(w_side) : 0.0;
+    const double m_hub = m.side[0].hub_moment_nm + m.side[1].hub_moment_nm;
+    const control::AxleReferences axle{refs.omega_ref_rad_s,
+                                       refs.drive_moment_ref_nm - j_behind_hubs_kgm2_ * refs.omega_ref_slope_rad_s2};
+    if (m.side[0].drive_fault || m.side[1].drive_fault) TripOnDriveFault(k);
+    // The moment loop sees the powertrain's share of the hub moments plus the known brake moment.
+    const bench::AxleCommands cmd =
+        monitor_.Apply(controller_.Update(axle, y, m_hub + m_brake), {axle.omega_ref_rad_s, y}, k);
+    hardware_.Write({cmd, m_brake});
+
+    s_.step = k;
+    s_.t_s = static_cast<double>(k) * h_;
+    s_.references = refs;
+    s_.hub_moment_sum_nm = m_hub;
+    s_.brake_moment_nm = m_brake;
+    s_.hub_moment_ref_nm = axle.drive_moment_ref_nm;
+    s_.command = cmd;
+    s_.mech_power_w = cmd.drive_moment_nm * w_side;
+    if (meter_) {
+      meter_->Step(s_.mech_power_w, refs.vehicle_speed_m_s, ratio_ * w_side, last_step);
+      BookEnergy();
+    }
+    s_.tripped = monitor_.tripped();
+    s_.trip_reason = monitor_.reason();
+    step_ = k + 1;
+    return s_;
+  }
+
   /// Books the energy meter's open intervals (a run stopped early). No-op without a vehicle.
-  void Finish();
+  void Finish() {
+    if (!meter_) return;
+    meter_->Finish();
+    BookEnergy();
+  }
 
   /// A trip from outside (watchdog, operator stop): the safe state from the next Step on.
   void Trip(bench::TripReason reason) { monitor_.Trip(reason, step_); }
@@ -70,10 +130,21 @@ class BenchLoop {
   long long steps() const { return step_; }
 
  private:
-  void BookEnergy(bool last_step);
+  void TripOnDriveFault(long long k) {
+    if (!monitor_.tripped()) monitor_.Trip(bench::TripReason::kDriveFault, k);
+  }
+  void BookEnergy() {
+    const vehicle::BatteryStep& b = meter_->battery();
+    s_.soc = b.soc;
+    s_.battery_voltage_v = b.voltage_v;
+    s_.battery_current_a = b.current_a;
+    s_.battery_power_w = b.power_w;
+    s_.energy_j = meter_->energy().battery_j;
+    s_.distance_m = meter_->stats().distance_m;
+  }
 
-  bench::BenchHardware& hardware_;
-  double h_, ratio_ = 0.0, j_behind_hubs_kgm2_ = 0.0;
+  Hardware& hardware_;
+  double h_, ratio_ = 0.0, j_behind_hubs_kgm2_ = 0.0;  ///< i_total; J_behind (0 without a vehicle)
   control::AxleController controller_;
   bench::SafetyMonitor monitor_;
   std::optional<vehicle::EnergyMeter> meter_;
