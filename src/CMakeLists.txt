@@ -128,7 +128,7 @@ add_library(velbench_replay replay/bench_references.cpp replay/vel_replay.cpp re
 target_link_libraries(velbench_replay PUBLIC velbench_loop velbench_narx PRIVATE velbench_telemetry velbench_warnings)
 
 # --- can: CAN transports behind one interface (SocketCAN, cannelloni UDP, candump log replay),
-# the receiver thread, the sender and the signal mailbox of the real-time loop.
+# the receiver thread, the sender and the signal mailbox of the real-time loop, the lockstep input, the frame encoder.
 add_library(velbench_can can/can_bus.cpp can/bus_helpers.cpp can/socketcan_bus.cpp can/udp_bus.cpp can/log_bus.cpp
             can/can_receiver.cpp can/can_sender.cpp can/frame_encoder.cpp can/lockstep_input.cpp)
 target_link_libraries(velbench_can PUBLIC velbench_io Threads::Threads PRIVATE velbench_warnings)
@@ -139,7 +139,7 @@ add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher
 target_link_libraries(velbench_rt PUBLIC velbench_telemetry Threads::Threads PRIVATE velbench_warnings)
 
 # --- daemon: what the bench daemon computes every period (virtual vehicle + closed loop), its
-# configuration.
+# configuration, the car's CAN link and the pieces of a daemon run.
 add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp daemon/car_can_link.cpp daemon/daemon_run.cpp)
 target_link_libraries(velbench_daemon PUBLIC velbench_loop velbench_can velbench_telemetry PRIVATE velbench_warnings)
 

@@ -23,6 +23,7 @@
 #include "velbench/io/maneuver_file.hpp"
 #include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay/bench_references.hpp"
+#include "velbench/replay/dissertation_targets.hpp"
 #include "velbench/replay/lcm_replay_recorder.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
 #include "velbench/replay/vel_replay.hpp"
@@ -39,27 +40,6 @@
 
 namespace velbench::app {
 namespace {
-
-// The dissertation's level-2 result on WLTP class 3 (ch. 5 §5.1.4, Figs 5.12/5.13, spec ch5 §8),
-// and the energy bound: shown next to the figures of a level-2 run on a class-3 cycle.
-// Level 3 (Fig. 5.30): drive moment rho 0.996, RMSE 1.882 N·m; its wheel speeds have no number
-// (Fig. 5.32: "same as level 2"), so level 2's apply (spec ch5 §11 C12).
-struct Targets {
-  double speed_pearson_min = 0.99999, speed_rmse_max = 0.067;
-  double moment_pearson_min = 0.9995, moment_rmse_max = 1.95;
-  double energy_diff_pct_max = 0.5;
-  const char* source = "dissertation ch. 5 (Figs 5.12, 5.13): level 2, WLTP class 3";
-};
-Targets ForLevel(int level) {
-  Targets t;
-  if (level == 3) {
-    t.moment_pearson_min = 0.996;
-    t.moment_rmse_max = 1.882;
-    t.source = "dissertation ch. 5 (Fig. 5.30; speeds: Figs 5.13/5.32): level 3, WLTP class 3";
-  }
-  return t;
-}
-bool HasTargets(const replay::VelReplayResult& r) { return r.level >= 2 && r.name.rfind("wltc_class3", 0) == 0; }
 
 nlohmann::json Json(const replay::VelReplayResult& r, const std::string& controller, double step_s) {
   auto metric = [](const replay::SignalMetrics& m) {
@@ -89,16 +69,44 @@ nlohmann::json Json(const replay::VelReplayResult& r, const std::string& control
                         {"diff_pct", r.energy_diff_pct},
                         {"reference_chain_j", r.reference_chain_energy_j}}},
                       {"soc", {{"street_final", r.final_soc_street}, {"bench_final", r.final_soc_bench}}}};
-  if (HasTargets(r)) {
-    const Targets t = ForLevel(r.level);
-    const nlohmann::json speed = {{"pearson_min", t.speed_pearson_min}, {"rmse_max", t.speed_rmse_max}};
-    j["targets"] = {{"source", t.source},
+  if (const auto t = replay::DissertationTargetsFor(r)) {
+    const nlohmann::json speed = {{"pearson_min", t->speed_pearson_min}, {"rmse_max", t->speed_rmse_max}};
+    j["targets"] = {{"source", t->source},
                     {"wheel_speed_fl", speed},
                     {"wheel_speed_fr", speed},
-                    {"drive_moment", {{"pearson_min", t.moment_pearson_min}, {"rmse_max", t.moment_rmse_max}}},
-                    {"energy", {{"diff_pct_max", t.energy_diff_pct_max}}}};
+                    {"drive_moment", {{"pearson_min", t->moment_pearson_min}, {"rmse_max", t->moment_rmse_max}}},
+                    {"energy", {{"diff_pct_max", t->energy_diff_pct_max}}}};
   }
   return j;
+}
+
+// The table of the run's figures; next to them the dissertation's (targets) where it has some.
+void PrintFigures(const replay::VelReplayResult& r) {
+  const std::optional<replay::DissertationTargets> t = replay::DissertationTargetsFor(r);
+  const replay::TargetJudgement j = t ? replay::JudgeAgainstTargets(r, *t) : replay::TargetJudgement{};
+  auto verdict = [&](const std::string& text) { return t ? "  " + text : std::string(); };
+  const char* ref = r.level >= 2 ? "street" : "maneuver";
+  std::printf("  %-16s %12s %14s%s\n", (std::string("bench vs ") + ref).c_str(), "Pearson", "RMSE",
+              t ? "          target (ch. 5 §5.1.4)" : "");
+  auto speed_row = [&](const char* name, const replay::SignalMetrics& m, replay::TargetVerdict v) {
+    std::printf("  %-16s %12.7f %11.4f rad/s", name, m.pearson, m.rmse);
+    if (t)
+      std::printf("   >= %.5f, <= %.3f%s", t->speed_pearson_min, t->speed_rmse_max,
+                  verdict(replay::VerdictText(v)).c_str());
+    std::printf("\n");
+  };
+  speed_row("wheel speed FL", r.wheel_speed_fl, j.wheel_speed_fl);
+  speed_row("wheel speed FR", r.wheel_speed_fr, j.wheel_speed_fr);
+  std::printf("  %-16s %12.7f %11.4f N·m ", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
+  if (t)
+    std::printf("  >= %.4f, <= %.2f%s", t->moment_pearson_min, t->moment_rmse_max,
+                verdict(replay::VerdictText(j.drive_moment_pearson, j.drive_moment_rmse)).c_str());
+  std::printf("\n  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
+  std::printf("  drive moment     motor level (M / i); peak of the reference %.1f N·m\n", r.drive_moment_peak_nm);
+  std::printf("  energy           %s %.4f kWh, bench %.4f kWh, difference %+.3f %%", ref, r.street_energy_j / 3.6e6,
+              r.bench_energy_j / 3.6e6, r.energy_diff_pct);
+  if (t) std::printf("   |diff| <= %.1f %%%s", t->energy_diff_pct_max, verdict(replay::VerdictText(j.energy)).c_str());
+  std::printf("\n  SOC              %s %.4f, bench %.4f at the end\n", ref, r.final_soc_street, r.final_soc_bench);
 }
 
 void PrintSummary(const replay::VelReplayResult& r, const std::string& controller,
@@ -106,33 +114,7 @@ void PrintSummary(const replay::VelReplayResult& r, const std::string& controlle
   std::printf(
       "replay %s on the VEL bench, level %d (%s, 10 kHz, dead times on): %lld steps in %.2f s wall (%.0fx real time)\n",
       r.name.c_str(), r.level, controller.c_str(), r.steps, r.wall_s, r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
-  const bool targets = HasTargets(r);
-  const Targets t = ForLevel(r.level);
-  auto verdict = [&](bool ok) { return targets ? (ok ? "  met" : "  MISSED") : ""; };
-  const char* ref = r.level >= 2 ? "street" : "maneuver";
-  std::printf("  %-16s %12s %14s%s\n", (std::string("bench vs ") + ref).c_str(), "Pearson", "RMSE",
-              targets ? "          target (ch. 5 §5.1.4)" : "");
-  auto speed_row = [&](const char* name, const replay::SignalMetrics& m) {
-    std::printf("  %-16s %12.7f %11.4f rad/s", name, m.pearson, m.rmse);
-    if (targets)
-      std::printf("   >= %.5f, <= %.3f%s", t.speed_pearson_min, t.speed_rmse_max,
-                  verdict(m.pearson >= t.speed_pearson_min && m.rmse <= t.speed_rmse_max));
-    std::printf("\n");
-  };
-  speed_row("wheel speed FL", r.wheel_speed_fl);
-  speed_row("wheel speed FR", r.wheel_speed_fr);
-  std::printf("  %-16s %12.7f %11.4f N·m ", "drive moment", r.drive_moment.pearson, r.drive_moment.rmse);
-  if (targets)
-    std::printf("  >= %.4f, <= %.2f%s", t.moment_pearson_min, t.moment_rmse_max,
-                verdict(r.drive_moment.pearson >= t.moment_pearson_min && r.drive_moment.rmse <= t.moment_rmse_max));
-  std::printf("\n  %-16s %12.7f %11.1f W\n", "mech. power", r.mech_power.pearson, r.mech_power.rmse);
-  std::printf("  drive moment     motor level (M / i); peak of the reference %.1f N·m\n", r.drive_moment_peak_nm);
-  std::printf("  energy           %s %.4f kWh, bench %.4f kWh, difference %+.3f %%", ref, r.street_energy_j / 3.6e6,
-              r.bench_energy_j / 3.6e6, r.energy_diff_pct);
-  if (targets)
-    std::printf("   |diff| <= %.1f %%%s", t.energy_diff_pct_max,
-                verdict(std::abs(r.energy_diff_pct) <= t.energy_diff_pct_max));
-  std::printf("\n  SOC              %s %.4f, bench %.4f at the end\n", ref, r.final_soc_street, r.final_soc_bench);
+  PrintFigures(r);
   if (pedal_log != nullptr) {
     std::printf("  pedal log        %s: %zu frames, %d malformed lines", pedal_log->source.c_str(),
                 pedal_log->frames.size(), pedal_log->malformed_lines);
@@ -181,6 +163,77 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
+// The references of a run and what came with them: level 2/3 from the street model on a cycle
+// (level 3 with the NARX powertrain), level 1 from a maneuver file with an optional pedal log.
+struct ReplayInputs {
+  replay::BenchReferences refs;
+  std::optional<io::CandumpReadResult> pedal_log;
+  std::optional<io::CandumpPedalStats> pedal_stats;
+};
+
+ReplayInputs LoadReferences(const ReplayOptions& o, const vehicle::VehicleParams& vehicle) {
+  ReplayInputs in;
+  std::optional<replay::NarxMotorModel> narx;
+  // The model's period must be the street model's load step: checked at load, naming the file.
+  if (o.level == 3) narx.emplace(replay::LoadNarxMotorModel(o.narx, vehicle::StreetOptions{}.load_step_s));
+  if (o.level >= 2) {
+    if (!o.maneuver.empty() || !o.pedal_log.empty())
+      throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
+    const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
+    TerminalProgress street_progress("street model (references) for " + cycle.name, o.quiet);
+    street_progress.set_simulated_duration_s(cycle.duration_s());
+    in.refs =
+        replay::StreetReferences(vehicle, cycle, 1e-3, o.stop, nullptr, &street_progress, narx ? &*narx : nullptr);
+    return in;
+  }
+  const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
+  if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");
+  io::Maneuver maneuver = io::LoadManeuverCsv(path);
+  if (!o.pedal_log.empty()) {
+    const auto dot = o.pedal_signal.find('.');
+    if (dot == std::string::npos)
+      throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
+    const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
+    in.pedal_log = io::ReadCandumpLog(o.pedal_log);
+    in.pedal_stats = io::ApplyCandumpPedal(maneuver, *in.pedal_log, dbc, o.pedal_signal.substr(0, dot),
+                                           o.pedal_signal.substr(dot + 1));
+    if (!in.pedal_stats->coverage_warning.empty()) {
+      std::fprintf(stderr, "velbench: WARNING: %s\n", in.pedal_stats->coverage_warning.c_str());
+    }
+  }
+  in.refs = replay::ManeuverReferences(vehicle, maneuver, 1e-3);
+  return in;
+}
+
+void PrintJson(nlohmann::json j, const ReplayOptions& o, const ReplayInputs& in, const replay::LcmReplayRecorder* lcm) {
+  if (!o.csv.empty()) j["csv"] = o.csv;
+  if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
+  if (!o.report.empty()) j["report"] = o.report;
+  if (in.pedal_log) {
+    j["pedal_log"] = {{"path", o.pedal_log},
+                      {"frames", in.pedal_log->frames.size()},
+                      {"malformed_lines", in.pedal_log->malformed_lines},
+                      {"covered_from_s", in.pedal_stats->covered_from_s},
+                      {"covered_to_s", in.pedal_stats->covered_to_s},
+                      {"coverage_warning", in.pedal_stats->coverage_warning}};
+  }
+  std::cout << SummaryJsonText(j) << "\n";
+}
+
+// The CSV (asked for, or a temporary one for the report) and the report; the report's status.
+int WriteOutputs(const ReplayOptions& o, const replay::VelReplayResult& r, const nlohmann::json& summary) {
+  std::string csv = o.csv;
+  const bool temp_csv = csv.empty() && !o.report.empty();
+  if (temp_csv) csv = o.report + ".csv";
+  if (!csv.empty()) io::WriteTimeSeriesCsv(csv, r.series);
+  int report_status = 0;
+  if (!o.report.empty()) {
+    report_status = WriteReport(o.report, csv, summary);
+    if (temp_csv) std::filesystem::remove(csv);
+  }
+  return report_status;
+}
+
 }  // namespace
 
 int RunBenchReplay(const ReplayOptions& o) {
@@ -193,52 +246,20 @@ int RunBenchReplay(const ReplayOptions& o) {
       vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
   const loop::BenchSetup setup =
       loop::BenchSetup::FromConfig(loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config));
-
-  // References: level 2 from the street model on a cycle, level 1 from a maneuver file.
-  replay::BenchReferences refs;
-  std::optional<io::CandumpReadResult> pedal_log;
-  std::optional<replay::NarxMotorModel> narx;
-  std::optional<io::CandumpPedalStats> pedal_stats;
-  // The model's period must be the street model's load step: checked at load, naming the file.
-  if (o.level == 3) narx.emplace(replay::LoadNarxMotorModel(o.narx, vehicle::StreetOptions{}.load_step_s));
-  if (o.level >= 2) {
-    if (!o.maneuver.empty() || !o.pedal_log.empty())
-      throw std::invalid_argument("--maneuver and --pedal-log are for --level 1");
-    const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-    TerminalProgress street_progress("street model (references) for " + cycle.name, o.quiet);
-    street_progress.set_simulated_duration_s(cycle.duration_s());
-    refs = replay::StreetReferences(vehicle, cycle, 1e-3, o.stop, nullptr, &street_progress, narx ? &*narx : nullptr);
-  } else {
-    const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
-    if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");
-    io::Maneuver maneuver = io::LoadManeuverCsv(path);
-    if (!o.pedal_log.empty()) {
-      const auto dot = o.pedal_signal.find('.');
-      if (dot == std::string::npos)
-        throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
-      const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
-      pedal_log = io::ReadCandumpLog(o.pedal_log);
-      pedal_stats = io::ApplyCandumpPedal(maneuver, *pedal_log, dbc, o.pedal_signal.substr(0, dot),
-                                          o.pedal_signal.substr(dot + 1));
-      if (!pedal_stats->coverage_warning.empty()) {
-        std::fprintf(stderr, "velbench: WARNING: %s\n", pedal_stats->coverage_warning.c_str());
-      }
-    }
-    refs = replay::ManeuverReferences(vehicle, maneuver, 1e-3);
-  }
+  const ReplayInputs in = LoadReferences(o, vehicle);
 
   replay::VelReplayOptions opt;
   opt.stop = o.stop;
   opt.record_rate_hz = rate_hz;
-  TerminalProgress progress("replay " + refs.name + " on the VEL bench", o.quiet);
+  TerminalProgress progress("replay " + in.refs.name + " on the VEL bench", o.quiet);
   opt.progress = &progress;
-  progress.set_simulated_duration_s(refs.duration_s);
+  progress.set_simulated_duration_s(in.refs.duration_s);
   std::optional<replay::LcmReplayRecorder> lcm;
   if (!o.lcm_log.empty()) {
     lcm.emplace(o.lcm_log);
     opt.recorder = &*lcm;
   }
-  const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, refs, opt);
+  const replay::VelReplayResult r = replay::RunVelReplay(setup, vehicle, in.refs, opt);
   progress.Done();
   if (lcm) lcm->Finish(r);
   const std::string controller = control::ToString(opt.controller);
@@ -246,34 +267,12 @@ int RunBenchReplay(const ReplayOptions& o) {
   summary["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(r.bench_energy);
   const RunVerdict verdict =
       JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
-
-  // The CSV: asked for, or a temporary one for the report.
-  std::string csv = o.csv;
-  const bool temp_csv = csv.empty() && !o.report.empty();
-  if (temp_csv) csv = o.report + ".csv";
-  if (!csv.empty()) io::WriteTimeSeriesCsv(csv, r.series);
-  int report_status = 0;
-  if (!o.report.empty()) {
-    report_status = WriteReport(o.report, csv, summary);
-    if (temp_csv) std::filesystem::remove(csv);
-  }
+  const int report_status = WriteOutputs(o, r, summary);
 
   if (o.json) {
-    nlohmann::json j = summary;
-    if (!o.csv.empty()) j["csv"] = o.csv;
-    if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
-    if (!o.report.empty()) j["report"] = o.report;
-    if (pedal_log) {
-      j["pedal_log"] = {{"path", o.pedal_log},
-                        {"frames", pedal_log->frames.size()},
-                        {"malformed_lines", pedal_log->malformed_lines},
-                        {"covered_from_s", pedal_stats->covered_from_s},
-                        {"covered_to_s", pedal_stats->covered_to_s},
-                        {"coverage_warning", pedal_stats->coverage_warning}};
-    }
-    std::cout << SummaryJsonText(j) << "\n";
+    PrintJson(summary, o, in, lcm ? &*lcm : nullptr);
   } else {
-    PrintSummary(r, controller, pedal_log ? &*pedal_log : nullptr, pedal_stats ? &*pedal_stats : nullptr);
+    PrintSummary(r, controller, in.pedal_log ? &*in.pedal_log : nullptr, in.pedal_stats ? &*in.pedal_stats : nullptr);
     if (!o.csv.empty())
       std::printf("  time series      %s (%zu rows at %g Hz)\n", o.csv.c_str(), r.series.rows(), rate_hz);
     if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());

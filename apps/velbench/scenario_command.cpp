@@ -15,6 +15,7 @@
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
 #include "velbench/json_format.hpp"
+#include "velbench/scenario/monte_carlo_summary.hpp"
 #include "velbench/scenario/scenario_library.hpp"
 #include "velbench/terminal_progress.hpp"
 #include "velbench/app/summary_json.hpp"
@@ -93,48 +94,38 @@ int RunSingle(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec,
   return r.interrupted ? kExitInterrupted : 0;
 }
 
+void WriteDelaySweepCsv(const std::string& path, const std::vector<scenario::DelayDraw>& result) {
+  io::CsvWriter csv(path, {"draw", "T_m_s", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
+                           "oscillation_early_rad_s", "oscillation_late_rad_s", "tripped"});
+  for (std::size_t i = 0; i < result.size(); ++i) {
+    const auto& r = result[i].run;
+    const double row[] = {static_cast<double>(i),         result[i].T_m_s,      r.stable ? 1.0 : 0.0,
+                          r.peak_error_after_event_rad_s, r.recovery_time_s,    r.oscillation_early_rad_s,
+                          r.oscillation_late_rad_s,       r.tripped ? 1.0 : 0.0};
+    csv.Row(row, 8);
+  }
+  csv.Commit();
+}
+
 int RunDelaySweep(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
                   const scenario::RunOptions& run, TerminalProgress& progress) {
   const int requested_draws = o.draws > 0 ? o.draws : 200;
   const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
   progress.Done();
-  const bool interrupted =
-      static_cast<int>(result.size()) < requested_draws || (!result.empty() && result.back().run.interrupted);
-  const int draws = static_cast<int>(result.size());
-  double largest_stable = 0.0, smallest_unstable = std::numeric_limits<double>::infinity();
-  int stable = 0;
-  double wall = 0.0;
-  for (const auto& d : result) {
-    wall += d.run.wall_s;
-    if (d.run.stable) {
-      ++stable;
-      largest_stable = std::max(largest_stable, d.T_m_s);
-    } else
-      smallest_unstable = std::min(smallest_unstable, d.T_m_s);
-  }
-  if (!o.csv.empty()) {
-    io::CsvWriter csv(o.csv, {"draw", "T_m_s", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
-                              "oscillation_early_rad_s", "oscillation_late_rad_s", "tripped"});
-    for (std::size_t i = 0; i < result.size(); ++i) {
-      const auto& r = result[i].run;
-      const double row[] = {static_cast<double>(i),         result[i].T_m_s,      r.stable ? 1.0 : 0.0,
-                            r.peak_error_after_event_rad_s, r.recovery_time_s,    r.oscillation_early_rad_s,
-                            r.oscillation_late_rad_s,       r.tripped ? 1.0 : 0.0};
-      csv.Row(row, 8);
-    }
-    csv.Commit();
-  }
+  const scenario::DelaySweepSummary s = scenario::SummarizeDelaySweep(result, requested_draws);
+  if (!o.csv.empty()) WriteDelaySweepCsv(o.csv, result);
   if (o.json) {
-    nlohmann::json j = {{"scenario", "delay-sweep"},
-                        {"controller", control::ToString(run.controller)},
-                        {"seed", run.seed},
-                        {"draws", draws},
-                        {"stable_draws", stable},
-                        {"largest_stable_Tm_s", largest_stable},
-                        {"interrupted", interrupted},
-                        {"smallest_unstable_Tm_s",
-                         std::isfinite(smallest_unstable) ? nlohmann::json(smallest_unstable) : nlohmann::json()},
-                        {"wall_s", wall}};
+    nlohmann::json j = {
+        {"scenario", "delay-sweep"},
+        {"controller", control::ToString(run.controller)},
+        {"seed", run.seed},
+        {"draws", s.draws},
+        {"stable_draws", s.stable_draws},
+        {"largest_stable_Tm_s", s.largest_stable_Tm_s},
+        {"interrupted", s.interrupted},
+        {"smallest_unstable_Tm_s",
+         std::isfinite(s.smallest_unstable_Tm_s) ? nlohmann::json(s.smallest_unstable_Tm_s) : nlohmann::json()},
+        {"wall_s", s.wall_s}};
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& d : result)
       rows.push_back({{"T_m_s", d.T_m_s},
@@ -144,16 +135,50 @@ int RunDelaySweep(const loop::BenchSetup& setup, const scenario::ScenarioSpec& s
     std::cout << SummaryJsonText(j) << "\n";
   } else {
     std::printf("delay sweep (S1 per draw), controller %s, seed %llu: %d draws of T_m in 0.5-5 ms, %.2f s wall\n",
-                control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws, wall);
-    std::printf("  stable draws                %d of %d\n", stable, draws);
-    std::printf("  largest stable T_m          %.3f ms\n", largest_stable * 1e3);
-    if (std::isfinite(smallest_unstable))
-      std::printf("  smallest unstable T_m       %.3f ms\n", smallest_unstable * 1e3);
+                control::ToString(run.controller), static_cast<unsigned long long>(run.seed), s.draws, s.wall_s);
+    std::printf("  stable draws                %d of %d\n", s.stable_draws, s.draws);
+    std::printf("  largest stable T_m          %.3f ms\n", s.largest_stable_Tm_s * 1e3);
+    if (std::isfinite(s.smallest_unstable_Tm_s))
+      std::printf("  smallest unstable T_m       %.3f ms\n", s.smallest_unstable_Tm_s * 1e3);
     else
       std::printf("  smallest unstable T_m       none (stable over the whole range)\n");
-    if (interrupted) std::printf("  INTERRUPTED                 %d of %d draws done\n", draws, requested_draws);
+    if (s.interrupted) std::printf("  INTERRUPTED                 %d of %d draws done\n", s.draws, requested_draws);
   }
-  return interrupted ? kExitInterrupted : 0;
+  return s.interrupted ? kExitInterrupted : 0;
+}
+
+void WriteUncertaintyCsv(const std::string& path, const std::vector<scenario::UncertaintyDraw>& result) {
+  io::CsvWriter csv(path, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s",
+                           "recovery_time_s", "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  for (const auto& d : result) {
+    csv.TextRow({d.group, num(d.J_Pt2W_scale), num(d.K_Ax_scale), d.run.stable ? "1" : "0",
+                 num(d.run.peak_error_after_event_rad_s), num(d.run.recovery_time_s),
+                 num(d.run.rms_error_after_event_rad_s), num(d.run.max_machine_moment_nm), d.over_rating ? "1" : "0"});
+  }
+  csv.Commit();
+}
+
+void PrintUncertainty(const scenario::UncertaintySummary& s, const scenario::RunOptions& run, int draws,
+                      double machine_rating_nm) {
+  std::printf("parameter uncertainty (S1 per draw), controller %s, seed %llu: factors 0.5-1.5, %d draws per group\n",
+              control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws);
+  std::printf("  %-8s %5s %7s %11s %12s %12s %13s %10s\n", "group", "runs", "stable", "over rating", "peak e rad/s",
+              "recovery s", "RMS e rad/s", "max M_M");
+  for (const auto& g : s.groups) {
+    std::printf("  %-8s %5d %7d %11d %12.3f %12.3f %13.4f %10.1f\n", g.group.c_str(), g.runs, g.stable, g.over_rating,
+                g.worst_peak_error_after_event_rad_s, g.worst_recovery_time_s, g.worst_rms_error_after_event_rad_s,
+                g.max_machine_moment_nm);
+  }
+  std::printf(
+      "  (worst case over each group's draws; no moment limits in this study, runs above the\n"
+      "   %.0f N·m machine rating are counted as over rating)\n",
+      machine_rating_nm);
+  if (s.interrupted) std::printf("  INTERRUPTED                 %d of %d runs done\n", s.runs, s.expected_runs);
 }
 
 int RunUncertainty(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
@@ -161,77 +186,27 @@ int RunUncertainty(const loop::BenchSetup& setup, const scenario::ScenarioSpec& 
   const int draws = o.draws > 0 ? o.draws : 50;
   const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
   progress.Done();
-  if (!o.csv.empty()) {
-    io::CsvWriter csv(
-        o.csv, {"group", "J_Pt2W_scale", "K_Ax_scale", "stable", "peak_error_after_event_rad_s", "recovery_time_s",
-                "rms_error_after_event_rad_s", "max_machine_moment_nm", "over_rating"});
-    auto num = [](double v) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.17g", v);
-      return std::string(buf);
-    };
-    for (const auto& d : result) {
-      csv.TextRow({d.group, num(d.J_Pt2W_scale), num(d.K_Ax_scale), d.run.stable ? "1" : "0",
-                   num(d.run.peak_error_after_event_rad_s), num(d.run.recovery_time_s),
-                   num(d.run.rms_error_after_event_rad_s), num(d.run.max_machine_moment_nm),
-                   d.over_rating ? "1" : "0"});
-    }
-    csv.Commit();
-  }
-  struct Group {
-    int n = 0, stable = 0, saturated = 0;
-    double worst_peak = 0, worst_recovery = 0, worst_rms = 0, max_moment = 0;
-  };
-  std::vector<std::pair<std::string, Group>> groups;
-  for (const auto& d : result) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == d.group; });
-    if (it == groups.end()) {
-      groups.push_back({d.group, {}});
-      it = groups.end() - 1;
-    }
-    Group& g = it->second;
-    ++g.n;
-    g.stable += d.run.stable ? 1 : 0;
-    g.saturated += d.over_rating ? 1 : 0;
-    g.worst_peak = std::max(g.worst_peak, d.run.peak_error_after_event_rad_s);
-    g.worst_recovery = std::max(g.worst_recovery, d.run.recovery_time_s);
-    g.worst_rms = std::max(g.worst_rms, d.run.rms_error_after_event_rad_s);
-    g.max_moment = std::max(g.max_moment, d.run.max_machine_moment_nm);
-  }
+  if (!o.csv.empty()) WriteUncertaintyCsv(o.csv, result);
+  const scenario::UncertaintySummary s = scenario::SummarizeParameterUncertainty(result, draws);
   if (o.json) {
     nlohmann::json j = {{"scenario", "param-uncertainty"},
                         {"controller", control::ToString(run.controller)},
                         {"seed", run.seed},
                         {"draws_per_group", draws}};
-    for (const auto& [name, g] : groups) {
-      j["groups"][name] = {{"runs", g.n},
-                           {"stable", g.stable},
-                           {"over_rating", g.saturated},
-                           {"worst_peak_error_after_event_rad_s", g.worst_peak},
-                           {"worst_recovery_time_s", g.worst_recovery},
-                           {"worst_rms_error_after_event_rad_s", g.worst_rms},
-                           {"max_machine_moment_nm", g.max_moment}};
+    for (const auto& g : s.groups) {
+      j["groups"][g.group] = {{"runs", g.runs},
+                              {"stable", g.stable},
+                              {"over_rating", g.over_rating},
+                              {"worst_peak_error_after_event_rad_s", g.worst_peak_error_after_event_rad_s},
+                              {"worst_recovery_time_s", g.worst_recovery_time_s},
+                              {"worst_rms_error_after_event_rad_s", g.worst_rms_error_after_event_rad_s},
+                              {"max_machine_moment_nm", g.max_machine_moment_nm}};
     }
     std::cout << SummaryJsonText(j) << "\n";
   } else {
-    std::printf("parameter uncertainty (S1 per draw), controller %s, seed %llu: factors 0.5-1.5, %d draws per group\n",
-                control::ToString(run.controller), static_cast<unsigned long long>(run.seed), draws);
-    std::printf("  %-8s %5s %7s %11s %12s %12s %13s %10s\n", "group", "runs", "stable", "over rating", "peak e rad/s",
-                "recovery s", "RMS e rad/s", "max M_M");
-    for (const auto& [name, g] : groups) {
-      std::printf("  %-8s %5d %7d %11d %12.3f %12.3f %13.4f %10.1f\n", name.c_str(), g.n, g.stable, g.saturated,
-                  g.worst_peak, g.worst_recovery, g.worst_rms, g.max_moment);
-    }
-    std::printf(
-        "  (worst case over each group's draws; no moment limits in this study, runs above the\n"
-        "   %.0f N·m machine rating are counted as over rating)\n",
-        setup.limits.machine_moment_nm);
+    PrintUncertainty(s, run, draws, setup.limits.machine_moment_nm);
   }
-  const bool interrupted =
-      static_cast<int>(result.size()) < 1 + 3 * draws || (!result.empty() && result.back().run.interrupted);
-  if (interrupted && !o.json)
-    std::printf("  INTERRUPTED                 %zu of %d runs done\n", result.size(), 1 + 3 * draws);
-  return interrupted ? kExitInterrupted : 0;
+  return s.interrupted ? kExitInterrupted : 0;
 }
 
 }  // namespace

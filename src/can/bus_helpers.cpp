@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The helpers of bus_impl.hpp that the transports share: the classic-frame check, the
-// monotonic sleep and the readable-or-deadline wait.
+// The helpers of bus_impl.hpp that the transports share: the classic-frame check and the
+// readable-or-deadline wait; and the public monotonic sleep (can_bus.hpp) they pace with.
 #include "bus_impl.hpp"
 #include "velbench/core/errno_text.hpp"
 
@@ -36,16 +36,6 @@ std::string CheckClassicFrame(const can_frame& frame) {
   return {};
 }
 
-void SleepUntil(double until_s) {
-  timespec ts{};
-  const double whole = std::floor(until_s);
-  ts.tv_sec = static_cast<time_t>(whole);
-  ts.tv_nsec = static_cast<long>((until_s - whole) * 1e9);
-  if (ts.tv_nsec >= 1000000000L) ts.tv_nsec = 999999999L;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
 // Waits until `fd` is readable or CLOCK_MONOTONIC passes `deadline_s`; false on timeout.
 bool WaitReadable(const std::string& url, int fd, double deadline_s) {
   for (;;) {
@@ -62,3 +52,17 @@ bool WaitReadable(const std::string& url, int fd, double deadline_s) {
 }
 
 }  // namespace velbench::can::detail
+
+namespace velbench::can {
+
+void SleepUntil(double until_s) {
+  timespec ts{};
+  const double whole = std::floor(until_s);
+  ts.tv_sec = static_cast<time_t>(whole);
+  ts.tv_nsec = static_cast<long>((until_s - whole) * 1e9);
+  if (ts.tv_nsec >= 1000000000L) ts.tv_nsec = 999999999L;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace velbench::can

@@ -23,9 +23,6 @@ std::unique_ptr<CanBus> OpenLogBus(const std::string& url, std::string_view rest
 /// The reason Send refuses a frame (len > 8, bad id), or empty when it is classic CAN.
 std::string CheckClassicFrame(const can_frame& frame);
 
-/// Sleeps until CLOCK_MONOTONIC reaches `until_s` (absolute, MonotonicSeconds()).
-void SleepUntil(double until_s);
-
 /// Waits until `fd` is readable or CLOCK_MONOTONIC passes `deadline_s`; false on timeout.
 /// Throws CanBusError (naming `url`) if poll fails.
 bool WaitReadable(const std::string& url, int fd, double deadline_s);

@@ -52,6 +52,16 @@ void SleepUntilNs(std::int64_t deadline_ns) {
 
 }  // namespace
 
+bool KeepOtherThreadsOffCpu(int cpu) {
+  cpu_set_t others;
+  CPU_ZERO(&others);
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  for (int i = 0; i < n; ++i) {
+    if (i != cpu) CPU_SET(i, &others);
+  }
+  return CPU_COUNT(&others) == 0 || sched_setaffinity(0, sizeof others, &others) == 0;
+}
+
 const char* ToString(ExitReason reason) {
   switch (reason) {
     case ExitReason::kNotFinished:

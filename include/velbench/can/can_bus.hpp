@@ -91,6 +91,10 @@ bool SocketCanAvailable(std::string* why = nullptr);
 
 /// CLOCK_MONOTONIC in seconds: the clock of TimedFrame::time_s on live buses.
 double MonotonicSeconds();
+/// Sleeps until CLOCK_MONOTONIC reaches `until_s` (absolute, as MonotonicSeconds() counts; a
+/// time already past returns at once; a signal does not cut it short). The pacing of every
+/// sender on the wall clock: the log bus, `velbench ecu-sim`.
+void SleepUntil(double until_s);
 
 /// io::CanFrame -> can_frame. Throws std::invalid_argument for a frame that classic CAN cannot
 /// carry (len > 8, id beyond 11/29 bits).
