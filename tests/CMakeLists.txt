@@ -22,6 +22,8 @@ target_link_libraries(io_test PRIVATE velbench_daemon)  # config_validation_test
 velbench_unit_test(vehicle_test unit/battery_test.cpp unit/vehicle_blocks_test.cpp)
 velbench_unit_test(controller_registry_test unit/controller_registry_test.cpp)
 target_link_libraries(controller_registry_test PRIVATE velbench_daemon velbench_lcmtypes)  # BenchCore, controller_status_t
+velbench_unit_test(controller_registry_test unit/controller_registry_test.cpp)
+target_link_libraries(controller_registry_test PRIVATE velbench_daemon velbench_lcmtypes)  # BenchCore, controller_status_t
 
 # Integration tests: closed loops in lockstep time and the CLI as a separate process.
 add_executable(integration_test integration/single_wheel_loop_test.cpp integration/cli_analyze_test.cpp

@@ -19,8 +19,6 @@
 namespace velbench::app {
 namespace {
 
-using control::ControllerKind;
-
 std::string Poles(const Eigen::VectorXcd& p) {
   std::ostringstream os;
   os.precision(5);
@@ -76,18 +74,15 @@ nlohmann::json ReportJson(const control::FrequencyReport& r) {
 }
 
 nlohmann::json GainsJson(const control::LoopController& c) {
-  switch (c.kind) {
-    case ControllerKind::kPi:
-      return {{"kp", c.pi.kp}, {"ki", c.pi.ki}};
-    case ControllerKind::kLq:
-      return {{"K", ToJson(Eigen::MatrixXd(c.lq.K))}, {"L", ToJson(Eigen::MatrixXd(c.lq.L))}, {"F", c.lq.F}};
-    case ControllerKind::kLqi: {
-      Eigen::MatrixXd k(1, 6);
-      k << c.lqi.K_x, c.lqi.K_xi;
-      return {{"K", ToJson(Eigen::MatrixXd(k))}, {"L", ToJson(Eigen::MatrixXd(c.lqi.L))}, {"F", c.lqi.F}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const control::NamedGain& g : c.forms->Gains(c)) {
+    if (g.value.size() == 1) {
+      j[g.name] = g.value(0, 0);
+    } else {
+      j[g.name] = ToJson(g.value);
     }
   }
-  return {};
+  return j;
 }
 
 nlohmann::json AnalysisJson(const loop::BenchConfig& cfg, const control::BenchControllers& ctl,

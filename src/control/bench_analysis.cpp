@@ -11,21 +11,26 @@ bool BenchAnalysis::all_stable() const {
   return true;
 }
 
+ControllerAnalysis AnalyzeController(const PlantModel& plant, const ControllerEntry& entry,
+                                     const BenchControllers& controllers, const LoopDelays& delays) {
+  ControllerAnalysis c;
+  c.kind = entry.kind;
+  c.gains = entry.speed_loop(controllers);
+  c.closed_loop_poles = DelayFreeClosedLoopPoles(plant, c.gains);
+  c.ideal = AnalyzeFrequency(plant, c.gains, LoopDelays::Ideal());
+  c.with_delays = AnalyzeFrequency(plant, c.gains, delays);
+  c.spectral_abscissa = ClosedLoopSpectralAbscissa(plant, c.gains, delays);
+  c.stable = c.spectral_abscissa < 0.0;
+  c.max_stable_Tm_s = MaxStableMeasurementDelay(plant, c.gains, delays);
+  return c;
+}
+
 BenchAnalysis AnalyzeBench(const PlantModel& plant, const BenchControllers& controllers, const LoopDelays& delays) {
   BenchAnalysis a;
   a.plant_poles = SortedEigenvalues(plant.A);
   a.delays = delays;
-  for (ControllerKind kind : {ControllerKind::kPi, ControllerKind::kLq, ControllerKind::kLqi}) {
-    ControllerAnalysis c;
-    c.kind = kind;
-    c.gains = controllers.Loop(kind);
-    c.closed_loop_poles = DelayFreeClosedLoopPoles(plant, c.gains);
-    c.ideal = AnalyzeFrequency(plant, c.gains, LoopDelays::Ideal());
-    c.with_delays = AnalyzeFrequency(plant, c.gains, delays);
-    c.spectral_abscissa = ClosedLoopSpectralAbscissa(plant, c.gains, delays);
-    c.stable = c.spectral_abscissa < 0.0;
-    c.max_stable_Tm_s = MaxStableMeasurementDelay(plant, c.gains, delays);
-    a.controllers.push_back(c);
+  for (const ControllerEntry& entry : ControllerRegistry()) {
+    if (entry.in_analyze_report) a.controllers.push_back(AnalyzeController(plant, entry, controllers, delays));
   }
   return a;
 }

@@ -17,12 +17,7 @@ using cd = std::complex<double>;
 constexpr cd kJ(0.0, 1.0);
 
 // SISO state space with a direct term, for composing the closed loop.
-struct Siso {
-  Eigen::MatrixXd A;
-  Eigen::VectorXd B;
-  Eigen::RowVectorXd C;
-  double D = 0.0;
-};
+using Siso = SisoStateSpace;
 
 // second(first(u)).
 Siso Series(const Siso& first, const Siso& second) {
@@ -61,34 +56,102 @@ Siso PadeDelay(double delay_s, double max_section_s) {
   return out;
 }
 
-// Controller as a SISO system from y_meas to u (reference zero), closed around its own observer.
-Siso FeedbackController(const LoopController& c) {
-  const PlantModel& m = c.model;
-  Siso k;
-  switch (c.kind) {
-    case ControllerKind::kPi:  // xi' = -y, u = ki xi - kp y
-      k.A = Eigen::MatrixXd::Zero(1, 1);
-      k.B = Eigen::VectorXd::Constant(1, -1.0);
-      k.C = Eigen::RowVectorXd::Constant(1, c.pi.ki);
-      k.D = -c.pi.kp;
-      return k;
-    case ControllerKind::kLq:
-      k.A = m.A - c.lq.L * m.C - m.B1 * c.lq.K;
-      k.B = c.lq.L;
-      k.C = -c.lq.K;
-      return k;
-    case ControllerKind::kLqi: {
-      k.A = Eigen::MatrixXd::Zero(6, 6);
-      k.A.topLeftCorner<5, 5>() = m.A - c.lqi.L * m.C - m.B1 * c.lqi.K_x;
-      k.A.block<5, 1>(0, 5) = -m.B1 * c.lqi.K_xi;
-      k.B.resize(6);
-      k.B << c.lqi.L, 1.0;
-      k.C.resize(6);
-      k.C << -c.lqi.K_x, -c.lqi.K_xi;
-      return k;
-    }
+// --- The forms of the three speed controllers of ch. 4.3.2 (ch4a §5.2) ----------------------
+
+// u = k_p e + k_i int(e), e = w_ref - y.
+class PiForms final : public ControllerForms {
+ public:
+  Siso Feedback(const LoopController& c) const override {  // xi' = -y, u = ki xi - kp y
+    Siso k;
+    k.A = Eigen::MatrixXd::Zero(1, 1);
+    k.B = Eigen::VectorXd::Constant(1, -1.0);
+    k.C = Eigen::RowVectorXd::Constant(1, c.pi.ki);
+    k.D = -c.pi.kp;
+    return k;
   }
-  throw std::logic_error("unknown controller kind");
+  std::optional<ObserverGains> Observer(const LoopController& /*c*/) const override { return std::nullopt; }
+  cd FeedbackPart(const LoopController& c, const cd& s, const cd& /*observer_y*/) const override {
+    return c.pi.kp + c.pi.ki / s;
+  }
+  cd LoopGain(const LoopController& c, const cd& s, const cd& g, const cd& /*observer_y*/,
+              const cd& /*observer_u*/) const override {
+    return g * (c.pi.kp + c.pi.ki / s);
+  }
+  cd Forward(const LoopController& c, const cd& s) const override { return c.pi.kp + c.pi.ki / s; }
+  std::vector<NamedGain> Gains(const LoopController& c) const override {
+    return {{"kp", Eigen::MatrixXd::Constant(1, 1, c.pi.kp)}, {"ki", Eigen::MatrixXd::Constant(1, 1, c.pi.ki)}};
+  }
+};
+
+// u = -K x_hat + F w_ref.
+class LqForms final : public ControllerForms {
+ public:
+  Siso Feedback(const LoopController& c) const override {
+    const PlantModel& m = c.model;
+    Siso k;
+    k.A = m.A - c.lq.L * m.C - m.B1 * c.lq.K;
+    k.B = c.lq.L;
+    k.C = -c.lq.K;
+    return k;
+  }
+  std::optional<ObserverGains> Observer(const LoopController& c) const override {
+    return ObserverGains{c.lq.K, c.lq.L};
+  }
+  cd FeedbackPart(const LoopController& /*c*/, const cd& /*s*/, const cd& observer_y) const override {
+    return observer_y;
+  }
+  cd LoopGain(const LoopController& /*c*/, const cd& /*s*/, const cd& g, const cd& observer_y,
+              const cd& observer_u) const override {
+    return observer_y * g + observer_u;
+  }
+  cd Forward(const LoopController& c, const cd& /*s*/) const override { return c.lq.F; }
+  std::vector<NamedGain> Gains(const LoopController& c) const override {
+    return {
+        {"K", Eigen::MatrixXd(c.lq.K)}, {"L", Eigen::MatrixXd(c.lq.L)}, {"F", Eigen::MatrixXd::Constant(1, 1, c.lq.F)}};
+  }
+};
+
+// u = -K_x x_hat - K_xi xi + F w_ref, xi' = y - w_ref.
+class LqiForms final : public ControllerForms {
+ public:
+  Siso Feedback(const LoopController& c) const override {
+    const PlantModel& m = c.model;
+    Siso k;
+    k.A = Eigen::MatrixXd::Zero(6, 6);
+    k.A.topLeftCorner<5, 5>() = m.A - c.lqi.L * m.C - m.B1 * c.lqi.K_x;
+    k.A.block<5, 1>(0, 5) = -m.B1 * c.lqi.K_xi;
+    k.B.resize(6);
+    k.B << c.lqi.L, 1.0;
+    k.C.resize(6);
+    k.C << -c.lqi.K_x, -c.lqi.K_xi;
+    return k;
+  }
+  std::optional<ObserverGains> Observer(const LoopController& c) const override {
+    return ObserverGains{c.lqi.K_x, c.lqi.L};
+  }
+  cd FeedbackPart(const LoopController& c, const cd& s, const cd& observer_y) const override {
+    return observer_y + c.lqi.K_xi / s;
+  }
+  cd LoopGain(const LoopController& c, const cd& s, const cd& g, const cd& observer_y,
+              const cd& observer_u) const override {
+    return observer_y * g + observer_u + c.lqi.K_xi / s * g;
+  }
+  cd Forward(const LoopController& c, const cd& s) const override { return c.lqi.F + c.lqi.K_xi / s; }
+  std::vector<NamedGain> Gains(const LoopController& c) const override {
+    Eigen::MatrixXd k(1, 6);
+    k << c.lqi.K_x, c.lqi.K_xi;
+    return {{"K", k}, {"L", Eigen::MatrixXd(c.lqi.L)}, {"F", Eigen::MatrixXd::Constant(1, 1, c.lqi.F)}};
+  }
+};
+
+const PiForms kPiForms;
+const LqForms kLqForms;
+const LqiForms kLqiForms;
+
+const ControllerForms& FormsOf(const LoopController& c) {
+  if (c.forms == nullptr)
+    throw std::invalid_argument("loop analysis: a LoopController without forms (use its factory)");
+  return *c.forms;
 }
 
 // Bisection on log(omega) for a sign change of f between a and b.
@@ -123,6 +186,32 @@ double Maximise(const std::function<double(double)>& g, double a, double b) {
 
 }  // namespace
 
+LoopController LoopController::Pi(const PiGains& g) {
+  LoopController c;
+  c.kind = AxleControllerKind::kPi;
+  c.pi = g;
+  c.forms = &kPiForms;
+  return c;
+}
+
+LoopController LoopController::Lq(const LqDesign& d, const PlantModel& m) {
+  LoopController c;
+  c.kind = AxleControllerKind::kLq;
+  c.lq = d;
+  c.model = m;
+  c.forms = &kLqForms;
+  return c;
+}
+
+LoopController LoopController::Lqi(const LqiDesign& d, const PlantModel& m) {
+  LoopController c;
+  c.kind = AxleControllerKind::kLqi;
+  c.lqi = d;
+  c.model = m;
+  c.forms = &kLqiForms;
+  return c;
+}
+
 cd LoopFrequencyResponse::Residues::operator()(cd s) const {
   cd sum = 0.0;
   for (Eigen::Index i = 0; i < poles.size(); ++i) sum += residues(i) / (s - poles(i));
@@ -147,13 +236,11 @@ LoopFrequencyResponse::LoopFrequencyResponse(const PlantModel& plant, const Loop
     : controller_(controller), delays_(delays) {
   plant_ = Decompose(plant.A, plant.B1, plant.C);
   const PlantModel& model = controller.model;  // the observer's model
-  if (controller.kind != ControllerKind::kPi) {
-    const RowVector5d k = controller.kind == ControllerKind::kLq ? controller.lq.K : controller.lqi.K_x;
-    const Vector5d l = controller.kind == ControllerKind::kLq ? controller.lq.L : controller.lqi.L;
-    const Matrix5d a_obs = model.A - l * model.C;
-    observer_y_ = Decompose(a_obs, l, k);
-    observer_u_ = Decompose(a_obs, model.B1, k);
-    open_observer_y_ = Decompose(model.A, l, k);
+  if (const std::optional<ObserverGains> o = FormsOf(controller).Observer(controller)) {
+    const Matrix5d a_obs = model.A - o->L * model.C;
+    observer_y_ = Decompose(a_obs, o->L, o->K);
+    observer_u_ = Decompose(a_obs, model.B1, o->K);
+    open_observer_y_ = Decompose(model.A, o->L, o->K);
   }
 }
 
@@ -167,60 +254,25 @@ cd LoopFrequencyResponse::Actuator(double omega) const {
 
 cd LoopFrequencyResponse::FeedbackPart(double omega) const {
   const cd s = kJ * omega;
-  switch (controller_.kind) {
-    case ControllerKind::kPi:
-      return controller_.pi.kp + controller_.pi.ki / s;
-    case ControllerKind::kLq:
-      return observer_y_(s);
-    case ControllerKind::kLqi:
-      return observer_y_(s) + controller_.lqi.K_xi / s;
-  }
-  return 0.0;
+  return controller_.forms->FeedbackPart(controller_, s, observer_y_(s));
 }
 
 cd LoopFrequencyResponse::LoopGain(double omega) const {
   const cd s = kJ * omega;
   const cd measurement = delays_.ideal ? cd(1.0) : std::exp(-s * delays_.T_m_s);
   const cd g = Plant(omega) * Actuator(omega) * measurement;
-  switch (controller_.kind) {
-    case ControllerKind::kPi:
-      return g * (controller_.pi.kp + controller_.pi.ki / s);
-    case ControllerKind::kLq:
-      return observer_y_(s) * g + observer_u_(s);
-    case ControllerKind::kLqi:
-      return observer_y_(s) * g + observer_u_(s) + controller_.lqi.K_xi / s * g;
-  }
-  return 0.0;
+  return controller_.forms->LoopGain(controller_, s, g, observer_y_(s), observer_u_(s));
 }
 
 cd LoopFrequencyResponse::ReferenceToSpeed(double omega) const {
   const cd s = kJ * omega;
-  cd forward = 0.0;
-  switch (controller_.kind) {
-    case ControllerKind::kPi:
-      forward = controller_.pi.kp + controller_.pi.ki / s;
-      break;
-    case ControllerKind::kLq:
-      forward = controller_.lq.F;
-      break;
-    case ControllerKind::kLqi:
-      forward = controller_.lqi.F + controller_.lqi.K_xi / s;
-      break;
-  }
+  const cd forward = controller_.forms->Forward(controller_, s);
   return Plant(omega) * Actuator(omega) * forward / (1.0 + LoopGain(omega));
 }
 
 cd LoopFrequencyResponse::NoiseToMomentPrinted(double omega) const {
   const cd s = kJ * omega;
-  switch (controller_.kind) {
-    case ControllerKind::kPi:
-      return -Actuator(omega) * (controller_.pi.kp + controller_.pi.ki / s);
-    case ControllerKind::kLq:
-      return -Actuator(omega) * open_observer_y_(s);
-    case ControllerKind::kLqi:
-      return -Actuator(omega) * (open_observer_y_(s) + controller_.lqi.K_xi / s);
-  }
-  return 0.0;
+  return -Actuator(omega) * controller_.forms->FeedbackPart(controller_, s, open_observer_y_(s));
 }
 
 cd LoopFrequencyResponse::NoiseToMoment(double omega) const {
@@ -319,7 +371,7 @@ Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant_model, const LoopContro
     path = Series(Series(Series(PadeDelay(delays.T_d_s, pade_section_s), lag), plant),
                   PadeDelay(delays.T_m_s, pade_section_s));
   }
-  const Siso k = FeedbackController(controller);
+  const Siso k = FormsOf(controller).Feedback(controller);
   // x_g' = A_g x_g + B_g u, y = C_g x_g (D_g = 0: the plant is strictly proper);
   // u = C_k x_k + D_k y, x_k' = A_k x_k + B_k y.
   const Eigen::Index ng = path.A.rows(), nk = k.A.rows();

@@ -4,10 +4,11 @@
 // with its own observer and integrator) and, for LQI*, the driving-moment loop of eq. 4.30.
 // The two loops act on different actuators (speed loops -> loading machines, moment loop ->
 // powertrain moment request) and interact only through the plant (spec ch4b §3.3). Without the
-// moment loop the powertrain gets the reference drive moment unchanged.
+// moment loop the powertrain gets the reference drive moment unchanged. Which loops a kind runs
+// is its row in the controller registry (controller_registry.hpp).
 //
 // Usage:
-//   AxleController ctl(AxleControllerKind::kLqiStar, gains, limits, 1e-4);
+//   AxleController ctl(AxleControllerKind::kLqiStar, gains, limits, moment, 1e-4);
 //   AxleCommands cmd = ctl.Update(refs, omega_meas, hub_moment_sum_nm);
 
 #include <array>
@@ -17,20 +18,12 @@
 
 #include "velbench/bench/safety_monitor.hpp"
 #include "velbench/control/bench_controllers.hpp"
+#include "velbench/control/controller_kind.hpp"
+#include "velbench/control/controller_registry.hpp"
 #include "velbench/control/moment_controller.hpp"
 #include "velbench/control/speed_controllers.hpp"
 
 namespace velbench::control {
-
-enum class AxleControllerKind { kPi, kLq, kLqi, kLqiStar };
-const char* ToString(AxleControllerKind kind);
-/// "PI", "LQ", "LQI", "LQI*" (case-insensitive; "LQISTAR" too). Throws std::invalid_argument.
-AxleControllerKind ParseAxleControllerKind(const std::string& name);
-
-struct AxleLimits {
-  double machine_moment_nm = 2500.0;  ///< loading machines, Table 4.1 nominal
-  double drive_moment_nm = 2100.0;    ///< powertrain at the differential output: 210 N·m x ig iD
-};
 
 struct AxleReferences {
   std::array<double, 2> omega_ref_rad_s{0.0, 0.0};

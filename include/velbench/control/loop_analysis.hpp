@@ -12,6 +12,9 @@
 // `pade_section_s` (0.25 ms: phase error below 1e-4 rad up to 2000 rad/s), cross-checked in the
 // tests against the Nyquist margins.
 //
+// Each controller structure brings its terms of these forms as a `ControllerForms` (PI, LQ and LQI
+// are in loop_analysis.cpp); the analysis itself is written once, for any of them.
+//
 // Usage:
 //   LoopController pi = LoopController::Pi(PiGains{});
 //   FrequencyReport r = AnalyzeFrequency(plant, pi, LoopDelays{});   // r.Ms, r.gain_margin_db ...
@@ -21,8 +24,10 @@
 #include <Eigen/Core>
 #include <complex>
 #include <limits>
+#include <optional>
 #include <vector>
 
+#include "velbench/control/controller_kind.hpp"
 #include "velbench/control/design.hpp"
 #include "velbench/control/speed_controllers.hpp"
 
@@ -36,34 +41,64 @@ struct LoopDelays {
   static LoopDelays Ideal() { return {1800.0, 0.0, 0.0, true}; }
 };
 
+struct LoopController;
+
+/// A single-input single-output state space (x' = A x + B v, w = C x + D v).
+struct SisoStateSpace {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd B;
+  Eigen::RowVectorXd C;
+  double D = 0.0;
+};
+
+/// The observer inside a controller: u gets -K x_hat, x_hat' = A x_hat + B1 u + L (y - C x_hat).
+struct ObserverGains {
+  RowVector5d K;
+  Vector5d L;
+};
+
+/// One gain as `velbench analyze --json` prints it: a 1x1 value is a number, others a list.
+struct NamedGain {
+  const char* name;
+  Eigen::MatrixXd value;
+};
+
+/// The terms one controller structure contributes to the loop forms above, at s = j omega. The
+/// observer transfer functions come in evaluated (0 without an observer):
+///   observer_y = K (sI - A + LC)^-1 L,  observer_u = K (sI - A + LC)^-1 B1   (on c.model).
+class ControllerForms {
+ public:
+  using Complex = std::complex<double>;
+  virtual ~ControllerForms() = default;
+  /// The controller from y to u (reference zero), closed around its own observer.
+  virtual SisoStateSpace Feedback(const LoopController& c) const = 0;
+  /// The observer whose transfer functions the terms below use; nullopt: none (PI).
+  virtual std::optional<ObserverGains> Observer(const LoopController& c) const = 0;
+  /// The y -> u part ("controller's y -> u numerator"). The printed noise forms of eq. 4.27-4.29
+  /// pass the open observer K (sI - A)^-1 L as `observer_y`.
+  virtual Complex FeedbackPart(const LoopController& c, const Complex& s, const Complex& observer_y) const = 0;
+  /// H, with g = P G_d e^(-s T_m).
+  virtual Complex LoopGain(const LoopController& c, const Complex& s, const Complex& g, const Complex& observer_y,
+                           const Complex& observer_u) const = 0;
+  /// The reference -> u part: T = P G_d Forward / (1 + H).
+  virtual Complex Forward(const LoopController& c, const Complex& s) const = 0;
+  /// The gains, as `velbench analyze --json` prints them.
+  virtual std::vector<NamedGain> Gains(const LoopController& c) const = 0;
+};
+
 /// The continuous controller whose loop is analysed. `model` is the plant model inside the
 /// controller (its observer): the one it was designed on, which need not be the true plant.
+/// `forms` says how its gains enter the loop; the factories below set it.
 struct LoopController {
-  ControllerKind kind = ControllerKind::kPi;
+  AxleControllerKind kind = AxleControllerKind::kPi;  ///< the speed-loop structure (LQI* runs LQI's)
   PiGains pi;
   LqDesign lq;
   LqiDesign lqi;
   PlantModel model{};
-  static LoopController Pi(const PiGains& g) {
-    LoopController c;
-    c.kind = ControllerKind::kPi;
-    c.pi = g;
-    return c;
-  }
-  static LoopController Lq(const LqDesign& d, const PlantModel& m) {
-    LoopController c;
-    c.kind = ControllerKind::kLq;
-    c.lq = d;
-    c.model = m;
-    return c;
-  }
-  static LoopController Lqi(const LqiDesign& d, const PlantModel& m) {
-    LoopController c;
-    c.kind = ControllerKind::kLqi;
-    c.lqi = d;
-    c.model = m;
-    return c;
-  }
+  const ControllerForms* forms = nullptr;
+  static LoopController Pi(const PiGains& g);
+  static LoopController Lq(const LqDesign& d, const PlantModel& m);
+  static LoopController Lqi(const LqiDesign& d, const PlantModel& m);
 };
 
 struct Crossing {

@@ -29,6 +29,9 @@
 
 namespace velbench::control {
 
+/// The three speed-loop structures of ch. 4.3.2 by name, for code that builds one speed controller
+/// by hand (the single-wheel tests). The bench's controllers are AxleControllerKind: the
+/// controller registry (controller_registry.hpp); a new controller does not extend this enum.
 enum class ControllerKind { kPi, kLq, kLqi };
 const char* ToString(ControllerKind kind);
 /// Parses "PI", "LQ", "LQI" (case-insensitive); throws std::invalid_argument otherwise.
@@ -45,7 +48,6 @@ class SpeedController {
   /// One step: returns the (limited) moment reference u[k] from w_ref[k] and y[k].
   virtual double Update(double omega_ref_rad_s, double omega_meas_rad_s) = 0;
   virtual void Reset() = 0;
-  virtual ControllerKind kind() const = 0;
   /// For status telemetry: the integrator (PI: int e dt, LQI: xi; LQ: 0), rad.
   virtual double integrator_state() const { return 0.0; }
   /// For status telemetry: the observer's machine speed (PI has none: the measurement), rad/s.
@@ -57,7 +59,6 @@ class PiSpeedController final : public SpeedController {
   PiSpeedController(const PiGains& gains, double step_s, MomentLimit limit = {});
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { integral_ = 0.0; }
-  ControllerKind kind() const override { return ControllerKind::kPi; }
   double integrator_state() const override { return integral_; }
   double observed_machine_speed_rad_s() const override { return last_meas_; }
 
@@ -88,7 +89,6 @@ class LqSpeedController final : public SpeedController {
   LqSpeedController(const PlantModel& model, const LqDesign& design, double step_s, MomentLimit limit = {});
   double Update(double omega_ref_rad_s, double omega_meas_rad_s) override;
   void Reset() override { observer_.Reset(); }
-  ControllerKind kind() const override { return ControllerKind::kLq; }
   double observed_machine_speed_rad_s() const override { return observer_.estimate()[0]; }
   const Vector5d& estimate() const { return observer_.estimate(); }
 
@@ -106,7 +106,6 @@ class LqiSpeedController final : public SpeedController {
     observer_.Reset();
     xi_ = 0.0;
   }
-  ControllerKind kind() const override { return ControllerKind::kLqi; }
   double integrator_state() const override { return xi_; }
   double observed_machine_speed_rad_s() const override { return observer_.estimate()[0]; }
   const Vector5d& estimate() const { return observer_.estimate(); }
