@@ -159,6 +159,7 @@ set_tests_properties(narx_numpy_reference PROPERTIES LABELS integration SKIP_RET
 # Everything the unit label needs, so the sanitizer build compiles only that (scripts/test.sh).
 add_custom_target(velbench_unit_tests)
 add_dependencies(velbench_unit_tests bench_loop_test bench_test can_io_test canbus_test control_test core_test daemon_core_test fit_test io_test lcm_test narx_test rt_test vehicle_test)
+add_dependencies(velbench_unit_tests controller_registry_test)
 
 # Roller dynamometer (ch. 3, issue 8): LuGre closed form vs distributed, spec §9 values, roller
 # corrections, restraint traction limit, roller-dyno runs on NEDC and WLTC class 2 (3 phases).
