@@ -66,9 +66,10 @@ std::vector<double> SimulateCoastdown(const RoadLoadCoefficients& f, double mass
   return v;
 }
 
-CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  CoastdownFitSummary out;
+namespace {
+
+// The test mass and rotational mass factor: the options over the log's metadata, checked.
+void ResolveMass(const CoastdownLog& log, const CoastdownFitOptions& options, CoastdownFitSummary& out) {
   const std::optional<double> mass = options.mass_kg ? options.mass_kg : log.mass_kg;
   const std::optional<double> lambda =
       options.rotational_mass_factor ? options.rotational_mass_factor : log.rotational_mass_factor;
@@ -83,10 +84,9 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
   if (!(*lambda >= 1.0)) throw IdentificationError(log.source + ": rotational_mass_factor must be >= 1 (eq. 2.5)");
   out.mass_kg = *mass;
   out.rotational_mass_factor = *lambda;
-  const double m_eff = *mass * *lambda;
-  const std::size_t n = log.size();
-  const double h = log.step_s;
+}
 
+void CheckSpeedRange(const CoastdownLog& log, const CoastdownFitOptions& options) {
   const auto [v_lo, v_hi] = std::minmax_element(log.speed_m_s.begin(), log.speed_m_s.end());
   if (!(*v_lo > 0.0)) {
     throw IdentificationError(log.source + ": the speed reaches " + std::to_string(*v_lo) +
@@ -100,8 +100,17 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
                               " m/s is too narrow (ratio < " + std::to_string(options.min_speed_ratio) +
                               ") to separate F0, F1 and F2");
   }
+}
 
-  // Regression start: -m_eff dv/dt on [1, v, v²].
+// Regression start: -m_eff dv/dt on [1, v, v²], and the mean |F| of the differenced samples.
+struct RegressionStart {
+  Eigen::Vector3d coefficients;
+  double mean_force_n = 0.0;
+};
+
+RegressionStart Regress(const CoastdownLog& log, double m_eff) {
+  const std::size_t n = log.size();
+  const double h = log.step_s;
   const auto half = static_cast<std::size_t>(std::max(1.0, std::round(kDifferenceHalfWindow_s / h)));
   if (n < 2 * half + 10) throw IdentificationError(log.source + ": log too short for a coast-down fit");
   const std::size_t rows = n - 2 * half;
@@ -114,13 +123,57 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
     b[static_cast<Eigen::Index>(r)] =
         -m_eff * (log.speed_m_s[k + half] - log.speed_m_s[k - half]) / (2.0 * static_cast<double>(half) * h);
   }
-  const Eigen::Vector3d reg = a.colPivHouseholderQr().solve(b);
+  return {a.colPivHouseholderQr().solve(b), b.mean()};
+}
+
+void ReportParameters(const Eigen::Vector3d& reg, CoastdownFitSummary& out) {
+  const double value[3] = {out.coefficients.F0_n, out.coefficients.F1_n_per_m_s, out.coefficients.F2_n_per_m2_s2};
+  const char* names[3] = {"F0", "F1", "F2"};
+  const char* units[3] = {"N", "N·s/m", "N·s²/m²"};
+  for (int i = 0; i < 3; ++i) {
+    out.parameters.push_back({names[i], units[i], value[i], std::numeric_limits<double>::quiet_NaN(), reg[i]});
+  }
+}
+
+void EstimateUncertainty(ceres::Problem& problem, std::array<double, 3>& c, const std::array<double, 3>& unit,
+                         double s2, const CoastdownFitOptions& options, CoastdownFitSummary& out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(co);
+  const std::vector<std::pair<const double*, const double*>> pairs = {{c.data(), c.data()}};
+  if (!covariance.Compute(pairs, &problem)) {
+    out.conditioning = RankDeficient("ceres::Covariance, dense SVD");
+    return;
+  }
+  Eigen::Matrix3d cov;
+  covariance.GetCovarianceBlock(c.data(), c.data(), cov.data());  // symmetric: layout irrelevant
+  cov *= s2;
+  for (int i = 0; i < 3; ++i)
+    out.parameters[static_cast<std::size_t>(i)].std_dev =
+        std::sqrt(std::max(cov(i, i), 0.0)) * unit[static_cast<std::size_t>(i)];
+  out.conditioning = JudgeCovariance(cov, out.parameters, options.conditioning);
+}
+
+}  // namespace
+
+CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CoastdownFitSummary out;
+  ResolveMass(log, options, out);
+  const double mass = out.mass_kg, lambda = out.rotational_mass_factor;
+  const double m_eff = mass * lambda;
+  const std::size_t n = log.size();
+  const double h = log.step_s;
+  CheckSpeedRange(log, options);
+
+  const RegressionStart regression = Regress(log, m_eff);
+  const Eigen::Vector3d& reg = regression.coefficients;
   out.regression = {reg[0], reg[1], reg[2]};
 
   double v_mean = 0.0;
   for (double v : log.speed_m_s) v_mean += v;
   v_mean /= static_cast<double>(n);
-  const double f_mean = std::max(std::abs(b.mean()), 1e-9);
+  const double f_mean = std::max(std::abs(regression.mean_force_n), 1e-9);
   const std::array<double, 3> unit = {f_mean, f_mean / v_mean, f_mean / (v_mean * v_mean)};
   std::array<double, 3> c = {reg[0] / unit[0], reg[1] / unit[1], reg[2] / unit[2]};
   double v0 = log.speed_m_s.front();
@@ -138,33 +191,13 @@ CoastdownFitSummary FitCoastdown(const CoastdownLog& log, const CoastdownFitOpti
 
   out.coefficients = {c[0] * unit[0], c[1] * unit[1], c[2] * unit[2]};
   out.initial_speed_m_s = v0;
-  const std::vector<double> pred = SimulateCoastdown(out.coefficients, *mass, *lambda, v0, h, n);
+  const std::vector<double> pred = SimulateCoastdown(out.coefficients, mass, lambda, v0, h, n);
   out.speed = Quality(log.speed_m_s, pred);
   out.noise_estimate_m_s =
       out.speed.rmse * std::sqrt(static_cast<double>(n) / std::max(1.0, static_cast<double>(n) - 4.0));
   const double s2 = out.noise_estimate_m_s * out.noise_estimate_m_s;
-  const double value[3] = {out.coefficients.F0_n, out.coefficients.F1_n_per_m_s, out.coefficients.F2_n_per_m2_s2};
-  const char* names[3] = {"F0", "F1", "F2"};
-  const char* units[3] = {"N", "N·s/m", "N·s²/m²"};
-  for (int i = 0; i < 3; ++i) {
-    out.parameters.push_back({names[i], units[i], value[i], std::numeric_limits<double>::quiet_NaN(), reg[i]});
-  }
-
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(co);
-  const std::vector<std::pair<const double*, const double*>> pairs = {{c.data(), c.data()}};
-  if (covariance.Compute(pairs, &problem)) {
-    Eigen::Matrix3d cov;
-    covariance.GetCovarianceBlock(c.data(), c.data(), cov.data());  // symmetric: layout irrelevant
-    cov *= s2;
-    for (int i = 0; i < 3; ++i)
-      out.parameters[static_cast<std::size_t>(i)].std_dev =
-          std::sqrt(std::max(cov(i, i), 0.0)) * unit[static_cast<std::size_t>(i)];
-    out.conditioning = JudgeCovariance(cov, out.parameters, options.conditioning);
-  } else {
-    out.conditioning = RankDeficient("ceres::Covariance, dense SVD");
-  }
+  ReportParameters(reg, out);
+  EstimateUncertainty(problem, c, unit, s2, options, out);
   out.solver.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -164,15 +164,20 @@ std::vector<std::string> ShippedDriveCycles() {
   return {"wltc_class1", "wltc_class2", kClass2ThreePhase, "wltc_class3a", "wltc_class3b", "nedc"};
 }
 
-DriveCycle LoadDriveCycleCsv(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw DriveCycleError(path, 0, "no such file");
-  if (fs::is_directory(path, ec)) throw DriveCycleError(path, 0, "is a directory, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DriveCycleError(path, 0, "cannot open for reading");
+namespace {
 
-  // Everything is read into locals and only returned once the whole file has passed, so a
-  // caller never sees a half-read cycle.
+// One data row's values in SI units (road: slope in rad, or elevation in m until all speeds are known).
+struct CycleRow {
+  double time_s = 0.0, speed_m_s = 0.0, road = 0.0;
+};
+
+// LoadDriveCycleCsv's state: everything is read into it and only returned once the whole file has
+// passed, so a caller never sees a half-read cycle.
+struct CycleCsvReader {
+  explicit CycleCsvReader(const std::string& file) : path(file) {}
+
+  const std::string& path;
+  int line_no = 0;
   std::vector<std::string_view> header;
   std::string header_line;               // owns the text `header` points into
   std::vector<const ColumnKind*> kinds;  // per header column
@@ -182,127 +187,147 @@ DriveCycle LoadDriveCycleCsv(const std::string& path) {
   std::string prev_time_text;
   int prev_line = 0;
 
-  int line_no = 0;
-  auto error = [&](const std::string& problem) { return DriveCycleError(path, line_no, problem); };
-  SignificantLines lines(in);
-  std::string_view text;
-  while (lines.Next(text)) {
-    line_no = lines.line();
+  [[nodiscard]] DriveCycleError Error(const std::string& problem) const {
+    return DriveCycleError(path, line_no, problem);
+  }
 
-    if (header.empty()) {
-      header_line = std::string(text);
-      header = SplitCells(header_line);
-      double dummy = 0.0;
-      if (ParseNumber(header.front(), dummy)) {
-        throw error(
-            "no header row: the first line is data; expected column names, e.g. time_s,speed_kmh "
-            "(accepted: " +
-            AllAccepted() + ")");
-      }
-      std::vector<std::string_view> unknown;
-      for (std::size_t i = 0; i < header.size(); ++i) {
-        const std::string name = Lower(header[i]);
-        const auto kind =
-            std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnKind& c) { return c.name == name; });
-        kinds.push_back(kind == std::end(kColumns) ? nullptr : kind);
-        if (kind == std::end(kColumns)) {
-          unknown.push_back(header[i]);
-          continue;
-        }
-        int& col = kind->quantity == Quantity::kTime    ? time_col
-                   : kind->quantity == Quantity::kSpeed ? speed_col
-                                                        : road_col;
-        if (col >= 0) {
-          throw error("columns '" + std::string(header[static_cast<std::size_t>(col)]) + "' and '" +
-                      std::string(header[i]) + "' give the same quantity; keep one");
-        }
-        col = static_cast<int>(i);
-      }
-      // Missing time/speed first: an unknown column is most often the misspelt missing one.
-      if (time_col < 0 || speed_col < 0) {
-        const Quantity q = time_col < 0 ? Quantity::kTime : Quantity::kSpeed;
-        throw error(std::string("no ") + (q == Quantity::kTime ? "time" : "speed") + " column; found " +
-                    JoinQuoted(header) + "; accepted: " + Accepted(q));
-      }
-      // Rejected rather than ignored: a misspelt road column would silently mean a level road.
-      if (!unknown.empty()) {
-        throw error("unknown column " + JoinQuoted(unknown) + "; accepted: " + AllAccepted());
-      }
-      continue;
+  void ReadHeader(std::string_view text) {
+    header_line = std::string(text);
+    header = SplitCells(header_line);
+    double dummy = 0.0;
+    if (ParseNumber(header.front(), dummy)) {
+      throw Error(
+          "no header row: the first line is data; expected column names, e.g. time_s,speed_kmh "
+          "(accepted: " +
+          AllAccepted() + ")");
     }
+    std::vector<std::string_view> unknown;
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      const std::string name = Lower(header[i]);
+      const auto kind =
+          std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnKind& c) { return c.name == name; });
+      kinds.push_back(kind == std::end(kColumns) ? nullptr : kind);
+      if (kind == std::end(kColumns)) {
+        unknown.push_back(header[i]);
+        continue;
+      }
+      int& col = kind->quantity == Quantity::kTime    ? time_col
+                 : kind->quantity == Quantity::kSpeed ? speed_col
+                                                      : road_col;
+      if (col >= 0) {
+        throw Error("columns '" + std::string(header[static_cast<std::size_t>(col)]) + "' and '" +
+                    std::string(header[i]) + "' give the same quantity; keep one");
+      }
+      col = static_cast<int>(i);
+    }
+    // Missing time/speed first: an unknown column is most often the misspelt missing one.
+    if (time_col < 0 || speed_col < 0) {
+      const Quantity q = time_col < 0 ? Quantity::kTime : Quantity::kSpeed;
+      throw Error(std::string("no ") + (q == Quantity::kTime ? "time" : "speed") + " column; found " +
+                  JoinQuoted(header) + "; accepted: " + Accepted(q));
+    }
+    // Rejected rather than ignored: a misspelt road column would silently mean a level road.
+    if (!unknown.empty()) throw Error("unknown column " + JoinQuoted(unknown) + "; accepted: " + AllAccepted());
+  }
 
+  // Cell i of a row, already a finite number x, converted and range-checked into `row`.
+  void ReadCell(std::size_t i, std::string_view cell, double x, CycleRow& row) const {
+    const std::string column(header[i]);
+    const ColumnKind& kind = *kinds[i];
+    if (static_cast<int>(i) == time_col) {
+      row.time_s = x * kind.to_si;
+      if (!(std::abs(row.time_s) <= kMaxAbsTraceTime_s)) {
+        throw Error(column + ": " + Shorten(cell) + " is " + FormatShortest(row.time_s) +
+                    " s; times must lie within +-1e9 s (31.7 years)");
+      }
+    } else if (static_cast<int>(i) == speed_col) {
+      if (x < 0.0) throw Error(column + ": " + Shorten(cell) + " is negative; speed must be >= 0");
+      row.speed_m_s = x * kind.to_si;
+      if (!(row.speed_m_s <= kMaxVehicleSpeed_m_s)) {
+        throw Error(column + ": " + Shorten(cell) + " is above 540 km/h (150 m/s), more than a road vehicle drives");
+      }
+    } else if (kind.road == Road::kSlopePct || kind.road == Road::kSlopeRad) {
+      row.road = kind.road == Road::kSlopePct ? std::atan(x / 100.0) : x;
+      if (!(std::abs(row.road) <= kMaxSlope_rad)) {
+        throw Error(
+            column + ": " + Shorten(cell) + " is a grade of " +
+            (std::abs(x) < std::numbers::pi / 2 || kind.road == Road::kSlopePct ? GradeText(row.road) : "over 100 %") +
+            "; grades beyond " + FormatShortest(kMaxGradePct) + " % are more than a car climbs");
+      }
+    } else {
+      row.road = x;  // elevation: turned into slope once all speeds are known
+    }
+  }
+
+  void ReadRow(std::string_view text) {
     const auto cells = SplitCells(text);
     if (cells.size() != header.size()) {
-      throw error("row has " + std::to_string(cells.size()) + " cells, the header has " +
+      throw Error("row has " + std::to_string(cells.size()) + " cells, the header has " +
                   std::to_string(header.size()));
     }
-    double time = 0.0, speed = 0.0, road_value = 0.0;
+    CycleRow row;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::string column(header[i]);
       double x = 0.0;
-      if (!ParseNumber(cells[i], x)) {
-        throw error(column + ": " + Quote(cells[i]) + " is not a number");
-      }
-      if (!std::isfinite(x)) {
-        throw error(column + ": " + Quote(cells[i]) + " is not finite");
-      }
-      const ColumnKind& kind = *kinds[i];
-      if (static_cast<int>(i) == time_col) {
-        time = x * kind.to_si;
-        if (!(std::abs(time) <= kMaxAbsTraceTime_s)) {
-          throw error(column + ": " + Shorten(cells[i]) + " is " + FormatShortest(time) +
-                      " s; times must lie within +-1e9 s (31.7 years)");
-        }
-      } else if (static_cast<int>(i) == speed_col) {
-        if (x < 0.0) {
-          throw error(column + ": " + Shorten(cells[i]) + " is negative; speed must be >= 0");
-        }
-        speed = x * kind.to_si;
-        if (!(speed <= kMaxVehicleSpeed_m_s)) {
-          throw error(column + ": " + Shorten(cells[i]) +
-                      " is above 540 km/h (150 m/s), more than a road vehicle drives");
-        }
-      } else if (kind.road == Road::kSlopePct || kind.road == Road::kSlopeRad) {
-        road_value = kind.road == Road::kSlopePct ? std::atan(x / 100.0) : x;
-        if (!(std::abs(road_value) <= kMaxSlope_rad)) {
-          throw error(column + ": " + Shorten(cells[i]) + " is a grade of " +
-                      (std::abs(x) < std::numbers::pi / 2 || kind.road == Road::kSlopePct ? GradeText(road_value)
-                                                                                          : "over 100 %") +
-                      "; grades beyond " + FormatShortest(kMaxGradePct) + " % are more than a car climbs");
-        }
-      } else {
-        road_value = x;  // elevation: turned into slope once all speeds are known
-      }
+      if (!ParseNumber(cells[i], x)) throw Error(column + ": " + Quote(cells[i]) + " is not a number");
+      if (!std::isfinite(x)) throw Error(column + ": " + Quote(cells[i]) + " is not finite");
+      ReadCell(i, cells[i], x, row);
     }
     // Compared in seconds, the unit every later division by dt uses.
     const std::string time_text = Shorten(cells[static_cast<std::size_t>(time_col)]);
-    if (!t.empty() && !(time > t.back())) {
-      throw error("time " + time_text + " is not after the previous row's " + prev_time_text + " (line " +
+    if (!t.empty() && !(row.time_s > t.back())) {
+      throw Error("time " + time_text + " is not after the previous row's " + prev_time_text + " (line " +
                   std::to_string(prev_line) + "); time must increase strictly");
     }
     prev_time_text = time_text;
     prev_line = line_no;
     lines_of_rows.push_back(line_no);
-    t.push_back(time);
-    v.push_back(speed);
-    if (road_col >= 0) road.push_back(road_value);
-  }
-  if (in.bad()) throw error("read error");
-  if (header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
-  if (t.size() < 2) {
-    throw DriveCycleError(path, 0, "a drive cycle needs at least two samples, found " + std::to_string(t.size()));
+    t.push_back(row.time_s);
+    v.push_back(row.speed_m_s);
+    if (road_col >= 0) road.push_back(row.road);
   }
 
-  DriveCycle c;
-  c.name = fs::path(path).stem().string();
-  c.source = path;
-  if (road_col >= 0) {
-    const bool elevation = kinds[static_cast<std::size_t>(road_col)]->road == Road::kElevation;
-    c.slope_rad = elevation ? SlopeFromElevation(path, lines_of_rows, t, v, road) : std::move(road);
+  DriveCycle Finish() {
+    DriveCycle c;
+    c.name = fs::path(path).stem().string();
+    c.source = path;
+    if (road_col >= 0) {
+      const bool elevation = kinds[static_cast<std::size_t>(road_col)]->road == Road::kElevation;
+      c.slope_rad = elevation ? SlopeFromElevation(path, lines_of_rows, t, v, road) : std::move(road);
+    }
+    c.time_s = std::move(t);
+    c.speed_mps = std::move(v);
+    return c;
   }
-  c.time_s = std::move(t);
-  c.speed_mps = std::move(v);
-  return c;
+};
+
+}  // namespace
+
+DriveCycle LoadDriveCycleCsv(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw DriveCycleError(path, 0, "no such file");
+  if (fs::is_directory(path, ec)) throw DriveCycleError(path, 0, "is a directory, not a CSV file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DriveCycleError(path, 0, "cannot open for reading");
+
+  CycleCsvReader reader(path);
+  SignificantLines lines(in);
+  std::string_view text;
+  while (lines.Next(text)) {
+    reader.line_no = lines.line();
+    if (reader.header.empty()) {
+      reader.ReadHeader(text);
+    } else {
+      reader.ReadRow(text);
+    }
+  }
+  if (in.bad()) throw reader.Error("read error");
+  if (reader.header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
+  if (reader.t.size() < 2) {
+    throw DriveCycleError(path, 0,
+                          "a drive cycle needs at least two samples, found " + std::to_string(reader.t.size()));
+  }
+  return reader.Finish();
 }
 
 DriveCycle LoadDriveCycle(const std::string& name_or_path) {

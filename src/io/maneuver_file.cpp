@@ -86,6 +86,130 @@ ManeuverFileError::ManeuverFileError(const std::string& file, int line, const st
 
 double Maneuver::duration_s() const { return t_s.size() < 2 ? 0.0 : t_s.back() - t_s.front(); }
 
+namespace {
+
+// LoadManeuverCsv's state: read into it, returned only once the whole file has passed.
+struct ManeuverCsvReader {
+  ManeuverCsvReader(const std::string& file, const ManeuverReadOptions& read_options)
+      : path(file), options(read_options) {
+    std::fill(std::begin(present), std::end(present), -1);
+  }
+
+  const std::string& path;
+  const ManeuverReadOptions& options;
+  int line_no = 0;
+  std::string header_line;  // owns the text `header` points into
+  std::vector<std::string_view> header;
+  std::vector<Column> kind;                  // per header cell
+  std::vector<double> values[kColumnCount];  // per Column, in kColumns order
+  int present[kColumnCount];                 // header index of each column, -1: absent
+  std::string prev_time_text;
+  int prev_line = 0;
+
+  [[nodiscard]] ManeuverFileError Error(const std::string& problem) const {
+    return ManeuverFileError(path, line_no, problem);
+  }
+  [[nodiscard]] bool Has(Column c) const { return present[static_cast<std::size_t>(c)] >= 0; }
+
+  void ReadHeader(std::string_view text) {
+    header_line = std::string(text);
+    header = SplitCells(header_line);
+    double dummy = 0.0;
+    if (ParseNumber(header.front(), dummy)) {
+      throw Error(
+          "no header row: the first line is data; expected column names, e.g. "
+          "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm (accepted: " +
+          Accepted() + ")");
+    }
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      const std::string name = Lower(header[i]);
+      const auto spec =
+          std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnSpec& c) { return c.name == name; });
+      if (spec == std::end(kColumns)) throw Error("unknown column " + Quote(header[i]) + "; accepted: " + Accepted());
+      const auto index = static_cast<std::size_t>(spec - std::begin(kColumns));
+      if (present[index] >= 0) {
+        throw Error("column '" + std::string(spec->name) + "' appears twice (cells " +
+                    std::to_string(present[index] + 1) + " and " + std::to_string(i + 1) + ")");
+      }
+      present[index] = static_cast<int>(i);
+      kind.push_back(spec->column);
+    }
+    for (std::size_t c = 0; c < kColumnCount; ++c) {
+      if (kColumns[c].required && present[c] < 0) {
+        throw Error("missing required column '" + std::string(kColumns[c].name) +
+                    "' (required: t_s, omega_ref_fl_rad_s, omega_ref_fr_rad_s)");
+      }
+    }
+    if (!Has(Column::kDriveMoment) && !Has(Column::kPedal)) {
+      throw Error("needs drive_moment_ref_nm or pedal_pct (or both): neither column is present");
+    }
+  }
+
+  // The row's time against the previous row's: strictly later, by at most options.max_gap_s.
+  void CheckTime(double time, const std::string& time_text) const {
+    const std::vector<double>& t = values[static_cast<std::size_t>(Column::kTime)];
+    if (t.empty()) return;
+    const std::string previous = " (line " + std::to_string(prev_line) + ")";
+    if (time == t.back()) throw Error("duplicate time " + time_text + " s: the same as the previous row" + previous);
+    if (time < t.back()) {
+      throw Error("unsorted time: " + time_text + " s comes after " + prev_time_text + " s" + previous +
+                  "; time must increase strictly");
+    }
+    if (time - t.back() > options.max_gap_s) {
+      throw Error("gap in time of " + FormatShortest(time - t.back()) + " s after t=" + prev_time_text + " s" +
+                  previous + "; max_gap_s is " + FormatShortest(options.max_gap_s));
+    }
+  }
+
+  void ReadRow(std::string_view text) {
+    const auto cells = SplitCells(text);
+    if (cells.size() != header.size()) {
+      throw Error("row has " + std::to_string(cells.size()) + " cells, the header has " +
+                  std::to_string(header.size()));
+    }
+    double row[kColumnCount] = {};
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const auto c = static_cast<std::size_t>(kind[i]);
+      if (const std::string problem = CellProblem(kColumns[c], header[i], cells[i], row[c]); !problem.empty()) {
+        throw Error(problem);
+      }
+    }
+    const double time = row[static_cast<std::size_t>(Column::kTime)];
+    const std::string time_text =
+        Shorten(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
+    CheckTime(time, time_text);
+    prev_time_text = time_text;
+    prev_line = line_no;
+    for (std::size_t c = 0; c < kColumnCount; ++c) {
+      if (present[c] >= 0) values[c].push_back(row[c]);
+    }
+  }
+
+  Maneuver Finish(std::size_t n) {
+    auto take = [&](Column c) { return std::move(values[static_cast<std::size_t>(c)]); };
+    Maneuver m;
+    m.name = fs::path(path).stem().string();
+    m.source = path;
+    m.has_drive_moment = Has(Column::kDriveMoment);
+    m.has_pedal = Has(Column::kPedal);
+    m.has_speed = Has(Column::kSpeed);
+    m.t_s = take(Column::kTime);
+    m.omega_ref_fl_rad_s = take(Column::kOmegaFl);
+    m.omega_ref_fr_rad_s = take(Column::kOmegaFr);
+    m.drive_moment_ref_nm = take(Column::kDriveMoment);
+    m.pedal = take(Column::kPedal);
+    for (double& p : m.pedal) p /= 100.0;
+    m.brake_moment_nm = Has(Column::kBrake) ? take(Column::kBrake) : std::vector<double>(n, 0.0);
+    m.slope_rad = take(Column::kSlope);
+    for (double& s : m.slope_rad) s = std::atan(s / 100.0);
+    if (!Has(Column::kSlope)) m.slope_rad.assign(n, 0.0);
+    m.speed_m_s = take(Column::kSpeed);
+    return m;
+  }
+};
+
+}  // namespace
+
 Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& options) {
   if (!(options.max_gap_s > 0.0)) {
     throw ManeuverFileError(path, 0, "max_gap_s must be > 0, got " + FormatShortest(options.max_gap_s));
@@ -96,124 +220,22 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ManeuverFileError(path, 0, "cannot open for reading");
 
-  // Read into locals, returned only once the whole file has passed.
-  std::string header_line;  // owns the text `header` points into
-  std::vector<std::string_view> header;
-  std::vector<Column> kind;                  // per header cell
-  std::vector<double> values[kColumnCount];  // per Column, in kColumns order
-  int present[kColumnCount];                 // header index of each column, -1: absent
-  std::fill(std::begin(present), std::end(present), -1);
-  std::string prev_time_text;
-  int prev_line = 0;
-
-  int line_no = 0;
-  auto error = [&](const std::string& problem) { return ManeuverFileError(path, line_no, problem); };
+  ManeuverCsvReader reader(path, options);
   SignificantLines lines(in);
   std::string_view text;
   while (lines.Next(text)) {
-    line_no = lines.line();
-
-    if (header.empty()) {
-      header_line = std::string(text);
-      header = SplitCells(header_line);
-      double dummy = 0.0;
-      if (ParseNumber(header.front(), dummy)) {
-        throw error(
-            "no header row: the first line is data; expected column names, e.g. "
-            "t_s,omega_ref_fl_rad_s,omega_ref_fr_rad_s,drive_moment_ref_nm (accepted: " +
-            Accepted() + ")");
-      }
-      for (std::size_t i = 0; i < header.size(); ++i) {
-        const std::string name = Lower(header[i]);
-        const auto spec =
-            std::find_if(std::begin(kColumns), std::end(kColumns), [&](const ColumnSpec& c) { return c.name == name; });
-        if (spec == std::end(kColumns)) {
-          throw error("unknown column " + Quote(header[i]) + "; accepted: " + Accepted());
-        }
-        const auto index = static_cast<std::size_t>(spec - std::begin(kColumns));
-        if (present[index] >= 0) {
-          throw error("column '" + std::string(spec->name) + "' appears twice (cells " +
-                      std::to_string(present[index] + 1) + " and " + std::to_string(i + 1) + ")");
-        }
-        present[index] = static_cast<int>(i);
-        kind.push_back(spec->column);
-      }
-      for (std::size_t c = 0; c < kColumnCount; ++c) {
-        if (kColumns[c].required && present[c] < 0) {
-          throw error("missing required column '" + std::string(kColumns[c].name) +
-                      "' (required: t_s, omega_ref_fl_rad_s, omega_ref_fr_rad_s)");
-        }
-      }
-      if (present[static_cast<std::size_t>(Column::kDriveMoment)] < 0 &&
-          present[static_cast<std::size_t>(Column::kPedal)] < 0) {
-        throw error("needs drive_moment_ref_nm or pedal_pct (or both): neither column is present");
-      }
-      continue;
-    }
-
-    const auto cells = SplitCells(text);
-    if (cells.size() != header.size()) {
-      throw error("row has " + std::to_string(cells.size()) + " cells, the header has " +
-                  std::to_string(header.size()));
-    }
-    double row[kColumnCount] = {};
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const auto c = static_cast<std::size_t>(kind[i]);
-      if (const std::string problem = CellProblem(kColumns[c], header[i], cells[i], row[c]); !problem.empty()) {
-        throw error(problem);
-      }
-    }
-    const double time = row[static_cast<std::size_t>(Column::kTime)];
-    const std::string time_text =
-        Shorten(cells[static_cast<std::size_t>(present[static_cast<std::size_t>(Column::kTime)])]);
-    std::vector<double>& t = values[static_cast<std::size_t>(Column::kTime)];
-    if (!t.empty()) {
-      const std::string previous = " (line " + std::to_string(prev_line) + ")";
-      if (time == t.back()) {
-        throw error("duplicate time " + time_text + " s: the same as the previous row" + previous);
-      }
-      if (time < t.back()) {
-        throw error("unsorted time: " + time_text + " s comes after " + prev_time_text + " s" + previous +
-                    "; time must increase strictly");
-      }
-      if (time - t.back() > options.max_gap_s) {
-        throw error("gap in time of " + FormatShortest(time - t.back()) + " s after t=" + prev_time_text + " s" +
-                    previous + "; max_gap_s is " + FormatShortest(options.max_gap_s));
-      }
-    }
-    prev_time_text = time_text;
-    prev_line = line_no;
-    for (std::size_t c = 0; c < kColumnCount; ++c) {
-      if (present[c] >= 0) values[c].push_back(row[c]);
+    reader.line_no = lines.line();
+    if (reader.header.empty()) {
+      reader.ReadHeader(text);
+    } else {
+      reader.ReadRow(text);
     }
   }
-  if (in.bad()) throw error("read error");
-  if (header.empty()) throw ManeuverFileError(path, 0, "empty file: no header and no data");
-  const std::size_t n = values[static_cast<std::size_t>(Column::kTime)].size();
-  if (n < 2) {
-    throw ManeuverFileError(path, 0, "a maneuver needs at least two rows, found " + std::to_string(n));
-  }
-
-  auto take = [&](Column c) { return std::move(values[static_cast<std::size_t>(c)]); };
-  auto has = [&](Column c) { return present[static_cast<std::size_t>(c)] >= 0; };
-  Maneuver m;
-  m.name = fs::path(path).stem().string();
-  m.source = path;
-  m.has_drive_moment = has(Column::kDriveMoment);
-  m.has_pedal = has(Column::kPedal);
-  m.has_speed = has(Column::kSpeed);
-  m.t_s = take(Column::kTime);
-  m.omega_ref_fl_rad_s = take(Column::kOmegaFl);
-  m.omega_ref_fr_rad_s = take(Column::kOmegaFr);
-  m.drive_moment_ref_nm = take(Column::kDriveMoment);
-  m.pedal = take(Column::kPedal);
-  for (double& p : m.pedal) p /= 100.0;
-  m.brake_moment_nm = has(Column::kBrake) ? take(Column::kBrake) : std::vector<double>(n, 0.0);
-  m.slope_rad = take(Column::kSlope);
-  for (double& s : m.slope_rad) s = std::atan(s / 100.0);
-  if (!has(Column::kSlope)) m.slope_rad.assign(n, 0.0);
-  m.speed_m_s = take(Column::kSpeed);
-  return m;
+  if (in.bad()) throw reader.Error("read error");
+  if (reader.header.empty()) throw ManeuverFileError(path, 0, "empty file: no header and no data");
+  const std::size_t n = reader.values[static_cast<std::size_t>(Column::kTime)].size();
+  if (n < 2) throw ManeuverFileError(path, 0, "a maneuver needs at least two rows, found " + std::to_string(n));
+  return reader.Finish(n);
 }
 
 namespace {
