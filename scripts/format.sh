@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Formats every tracked C++ file with .clang-format (clang-format-14, Debian's clang-format-14).
 #   scripts/format.sh           rewrite the files in place
+#   scripts/format.sh FILE...   rewrite only these files (e.g. the ones a change touched)
 #   scripts/format.sh --check   change nothing; list the unformatted files and exit 1 (CI)
 # --check also fails on a source file without its SPDX-License-Identifier line.
 set -euo pipefail
@@ -22,4 +23,5 @@ if [[ "${1:-}" == "--check" ]]; then
   done
   exit $status
 fi
+if (($#)); then files=("$@"); fi
 "$CLANG_FORMAT" -i "${files[@]}"
