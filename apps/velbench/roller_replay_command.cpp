@@ -95,7 +95,10 @@ const char* GivenRollerOnlyFlag(const ReplayOptions& o) {
   return nullptr;
 }
 
-int RunRollerReplay(const ReplayOptions& o) {
+namespace {
+
+// The flags onto the roller options (the record interval comes from --rate, after the cycle loads).
+roller::RollerOptions RollerOptionsFrom(const ReplayOptions& o) {
   roller::RollerOptions opt;
   opt.friction =
       o.friction == "none" ? roller::RollerOptions::Friction::kNone : roller::RollerOptions::Friction::kLugre;
@@ -106,15 +109,11 @@ int RunRollerReplay(const ReplayOptions& o) {
   }
   opt.compare_street = !o.no_street;
   opt.stop = o.stop;
-  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
-  const vehicle::VehicleParams vehicle =
-      vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
-  const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
-  if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  opt.record_interval_s = 1.0 / rate_hz;
-  core::TimeSeries series;
-  const roller::RollerSummary s = roller::RunRollerDyno(vehicle, cycle, opt, o.csv.empty() ? nullptr : &series);
-  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
+  return opt;
+}
+
+// The --json summary of a roller run (a second program could use it: a candidate for src/roller/).
+nlohmann::json RollerSummaryJson(const roller::RollerSummary& s, const roller::RollerOptions& opt) {
   const auto& e = s.energy;
   nlohmann::json j = {{"bench", "roller"},
                       {"vehicle", s.vehicle},
@@ -169,32 +168,53 @@ int RunRollerReplay(const ReplayOptions& o) {
                       {"street_wall_s", s.street_wall_s},
                       {"interrupted", s.interrupted}};
   j["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(e);
+  return j;
+}
+
+void PrintRollerSummary(const roller::RollerSummary& s, const roller::RollerOptions& opt) {
+  std::printf("replay %s on the roller dynamometer, %s, friction %s: %lld steps in %.3f s wall\n", s.cycle.c_str(),
+              s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);
+  std::printf("  battery energy          %.4f kWh, mean power %.0f W, %.1f Wh/km\n", s.battery_j / 3.6e6,
+              s.mean_battery_power_w, s.consumption_wh_per_km);
+  std::printf(
+      "  roller                  radius %g m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f "
+      "m\n",
+      opt.geometry.roller_radius_m, s.roller_rr_factor, s.rr_roller_j / 1e3, s.rr_flat_j / 1e3,
+      s.roller_patch_length_m);
+  std::printf("  restraint               height %g m: max force %.0f N, min front axle load %.0f N\n",
+              opt.restraint_height_m, s.max_restraint_force_n, s.min_front_axle_load_n);
+  std::printf("  slip                    max %.4f, min %.4f, rms %.5f; traction limit exceeded in %lld steps\n",
+              s.max_slip, s.min_slip, s.rms_slip, s.traction_limit_steps);
+  std::printf("  road-load simulation    %s: F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n",
+              s.road_load_source.c_str(), s.road_load.f0_n, s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
+  if (s.street_compared) {
+    std::printf("  vs street model         energy %+.2f %% (street %.4f kWh), battery power RMSE %.0f W, rho %.5f\n",
+                s.deviation.energy_diff_pct, s.street_battery_j / 3.6e6, s.deviation.rmse_w, s.deviation.pearson);
+  }
+  std::printf("  speed tracking          RMSE %.3f km/h, max %.2f km/h\n", s.speed_rmse_kmh, s.max_speed_error_kmh);
+  if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s\n", s.duration_s);
+}
+
+}  // namespace
+
+int RunRollerReplay(const ReplayOptions& o) {
+  roller::RollerOptions opt = RollerOptionsFrom(o);
+  const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
+  const vehicle::VehicleParams vehicle =
+      vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
+  const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
+  if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
+  opt.record_interval_s = 1.0 / rate_hz;
+  core::TimeSeries series;
+  const roller::RollerSummary s = roller::RunRollerDyno(vehicle, cycle, opt, o.csv.empty() ? nullptr : &series);
+  if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
+  nlohmann::json j = RollerSummaryJson(s, opt);
   const RunVerdict verdict = JudgeRun(j, roller::CheckRollerResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
     if (!o.csv.empty()) j["csv"] = o.csv;
     std::cout << SummaryJsonText(j) << "\n";
   } else {
-    std::printf("replay %s on the roller dynamometer, %s, friction %s: %lld steps in %.3f s wall\n", s.cycle.c_str(),
-                s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);
-    std::printf("  battery energy          %.4f kWh, mean power %.0f W, %.1f Wh/km\n", s.battery_j / 3.6e6,
-                s.mean_battery_power_w, s.consumption_wh_per_km);
-    std::printf(
-        "  roller                  radius %g m: rolling resistance x%.4f (%.1f kJ vs %.1f kJ flat road), patch %.4f "
-        "m\n",
-        opt.geometry.roller_radius_m, s.roller_rr_factor, s.rr_roller_j / 1e3, s.rr_flat_j / 1e3,
-        s.roller_patch_length_m);
-    std::printf("  restraint               height %g m: max force %.0f N, min front axle load %.0f N\n",
-                opt.restraint_height_m, s.max_restraint_force_n, s.min_front_axle_load_n);
-    std::printf("  slip                    max %.4f, min %.4f, rms %.5f; traction limit exceeded in %lld steps\n",
-                s.max_slip, s.min_slip, s.rms_slip, s.traction_limit_steps);
-    std::printf("  road-load simulation    %s: F0 %.1f N, F1 %.3f N/(m/s), F2 %.4f N/(m/s)^2\n",
-                s.road_load_source.c_str(), s.road_load.f0_n, s.road_load.f1_n_per_m_s, s.road_load.f2_n_per_m2_s2);
-    if (s.street_compared) {
-      std::printf("  vs street model         energy %+.2f %% (street %.4f kWh), battery power RMSE %.0f W, rho %.5f\n",
-                  s.deviation.energy_diff_pct, s.street_battery_j / 3.6e6, s.deviation.rmse_w, s.deviation.pearson);
-    }
-    std::printf("  speed tracking          RMSE %.3f km/h, max %.2f km/h\n", s.speed_rmse_kmh, s.max_speed_error_kmh);
-    if (s.interrupted) std::printf("  INTERRUPTED             after %.1f s\n", s.duration_s);
+    PrintRollerSummary(s, opt);
     if (!o.csv.empty()) std::printf("  time series             %s (%zu rows)\n", o.csv.c_str(), series.rows());
   }
   std::fflush(stdout);

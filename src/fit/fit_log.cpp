@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string_view>
+#include <utility>
 
 #include "velbench/io/text_fields.hpp"
 
@@ -66,85 +67,73 @@ double CsvLog::step_s() const {
   return (t.back() - t.front()) / static_cast<double>(t.size() - 1);
 }
 
-CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& required,
-                  const std::vector<std::string>& optional) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw FitLogError(path, 0, "no such file");
-  if (fs::is_directory(path, ec)) throw FitLogError(path, 0, "is a directory, not a CSV log");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FitLogError(path, 0, "cannot open for reading");
+namespace {
 
-  std::vector<std::string> accepted = {"time_s"};
-  accepted.insert(accepted.end(), required.begin(), required.end());
-  accepted.insert(accepted.end(), optional.begin(), optional.end());
-
+// ReadCsvLog's state: the log being read, its accepted columns and the current line.
+struct CsvLogReader {
+  const std::string& path;
+  std::size_t required_count;  // time_s and the required columns lead `accepted`
+  std::vector<std::string> accepted;
   CsvLog log;
-  log.source = path;
-  io::LineReader lines(in);
-  std::string_view raw;
   int line_no = 0;
   bool header_done = false;
-  while (lines.Next(raw)) {
-    ++line_no;
-    if (line_no == 1 && raw.starts_with("\xEF\xBB\xBF")) raw.remove_prefix(3);
-    const std::string_view text = io::Trim(raw);
-    if (text.empty()) continue;
-    auto error = [&](const std::string& problem) { return FitLogError(path, line_no, problem); };
-    if (text.front() == '#') {
-      // Metadata only before the header; later comments are plain comments.
-      const auto colon = text.find(':');
-      if (header_done || colon == std::string_view::npos) continue;
-      const std::string key = io::Lower(io::Trim(text.substr(1, colon - 1)));
-      double value = 0.0;
-      // Prose with a colon is a comment: a metadata line is one word, a colon and a finite number.
-      // (A misspelt value then goes missing and the fit that needs it says so by name.)
-      if (key.empty() || key.find(' ') != std::string::npos) continue;
-      if (!io::ParseNumber(io::Trim(text.substr(colon + 1)), value) || !std::isfinite(value)) continue;
-      log.metadata[key] = value;
-      continue;
+
+  [[nodiscard]] FitLogError Error(const std::string& problem) const { return FitLogError(path, line_no, problem); }
+
+  // Metadata only before the header; later comments are plain comments.
+  void ReadComment(std::string_view text) {
+    const auto colon = text.find(':');
+    if (header_done || colon == std::string_view::npos) return;
+    const std::string key = io::Lower(io::Trim(text.substr(1, colon - 1)));
+    double value = 0.0;
+    // Prose with a colon is a comment: a metadata line is one word, a colon and a finite number.
+    // (A misspelt value then goes missing and the fit that needs it says so by name.)
+    if (key.empty() || key.find(' ') != std::string::npos) return;
+    if (!io::ParseNumber(io::Trim(text.substr(colon + 1)), value) || !std::isfinite(value)) return;
+    log.metadata[key] = value;
+  }
+
+  void ReadHeader(const std::vector<std::string_view>& cells) {
+    double dummy = 0.0;
+    if (io::ParseNumber(cells.front(), dummy)) {
+      throw Error("no header row: the first line is data; expected the columns " + JoinNames(accepted));
     }
-    const auto cells = io::SplitCells(text);
-    if (!header_done) {
-      double dummy = 0.0;
-      if (io::ParseNumber(cells.front(), dummy)) {
-        throw error("no header row: the first line is data; expected the columns " + JoinNames(accepted));
+    for (const auto cell : cells) {
+      const std::string name = io::Lower(cell);
+      if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
+        throw Error("unknown column " + io::Quote(cell) + "; accepted: " + JoinNames(accepted));
       }
-      for (const auto cell : cells) {
-        const std::string name = io::Lower(cell);
-        if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
-          throw error("unknown column " + io::Quote(cell) + "; accepted: " + JoinNames(accepted));
-        }
-        if (log.Has(name)) throw error("column " + io::Quote(name) + " appears twice");
-        log.columns.push_back(name);
-      }
-      std::vector<std::string> missing;
-      for (std::size_t r = 0; r < 1 + required.size(); ++r) {
-        if (!log.Has(accepted[r])) missing.push_back(accepted[r]);
-      }
-      if (!missing.empty()) throw error("missing column(s) " + JoinNames(missing));
-      log.values.resize(log.columns.size());
-      header_done = true;
-      continue;
+      if (log.Has(name)) throw Error("column " + io::Quote(name) + " appears twice");
+      log.columns.push_back(name);
     }
+    std::vector<std::string> missing;
+    for (std::size_t r = 0; r < required_count; ++r) {
+      if (!log.Has(accepted[r])) missing.push_back(accepted[r]);
+    }
+    if (!missing.empty()) throw Error("missing column(s) " + JoinNames(missing));
+    log.values.resize(log.columns.size());
+    header_done = true;
+  }
+
+  void ReadRow(const std::vector<std::string_view>& cells) {
     if (cells.size() != log.columns.size()) {
-      throw error("expected " + std::to_string(log.columns.size()) + " cells, found " + std::to_string(cells.size()));
+      throw Error("expected " + std::to_string(log.columns.size()) + " cells, found " + std::to_string(cells.size()));
     }
     for (std::size_t c = 0; c < cells.size(); ++c) {
       double value = 0.0;
       if (!io::ParseNumber(cells[c], value)) {
-        throw error("column " + log.columns[c] + ": " + io::Quote(cells[c]) + " is not a number");
+        throw Error("column " + log.columns[c] + ": " + io::Quote(cells[c]) + " is not a number");
       }
       if (!std::isfinite(value))
-        throw error("column " + log.columns[c] + ": value is not finite (" + io::Shorten(cells[c]) + ")");
+        throw Error("column " + log.columns[c] + ": value is not finite (" + io::Shorten(cells[c]) + ")");
       log.values[c].push_back(value);
     }
     log.lines.push_back(line_no);
   }
-  if (!header_done) throw FitLogError(path, 0, "empty log: no header row");
-  if (log.rows() < 3)
-    throw FitLogError(path, 0, "only " + std::to_string(log.rows()) + " data rows; a fit needs many more");
+};
 
-  // Time: strictly increasing, then uniform within kStepTolerance of the median step.
+// Time: strictly increasing, then uniform within kStepTolerance of the median step.
+void CheckUniformTime(const std::string& path, const CsvLog& log) {
   const auto& t = log.Column("time_s");
   std::vector<double> steps(t.size() - 1);
   for (std::size_t i = 1; i < t.size(); ++i) {
@@ -166,7 +155,42 @@ CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& requi
                             " s: gap or irregular sampling; the fits need uniformly sampled logs");
     }
   }
-  return log;
+}
+
+}  // namespace
+
+CsvLog ReadCsvLog(const std::string& path, const std::vector<std::string>& required,
+                  const std::vector<std::string>& optional) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FitLogError(path, 0, "no such file");
+  if (fs::is_directory(path, ec)) throw FitLogError(path, 0, "is a directory, not a CSV log");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FitLogError(path, 0, "cannot open for reading");
+
+  CsvLogReader reader{path, 1 + required.size(), {"time_s"}, {}};
+  reader.accepted.insert(reader.accepted.end(), required.begin(), required.end());
+  reader.accepted.insert(reader.accepted.end(), optional.begin(), optional.end());
+  reader.log.source = path;
+  io::LineReader lines(in);
+  std::string_view raw;
+  while (lines.Next(raw)) {
+    ++reader.line_no;
+    if (reader.line_no == 1 && raw.starts_with("\xEF\xBB\xBF")) raw.remove_prefix(3);
+    const std::string_view text = io::Trim(raw);
+    if (text.empty()) continue;
+    if (text.front() == '#') {
+      reader.ReadComment(text);
+    } else if (!reader.header_done) {
+      reader.ReadHeader(io::SplitCells(text));
+    } else {
+      reader.ReadRow(io::SplitCells(text));
+    }
+  }
+  if (!reader.header_done) throw FitLogError(path, 0, "empty log: no header row");
+  if (reader.log.rows() < 3)
+    throw FitLogError(path, 0, "only " + std::to_string(reader.log.rows()) + " data rows; a fit needs many more");
+  CheckUniformTime(path, reader.log);
+  return std::move(reader.log);
 }
 
 PlantLog ReadPlantLog(const std::string& path) {

@@ -76,73 +76,76 @@ bool ParseData(std::string_view hex, std::size_t max_len, uint8_t* out, std::siz
 
 enum class LineKind { kFrame, kFd, kMalformed };
 
-// One non-blank line into `f` and `iface`; `reason` says what is wrong when it returns kMalformed.
-LineKind ParseLine(std::string_view text, CanFrame& f, std::string_view& iface, std::string& reason) {
+// "(<time>) <iface> <frame> [R|T]": the time into `f`, the interface and the frame token out;
+// false with a reason if malformed.
+bool SplitLine(std::string_view text, CanFrame& f, std::string_view& iface, std::string_view& frame,
+               std::string& reason) {
   if (text.front() != '(') {
     reason = "expected '(<time>)' at the start of the line";
-    return LineKind::kMalformed;
+    return false;
   }
   const auto close = text.find(')');
   if (close == std::string_view::npos) {
     reason = "no ')' after the time";
-    return LineKind::kMalformed;
+    return false;
   }
   const std::string_view time_text = text.substr(1, close - 1);
   const auto res = std::from_chars(time_text.data(), time_text.data() + time_text.size(), f.time_s);
   if (time_text.empty() || res.ec != std::errc() || res.ptr != time_text.data() + time_text.size() ||
       !std::isfinite(f.time_s)) {
     reason = "time " + Quote(time_text) + " is not a number";
-    return LineKind::kMalformed;
+    return false;
   }
   std::string_view rest = text.substr(close + 1);
   if (rest.empty() || (rest.front() != ' ' && rest.front() != '\t')) {
     reason = "expected a blank between the time and the interface";
-    return LineKind::kMalformed;
+    return false;
   }
   iface = TakeToken(rest);
-  const std::string_view frame = TakeToken(rest);
+  frame = TakeToken(rest);
   if (iface.empty() || frame.empty()) {
     reason = iface.empty() ? "no interface after the time" : "no frame after the interface";
-    return LineKind::kMalformed;
+    return false;
   }
   const std::string_view trailer = Trim(rest);
   if (!trailer.empty() && trailer != "R" && trailer != "T") {
     reason = "unexpected " + Quote(trailer) + " after the frame";
-    return LineKind::kMalformed;
+    return false;
   }
+  return true;
+}
 
-  const auto hash = frame.find('#');
-  if (hash == std::string_view::npos) {
-    reason = "no '#' between id and data in " + Quote(frame);
-    return LineKind::kMalformed;
-  }
-  const std::string_view id_text = frame.substr(0, hash);
+// The id before the '#' into `f` (id, extended); false with a reason if malformed.
+bool ParseId(std::string_view id_text, CanFrame& f, std::string& reason) {
   if (id_text.size() != 3 && id_text.size() != 8) {
     reason = "id " + Quote(id_text) + " must have 3 hex digits (11-bit) or 8 (29-bit)";
-    return LineKind::kMalformed;
+    return false;
   }
   uint32_t id = 0;
   const auto id_res = std::from_chars(id_text.data(), id_text.data() + id_text.size(), id, 16);
   if (id_res.ec != std::errc() || id_res.ptr != id_text.data() + id_text.size()) {
     reason = "id " + Quote(id_text) + " is not hexadecimal";
-    return LineKind::kMalformed;
+    return false;
   }
   f.extended = id_text.size() == 8;
   if (!f.extended && id > kMaxStandardId) {
     reason = "11-bit id " + Quote(id_text) + " is above 7FF";
-    return LineKind::kMalformed;
+    return false;
   }
   if (f.extended && (id & kErrorFlag) != 0) {
     reason = "error frame (CAN_ERR_FLAG in id " + Quote(id_text) + "): no signal data";
-    return LineKind::kMalformed;
+    return false;
   }
   if (f.extended && id > kMaxExtendedId) {
     reason = "id " + Quote(id_text) + " has flag bits above the 29-bit id";
-    return LineKind::kMalformed;
+    return false;
   }
   f.id = id;
+  return true;
+}
 
-  std::string_view payload = frame.substr(hash + 1);
+// The part after the '#' of `frame`: FD ("#<flags><data>"), remote ("R[<dlc>]") or classic data.
+LineKind ParsePayload(std::string_view frame, std::string_view payload, CanFrame& f, std::string& reason) {
   std::size_t len = 0;
   if (!payload.empty() && payload.front() == '#') {
     // Checked as thoroughly as a classic frame, so that "counted as FD" means a good FD line.
@@ -167,6 +170,19 @@ LineKind ParseLine(std::string_view text, CanFrame& f, std::string_view& iface, 
   if (!ParseData(payload, kClassicMaxLen, f.data.data(), len, reason)) return LineKind::kMalformed;
   f.len = static_cast<uint8_t>(len);
   return LineKind::kFrame;
+}
+
+// One non-blank line into `f` and `iface`; `reason` says what is wrong when it returns kMalformed.
+LineKind ParseLine(std::string_view text, CanFrame& f, std::string_view& iface, std::string& reason) {
+  std::string_view frame;
+  if (!SplitLine(text, f, iface, frame, reason)) return LineKind::kMalformed;
+  const auto hash = frame.find('#');
+  if (hash == std::string_view::npos) {
+    reason = "no '#' between id and data in " + Quote(frame);
+    return LineKind::kMalformed;
+  }
+  if (!ParseId(frame.substr(0, hash), f, reason)) return LineKind::kMalformed;
+  return ParsePayload(frame, frame.substr(hash + 1), f, reason);
 }
 
 }  // namespace

@@ -310,59 +310,55 @@ class Parser {
     current_ = static_cast<int>(db_.messages.size()) - 1;
   }
 
-  void Signal(std::string_view text) {
-    if (skipping_) return;
-    if (current_ < 0) {
-      throw Error(
-          "SG_ outside a message: a signal must follow its BO_ line (or another of the message's "
-          "SG_ lines)");
-    }
-    DbcMessage& msg = db_.messages[static_cast<std::size_t>(current_)];
-    Cursor c(text);
-    (void)c.Ident();  // SG_
-    auto malformed = [&](const std::string& what) {
-      return Error("malformed SG_ in message '" + msg.name + "': " + what + "; expected " + kSgSyntax);
-    };
-    DbcSignal s;
-    s.line = line_no_;
-    s.name = std::string(c.Ident());
-    if (s.name.empty() || std::isdigit(static_cast<unsigned char>(s.name.front())) != 0) {
-      throw malformed("expected the signal name, got " + c.Got());
-    }
-    if (c.Peek() != ':') {
-      const std::string mux(c.Ident());
-      if (mux == "M") {
-        s.is_multiplexor = true;
-      } else if (mux.size() >= 2 && mux[0] == 'm') {
-        std::size_t digits_end = 1;
-        while (digits_end < mux.size() && std::isdigit(static_cast<unsigned char>(mux[digits_end])) != 0) {
-          ++digits_end;
-        }
-        const auto res = std::from_chars(mux.data() + 1, mux.data() + digits_end, s.multiplexer_value);
-        const std::string_view tail = std::string_view(mux).substr(digits_end);
-        if (digits_end == 1 || res.ec != std::errc() || !(tail.empty() || tail == "M")) {
-          throw malformed("multiplexer indicator '" + mux + "' is neither M nor m<n>");
-        }
-        s.is_multiplexor = tail == "M";
-      } else {
-        throw malformed("expected ':' or a multiplexer indicator (M, m<n>) after the name, got " +
-                        (mux.empty() ? c.Got() : "'" + mux + "'"));
-      }
-    }
-    if (!c.Eat(':')) throw malformed("expected ':' after '" + s.name + "', got " + c.Got());
+  // The fields of an SG_ line that are checked against its message once the line is read.
+  struct SignalLayout {
     uint64_t start = 0, length = 0;
-    if (!c.Unsigned(start)) throw malformed("expected the start bit, got " + c.Got());
+    char order = 0, sign = 0;
+  };
+
+  DbcError MalformedSignal(const DbcMessage& msg, const std::string& what) const {
+    return Error("malformed SG_ in message '" + msg.name + "': " + what + "; expected " + kSgSyntax);
+  }
+
+  // The multiplexer indicator after the name: M (the multiplexor), m<n> or m<n>M.
+  void ReadMultiplexIndicator(const DbcMessage& msg, Cursor& c, DbcSignal& s) const {
+    const std::string mux(c.Ident());
+    if (mux == "M") {
+      s.is_multiplexor = true;
+    } else if (mux.size() >= 2 && mux[0] == 'm') {
+      std::size_t digits_end = 1;
+      while (digits_end < mux.size() && std::isdigit(static_cast<unsigned char>(mux[digits_end])) != 0) {
+        ++digits_end;
+      }
+      const auto res = std::from_chars(mux.data() + 1, mux.data() + digits_end, s.multiplexer_value);
+      const std::string_view tail = std::string_view(mux).substr(digits_end);
+      if (digits_end == 1 || res.ec != std::errc() || !(tail.empty() || tail == "M")) {
+        throw MalformedSignal(msg, "multiplexer indicator '" + mux + "' is neither M nor m<n>");
+      }
+      s.is_multiplexor = tail == "M";
+    } else {
+      throw MalformedSignal(msg, "expected ':' or a multiplexer indicator (M, m<n>) after the name, got " +
+                                     (mux.empty() ? c.Got() : "'" + mux + "'"));
+    }
+  }
+
+  // ": start|length@order sign (factor,offset) [min|max] "unit"" into `s` (the layout returned).
+  SignalLayout ReadSignalFields(const DbcMessage& msg, Cursor& c, DbcSignal& s) const {
+    auto malformed = [&](const std::string& what) { return MalformedSignal(msg, what); };
+    SignalLayout l;
+    if (!c.Eat(':')) throw malformed("expected ':' after '" + s.name + "', got " + c.Got());
+    if (!c.Unsigned(l.start)) throw malformed("expected the start bit, got " + c.Got());
     if (!c.Eat('|')) throw malformed("expected '|' after the start bit, got " + c.Got());
-    if (!c.Unsigned(length)) throw malformed("expected the length in bits, got " + c.Got());
+    if (!c.Unsigned(l.length)) throw malformed("expected the length in bits, got " + c.Got());
     if (!c.Eat('@')) throw malformed("expected '@' after the length, got " + c.Got());
-    const char order = c.Peek();
-    if (order != '0' && order != '1') {
+    l.order = c.Peek();
+    if (l.order != '0' && l.order != '1') {
       throw malformed("expected the byte order @0 (Motorola) or @1 (Intel), got " + c.Got());
     }
-    (void)c.Eat(order);
-    const char sign = c.Peek();
-    if (sign != '+' && sign != '-') throw malformed("expected '+' (unsigned) or '-' (signed), got " + c.Got());
-    (void)c.Eat(sign);
+    (void)c.Eat(l.order);
+    l.sign = c.Peek();
+    if (l.sign != '+' && l.sign != '-') throw malformed("expected '+' (unsigned) or '-' (signed), got " + c.Got());
+    (void)c.Eat(l.sign);
     if (!c.Eat('(')) throw malformed("expected '(<factor>,<offset>)', got " + c.Got());
     if (!c.Number(s.factor)) throw malformed("expected the factor, got " + c.Got());
     if (!c.Eat(',')) throw malformed("expected ',' after the factor, got " + c.Got());
@@ -374,8 +370,11 @@ class Parser {
     if (!c.Number(s.maximum)) throw malformed("expected the maximum, got " + c.Got());
     if (!c.Eat(']')) throw malformed("expected ']' after the maximum, got " + c.Got());
     if (!c.Quoted(s.unit)) throw malformed("expected the unit as a closed \"string\", got " + c.Got());
-    // Receivers are comma separated in the standard; hand-written files also use blanks.
-    std::string_view rest = c.Rest();
+    return l;
+  }
+
+  // Receivers are comma separated in the standard; hand-written files also use blanks.
+  static void ReadReceivers(std::string_view rest, DbcSignal& s) {
     while (!rest.empty()) {
       const auto sep = rest.find_first_of(", \t");
       const std::string_view node = rest.substr(0, sep);
@@ -383,18 +382,22 @@ class Parser {
       if (sep == std::string_view::npos) break;
       rest.remove_prefix(sep + 1);
     }
+  }
 
-    if (length < 1 || length > 64) throw malformed("length " + std::to_string(length) + " is not 1..64 bits");
-    if (s.factor == 0.0) throw malformed("factor 0 would map every raw value to the offset");
+  // The layout against the message: length, factor, start bit and bytes within the DLC, unique name.
+  void PlaceSignal(const DbcMessage& msg, const SignalLayout& l, DbcSignal& s) const {
+    if (l.length < 1 || l.length > 64)
+      throw MalformedSignal(msg, "length " + std::to_string(l.length) + " is not 1..64 bits");
+    if (s.factor == 0.0) throw MalformedSignal(msg, "factor 0 would map every raw value to the offset");
     const uint64_t bits = 8u * msg.dlc;
-    if (start >= bits) {
-      throw Error("signal '" + s.name + "': start bit " + std::to_string(start) + " is outside the " +
+    if (l.start >= bits) {
+      throw Error("signal '" + s.name + "': start bit " + std::to_string(l.start) + " is outside the " +
                   std::to_string(msg.dlc) + "-byte message '" + msg.name + "'");
     }
-    s.start_bit = static_cast<int>(start);
-    s.length = static_cast<int>(length);
-    s.byte_order = order == '1' ? ByteOrder::kIntel : ByteOrder::kMotorola;
-    s.is_signed = sign == '-';
+    s.start_bit = static_cast<int>(l.start);
+    s.length = static_cast<int>(l.length);
+    s.byte_order = l.order == '1' ? ByteOrder::kIntel : ByteOrder::kMotorola;
+    s.is_signed = l.sign == '-';
     if (s.BytesNeeded() > msg.dlc) {
       throw Error("signal '" + s.name + "' (" + std::to_string(s.length) + " bits from bit " +
                   std::to_string(s.start_bit) + (s.byte_order == ByteOrder::kIntel ? ", Intel" : ", Motorola") +
@@ -405,6 +408,28 @@ class Parser {
       throw Error("duplicate signal name '" + s.name + "' in message '" + msg.name + "' (first on line " +
                   std::to_string(msg.FindSignal(s.name)->line) + "; it has " + JoinNames(msg.signals) + ")");
     }
+  }
+
+  void Signal(std::string_view text) {
+    if (skipping_) return;
+    if (current_ < 0) {
+      throw Error(
+          "SG_ outside a message: a signal must follow its BO_ line (or another of the message's "
+          "SG_ lines)");
+    }
+    DbcMessage& msg = db_.messages[static_cast<std::size_t>(current_)];
+    Cursor c(text);
+    (void)c.Ident();  // SG_
+    DbcSignal s;
+    s.line = line_no_;
+    s.name = std::string(c.Ident());
+    if (s.name.empty() || std::isdigit(static_cast<unsigned char>(s.name.front())) != 0) {
+      throw MalformedSignal(msg, "expected the signal name, got " + c.Got());
+    }
+    if (c.Peek() != ':') ReadMultiplexIndicator(msg, c, s);
+    const SignalLayout layout = ReadSignalFields(msg, c, s);
+    ReadReceivers(c.Rest(), s);
+    PlaceSignal(msg, layout, s);
     msg.signals.push_back(std::move(s));
   }
 
