@@ -186,60 +186,28 @@ std::vector<Segment> MakeSegments(std::size_t n, double step_s, double segment_s
   return segs;
 }
 
-}  // namespace
+using SegmentStates = std::vector<std::array<double, kStates>>;
 
-std::vector<FittedParameter> PlantParameters(const ThreeMassPlant<double>& plant) {
-  const auto v = PlantArray(plant);
-  const char* names[kParams] = {"J_T", "J_W", "J_Pt2W", "K_S", "D_S", "K_Ax", "D_Ax"};
-  const char* units[kParams] = {"kg·m²", "kg·m²", "kg·m²", "N·m/rad", "N·m·s/rad", "N·m/rad", "N·m·s/rad"};
-  std::vector<FittedParameter> out;
-  out.reserve(kParams);
-  for (int i = 0; i < kParams; ++i)
-    out.push_back({names[i], units[i], v[i], std::numeric_limits<double>::quiet_NaN(), v[i]});
-  return out;
-}
-
-PlantFitSummary FitPlant(const PlantLog& log, const PlantFitOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const bool hub = options.use_hub_speed && !log.omega_hub_rad_s.empty();
-  CheckLog(log, options, hub);
-  const auto scale = PlantArray(options.initial);
-  for (double s : scale) {
-    if (!(s > 0.0) || !std::isfinite(s)) throw IdentificationError("FitPlant: initial parameters must be positive");
-  }
-  const std::vector<Segment> segs = MakeSegments(log.size(), log.step_s, options.segment_s);
-  const double h = log.step_s;
-
-  std::array<double, kParams> theta{};  // p = p0·exp(θ): start at θ = 0
-  std::vector<std::array<double, kStates>> x0(segs.size());
+// Start values of the segments' states: measured speeds, twists from the quasi-static moment
+// balance with the segment's mean acceleration (stage 1 corrects them; this only keeps it short).
+SegmentStates InitialStates(const PlantLog& log, const std::vector<Segment>& segs, const PlantFitOptions& options,
+                            bool hub) {
+  SegmentStates x0(segs.size());
   const auto& ym = log.omega_machine_rad_s;
   for (std::size_t s = 0; s < segs.size(); ++s) {
-    // Start values: measured speeds, twists from the quasi-static moment balance with the
-    // segment's mean acceleration (stage 1 corrects them; this only keeps it short).
     const auto b = static_cast<std::size_t>(segs[s].begin), e = b + static_cast<std::size_t>(segs[s].size) - 1;
     const double w_w = hub ? log.omega_hub_rad_s[b] : ym[b];
-    const double accel = (ym[e] - ym[b]) / (static_cast<double>(e - b) * h);
+    const double accel = (ym[e] - ym[b]) / (static_cast<double>(e - b) * log.step_s);
     x0[s][bench::kOmegaM] = ym[b];
     x0[s][bench::kOmegaW] = w_w;
     x0[s][bench::kOmegaSx] = w_w;
     x0[s][bench::kTwistS] = (log.machine_moment_nm[b] - options.initial.J_T * accel) / options.initial.K_S;
     x0[s][bench::kTwistAx] = (log.side_moment_nm[b] + options.initial.J_Pt2W * accel) / options.initial.K_Ax;
   }
+  return x0;
+}
 
-  double weight = std::min(options.continuity_weight_start, options.continuity_weight);
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  problem.AddParameterBlock(theta.data(), kParams);
-  for (auto& x : x0) problem.AddParameterBlock(x.data(), kStates);
-  std::vector<ceres::ResidualBlockId> data_blocks;
-  for (std::size_t s = 0; s < segs.size(); ++s) {
-    auto* cost = new SegmentCost(log, hub, segs[s], scale, &weight);
-    std::vector<double*> blocks = {theta.data(), x0[s].data()};
-    if (segs[s].has_next) blocks.push_back(x0[s + 1].data());
-    data_blocks.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
-  }
-
+ceres::Solver::Options SolverOptions(const PlantFitOptions& options) {
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -254,39 +222,45 @@ PlantFitSummary FitPlant(const PlantLog& log, const PlantFitOptions& options) {
   so.gradient_tolerance = 1e-14;
   so.minimizer_progress_to_stdout = options.verbose;
   so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  return so;
+}
 
-  PlantFitSummary out;
-  // Stage 1: states only (θ held), at the start weight; stage 2: everything at the start weight;
-  // stage 3: the same from there at the final weight. A soft start converges in ~15 iterations
-  // where the stiff final weight alone needs ~80 from a ±30 % start (continuity locks the
-  // segments together before the resonances have moved to the data); the final weight then
-  // closes the gaps to a fraction of the noise in a few more.
-  problem.SetParameterBlockConstant(theta.data());
+// Stage 1: states only (θ held), at the start weight; stage 2: everything at the start weight;
+// stage 3: the same from there at the final weight. A soft start converges in ~15 iterations
+// where the stiff final weight alone needs ~80 from a ±30 % start (continuity locks the
+// segments together before the resonances have moved to the data); the final weight then
+// closes the gaps to a fraction of the noise in a few more. `weight` is the one the costs read.
+SolverReport SolveInStages(ceres::Problem& problem, double* theta, const PlantFitOptions& options, double& weight,
+                           const std::string& source) {
+  const ceres::Solver::Options so = SolverOptions(options);
+  SolverReport report;
+  problem.SetParameterBlockConstant(theta);
   ceres::Solver::Summary stage1;
   ceres::Solve(so, &problem, &stage1);
-  problem.SetParameterBlockVariable(theta.data());
+  problem.SetParameterBlockVariable(theta);
   ceres::Solver::Summary stage2;
   ceres::Solve(so, &problem, &stage2);
-  out.solver.iterations = static_cast<int>(stage1.iterations.size() + stage2.iterations.size());
+  report.iterations = static_cast<int>(stage1.iterations.size() + stage2.iterations.size());
   if (options.continuity_weight != weight && stage2.termination_type != ceres::FAILURE) {
     weight = options.continuity_weight;
     ceres::Solve(so, &problem, &stage2);
-    out.solver.iterations += static_cast<int>(stage2.iterations.size());
+    report.iterations += static_cast<int>(stage2.iterations.size());
   }
-  out.solver.initial_cost = stage2.initial_cost;
-  out.solver.final_cost = stage2.final_cost;
-  out.solver.converged = stage2.termination_type == ceres::CONVERGENCE;
-  out.solver.message = stage2.message;
+  report.initial_cost = stage2.initial_cost;
+  report.final_cost = stage2.final_cost;
+  report.converged = stage2.termination_type == ceres::CONVERGENCE;
+  report.message = stage2.message;
   if (stage2.termination_type == ceres::FAILURE) {
-    throw IdentificationError(log.source + ": the plant fit failed: " + stage2.message);
+    throw IdentificationError(source + ": the plant fit failed: " + stage2.message);
   }
+  return report;
+}
 
-  out.plant = PlantFromTheta(theta.data(), scale);
-  out.segments = static_cast<int>(segs.size());
-  out.parameters = PlantParameters(out.plant);
-  for (int i = 0; i < kParams; ++i) out.parameters[i].initial = scale[i];
-
-  // Predictions at the solution: quality, the noise estimate and the continuity gaps.
+// Predictions at the solution: quality, the noise estimate and the continuity gaps. Returns s².
+double PredictionQuality(const PlantLog& log, bool hub, const std::vector<Segment>& segs,
+                         const std::array<double, kParams>& scale, const std::array<double, kParams>& theta,
+                         const SegmentStates& x0, const double& weight, PlantFitSummary& out) {
+  const auto& ym = log.omega_machine_rad_s;
   std::vector<double> pred_m, meas_m, pred_w, meas_w;
   double ssr = 0.0, max_gap = 0.0;
   std::size_t n_data = 0;
@@ -322,40 +296,95 @@ PlantFitSummary FitPlant(const PlantLog& log, const PlantFitOptions& options) {
   out.max_continuity_gap = out.noise_estimate_rad_s > 0.0 ? max_gap / out.noise_estimate_rad_s : 0.0;
   out.machine_speed = Quality(meas_m, pred_m);
   if (hub) out.hub_speed = Quality(meas_w, pred_w);
+  return s2;
+}
 
-  // Free run: one simulation over the whole log from the first segment's state.
-  {
-    State<double> x;
-    for (int i = 0; i < kStates; ++i) x[i] = x0[0][static_cast<std::size_t>(i)];
-    double sse = 0.0;
-    for (std::size_t i = 0; i < log.size(); ++i) {
-      const double e = x[bench::kOmegaM] - ym[i];
-      sse += e * e;
-      x = Rk4(out.plant, x, Eigen::Vector3d(log.machine_moment_nm[i], log.side_moment_nm[i], 0.0), h);
-    }
-    out.free_run_rmse_rad_s = std::sqrt(sse / static_cast<double>(log.size()));
+// Free run: one simulation over the whole log from the first segment's state.
+double FreeRunRmse(const PlantLog& log, const bench::ThreeMassPlant<double>& plant,
+                   const std::array<double, kStates>& x_start) {
+  State<double> x;
+  for (int i = 0; i < kStates; ++i) x[i] = x_start[static_cast<std::size_t>(i)];
+  double sse = 0.0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const double e = x[bench::kOmegaM] - log.omega_machine_rad_s[i];
+    sse += e * e;
+    x = Rk4(plant, x, Eigen::Vector3d(log.machine_moment_nm[i], log.side_moment_nm[i], 0.0), log.step_s);
   }
+  return std::sqrt(sse / static_cast<double>(log.size()));
+}
 
-  // Covariance of θ (sparse QR over the whole problem: marginal over the segment states).
+// Covariance of θ (sparse QR over the whole problem: marginal over the segment states), scaled
+// by s², mapped to the parameters p = p0·exp(θ).
+void ParameterCovariance(ceres::Problem& problem, const double* theta, double s2, const PlantFitOptions& options,
+                         PlantFitSummary& out) {
   out.covariance.setConstant(std::numeric_limits<double>::quiet_NaN());
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   co.num_threads = options.num_threads;
   ceres::Covariance covariance(co);
-  const std::vector<std::pair<const double*, const double*>> pairs = {{theta.data(), theta.data()}};
-  if (covariance.Compute(pairs, &problem)) {
-    Eigen::Matrix<double, kParams, kParams, Eigen::RowMajor> c_theta;
-    covariance.GetCovarianceBlock(theta.data(), theta.data(), c_theta.data());
-    c_theta *= s2;
-    Eigen::Matrix<double, kParams, 1> p;
-    for (int i = 0; i < kParams; ++i) p[i] = out.parameters[i].value;
-    out.covariance = p.asDiagonal() * c_theta * p.asDiagonal();
-    for (int i = 0; i < kParams; ++i) out.parameters[i].std_dev = std::sqrt(std::max(out.covariance(i, i), 0.0));
-    out.conditioning = JudgeCovariance(c_theta, out.parameters, options.conditioning);
-  } else {
+  const std::vector<std::pair<const double*, const double*>> pairs = {{theta, theta}};
+  if (!covariance.Compute(pairs, &problem)) {
     out.conditioning = RankDeficient("ceres::Covariance, sparse QR");
+    return;
   }
+  Eigen::Matrix<double, kParams, kParams, Eigen::RowMajor> c_theta;
+  covariance.GetCovarianceBlock(theta, theta, c_theta.data());
+  c_theta *= s2;
+  Eigen::Matrix<double, kParams, 1> p;
+  for (int i = 0; i < kParams; ++i) p[i] = out.parameters[i].value;
+  out.covariance = p.asDiagonal() * c_theta * p.asDiagonal();
+  for (int i = 0; i < kParams; ++i) out.parameters[i].std_dev = std::sqrt(std::max(out.covariance(i, i), 0.0));
+  out.conditioning = JudgeCovariance(c_theta, out.parameters, options.conditioning);
+}
+
+}  // namespace
+
+std::vector<FittedParameter> PlantParameters(const ThreeMassPlant<double>& plant) {
+  const auto v = PlantArray(plant);
+  const char* names[kParams] = {"J_T", "J_W", "J_Pt2W", "K_S", "D_S", "K_Ax", "D_Ax"};
+  const char* units[kParams] = {"kg·m²", "kg·m²", "kg·m²", "N·m/rad", "N·m·s/rad", "N·m/rad", "N·m·s/rad"};
+  std::vector<FittedParameter> out;
+  out.reserve(kParams);
+  for (int i = 0; i < kParams; ++i)
+    out.push_back({names[i], units[i], v[i], std::numeric_limits<double>::quiet_NaN(), v[i]});
+  return out;
+}
+
+PlantFitSummary FitPlant(const PlantLog& log, const PlantFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool hub = options.use_hub_speed && !log.omega_hub_rad_s.empty();
+  CheckLog(log, options, hub);
+  const auto scale = PlantArray(options.initial);
+  for (double s : scale) {
+    if (!(s > 0.0) || !std::isfinite(s)) throw IdentificationError("FitPlant: initial parameters must be positive");
+  }
+  const std::vector<Segment> segs = MakeSegments(log.size(), log.step_s, options.segment_s);
+  std::array<double, kParams> theta{};  // p = p0·exp(θ): start at θ = 0
+  SegmentStates x0 = InitialStates(log, segs, options, hub);
+
+  double weight = std::min(options.continuity_weight_start, options.continuity_weight);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddParameterBlock(theta.data(), kParams);
+  for (auto& x : x0) problem.AddParameterBlock(x.data(), kStates);
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    auto* cost = new SegmentCost(log, hub, segs[s], scale, &weight);
+    std::vector<double*> blocks = {theta.data(), x0[s].data()};
+    if (segs[s].has_next) blocks.push_back(x0[s + 1].data());
+    problem.AddResidualBlock(cost, nullptr, blocks);
+  }
+
+  PlantFitSummary out;
+  out.solver = SolveInStages(problem, theta.data(), options, weight, log.source);
+  out.plant = PlantFromTheta(theta.data(), scale);
+  out.segments = static_cast<int>(segs.size());
+  out.parameters = PlantParameters(out.plant);
+  for (int i = 0; i < kParams; ++i) out.parameters[i].initial = scale[i];
+  const double s2 = PredictionQuality(log, hub, segs, scale, theta, x0, weight, out);
+  out.free_run_rmse_rad_s = FreeRunRmse(log, out.plant, x0[0]);
+  ParameterCovariance(problem, theta.data(), s2, options, out);
   out.solver.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -277,173 +279,233 @@ void CheckModelNumbers(const NarxModel& m, const ModelLines& at, const std::stri
   }
 }
 
+// The file's lines, with their offsets for the checksum (all bytes before the checksum line).
+std::vector<Line> SplitLines(const std::string& text, const std::string& file) {
+  std::vector<Line> lines;
+  std::size_t pos = 0;
+  std::string_view t;
+  bool ended = false;
+  for (std::size_t begin = 0; io::NextLine(text, pos, t, &ended); begin = pos) {
+    lines.push_back({static_cast<int>(lines.size()) + 1, t, begin});
+    // A last line without newline: the file was cut (the writer always ends with '\n').
+    if (!ended) throw NarxFileError(file, lines.back().number, "truncated file (last line has no end of line)");
+  }
+  if (lines.empty()) throw NarxFileError(file, 0, "empty file (expected '" + std::string(kMagic) + " 1')");
+  return lines;
+}
+
+void CheckMagicLine(const Line& first, const std::string& file) {
+  const auto w = Words(first.text);
+  if (w.size() != 2 || w[0] != kMagic)
+    throw NarxFileError(
+        file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
+  if (w[1] != std::to_string(kVersion))
+    throw NarxFileError(file, 1,
+                        "version mismatch: file is version " + io::Shorten(w[1]) + ", this build reads version " +
+                            std::to_string(kVersion));
+}
+
+// The lines after the magic line, one at a time: the model so far, which groups have been read
+// and where (for CheckModelNumbers), and at the end whether anything is missing.
+class NarxParser {
+ public:
+  NarxParser(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+  void Read(const Line& l);
+  NarxModel Finish(int last_line);
+
+ private:
+  using WordList = std::vector<std::string_view>;
+  bool ReadMetadata(const Line& l, const WordList& w);
+  bool ReadParameters(const Line& l, const WordList& w);
+  void ReadInput(const Line& l, std::string_view r);
+  void ReadUnits(const Line& l, const WordList& w);
+  void ReadUnit(const Line& l, const WordList& w);
+  void ReadChecksum(const Line& l, const WordList& w);
+  void Numbers(const Line& l, const WordList& w, std::size_t first, std::size_t count, double* out) const;
+  static std::string_view Rest(const Line& l, std::string_view key) { return io::Trim(l.text.substr(key.size())); }
+
+  const std::string& text_;
+  const std::string& file_;
+  NarxModel m_;
+  bool have_period_ = false, have_mean_ = false, have_scale_ = false, have_y0_ = false, have_linear_ = false;
+  bool have_regressors_ = false, have_initial_ = false, have_output_ = false, have_checksum_ = false;
+  int inputs_seen_ = 0;
+  int declared_units_ = -1;
+  ModelLines at_;
+};
+
+void NarxParser::Read(const Line& l) {
+  if (have_checksum_) throw NarxFileError(file_, l.number, "content after the checksum line");
+  const auto w = Words(l.text);
+  if (w.empty()) throw NarxFileError(file_, l.number, "empty line");
+  if (ReadMetadata(l, w) || ReadParameters(l, w)) return;
+  if (w[0] == "checksum") {
+    ReadChecksum(l, w);
+    return;
+  }
+  throw NarxFileError(file_, l.number, "unknown key " + io::Quote(w[0]));
+}
+
+// sample_period_s, input, output, initial_history, regressors, description.
+bool NarxParser::ReadMetadata(const Line& l, const WordList& w) {
+  const std::string_view key = w[0];
+  if (key == "sample_period_s") {
+    Numbers(l, w, 1, 1, &m_.sample_period_s);
+    if (!(m_.sample_period_s > 0.0)) throw NarxFileError(file_, l.number, "sample_period_s must be > 0");
+    have_period_ = true;
+  } else if (key == "input") {
+    ReadInput(l, Rest(l, key));
+  } else if (key == "output") {
+    if (Rest(l, key) != kOutput) throw NarxFileError(file_, l.number, "output must be '" + std::string(kOutput) + "'");
+    have_output_ = true;
+  } else if (key == "initial_history") {
+    if (Rest(l, key) != kInitial)
+      throw NarxFileError(file_, l.number, "initial_history must be '" + std::string(kInitial) + "'");
+    have_initial_ = true;
+  } else if (key == "regressors") {
+    if (Rest(l, key) != RegressorList())
+      throw NarxFileError(file_, l.number,
+                          "regressor list differs from this build's 19 regressors (" + RegressorList() + ")");
+    have_regressors_ = true;
+  } else if (key == "description") {
+    m_.description = std::string(Rest(l, key));
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void NarxParser::ReadInput(const Line& l, std::string_view r) {
+  const char* const expected[] = {kInputVx, kInputPedal, kInputOmega};
+  if (inputs_seen_ >= 3) throw NarxFileError(file_, l.number, "more than 3 'input' lines");
+  if (r != expected[inputs_seen_])
+    throw NarxFileError(file_, l.number,
+                        "input " + std::to_string(inputs_seen_ + 1) + " is " + io::Quote(r) + ", this build needs '" +
+                            expected[inputs_seen_] + "' (units and the wheel-speed definition must match)");
+  ++inputs_seen_;
+}
+
+// mean, scale, y0, linear, units, unit.
+bool NarxParser::ReadParameters(const Line& l, const WordList& w) {
+  const std::string_view key = w[0];
+  if (key == "mean") {
+    Numbers(l, w, 1, kRegressors, m_.mean.data());
+    have_mean_ = true;
+    at_.mean = l.number;
+  } else if (key == "scale") {
+    Numbers(l, w, 1, kRegressors, m_.scale.data());
+    for (double s : m_.scale)
+      if (!(s > 0.0)) throw NarxFileError(file_, l.number, "scale values must be > 0");
+    have_scale_ = true;
+    at_.scale = l.number;
+  } else if (key == "y0") {
+    Numbers(l, w, 1, 1, &m_.y0);
+    have_y0_ = true;
+    at_.y0 = l.number;
+  } else if (key == "linear") {
+    Numbers(l, w, 1, kRegressors, m_.linear.data());
+    have_linear_ = true;
+    at_.linear = l.number;
+  } else if (key == "units") {
+    ReadUnits(l, w);
+  } else if (key == "unit") {
+    ReadUnit(l, w);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void NarxParser::ReadUnits(const Line& l, const WordList& w) {
+  double n;
+  Numbers(l, w, 1, 1, &n);
+  if (n < 0 || n > kNarxMaxUnits || n != std::floor(n))
+    throw NarxFileError(file_, l.number, "units must be a whole number 0.." + std::to_string(kNarxMaxUnits));
+  declared_units_ = static_cast<int>(n);
+  at_.units = l.number;
+  m_.dilation.reserve(declared_units_);
+}
+
+void NarxParser::ReadUnit(const Line& l, const WordList& w) {
+  if (declared_units_ < 0) throw NarxFileError(file_, l.number, "'unit' before 'units'");
+  const int i = m_.units();
+  if (i >= declared_units_)
+    throw NarxFileError(file_, l.number, "more 'unit' lines than units " + std::to_string(declared_units_));
+  double values[2 + kRegressors + 1];
+  Numbers(l, w, 1, 3 + kRegressors, values);
+  if (values[0] != i)
+    throw NarxFileError(file_, l.number, "unit lines out of order: expected unit " + std::to_string(i));
+  m_.translation.push_back(values[1]);
+  m_.output_weight.push_back(values[2]);
+  Regressors s;
+  for (int j = 0; j < kRegressors; ++j) s[j] = values[3 + j];
+  m_.dilation.push_back(s);
+  at_.unit.push_back(l.number);
+}
+
+void NarxParser::ReadChecksum(const Line& l, const WordList& w) {
+  if (w.size() != 3 || w[1] != "fnv1a64" || w[2].size() != 16)
+    throw NarxFileError(file_, l.number, "checksum line must be 'checksum fnv1a64 <16 hex digits>'");
+  std::uint64_t stored = 0;
+  const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
+  if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size())
+    throw NarxFileError(file_, l.number, "bad checksum " + io::Quote(w[2]));
+  const std::uint64_t actual = Fnv1a64(text_.data(), l.begin);
+  if (actual != stored) {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(actual));
+    throw NarxFileError(file_, l.number,
+                        "checksum mismatch (file says " + std::string(w[2]) + ", content hashes to " + hex +
+                            "): the file was changed or corrupted");
+  }
+  have_checksum_ = true;
+}
+
+void NarxParser::Numbers(const Line& l, const WordList& w, std::size_t first, std::size_t count, double* out) const {
+  if (w.size() - first != count)
+    throw NarxFileError(file_, l.number,
+                        "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " +
+                            std::to_string(w.size() - first));
+  for (std::size_t k = 0; k < count; ++k) {
+    double v;
+    if (!io::ParseNumber(w[first + k], v))
+      throw NarxFileError(file_, l.number, "bad number " + io::Quote(w[first + k]));
+    if (!std::isfinite(v)) throw NarxFileError(file_, l.number, "number is not finite: " + io::Quote(w[first + k]));
+    out[k] = v;
+  }
+}
+
+NarxModel NarxParser::Finish(int last) {
+  auto require = [&](bool ok, const char* what) {
+    if (!ok) throw NarxFileError(file_, last, std::string("truncated file: missing ") + what);
+  };
+  require(have_period_, "'sample_period_s'");
+  require(inputs_seen_ == 3, "'input' lines (3)");
+  require(have_output_, "'output'");
+  require(have_initial_, "'initial_history'");
+  require(have_regressors_, "'regressors'");
+  require(have_mean_, "'mean'");
+  require(have_scale_, "'scale'");
+  require(have_y0_, "'y0'");
+  require(have_linear_, "'linear'");
+  require(declared_units_ >= 0, "'units'");
+  if (m_.units() != declared_units_)
+    throw NarxFileError(file_, last,
+                        "truncated file: " + std::to_string(m_.units()) + " 'unit' lines, 'units' says " +
+                            std::to_string(declared_units_));
+  require(have_checksum_, "the final 'checksum' line");
+  CheckModelNumbers(m_, at_, file_);
+  return std::move(m_);
+}
+
 }  // namespace
 
 NarxModel ParseNarxModel(const std::string& text, const std::string& file) {
-  // Split into lines, remembering offsets for the checksum (all bytes before the checksum line).
-  std::vector<Line> lines;
-  {
-    std::size_t pos = 0;
-    std::string_view t;
-    bool ended = false;
-    for (std::size_t begin = 0; io::NextLine(text, pos, t, &ended); begin = pos) {
-      lines.push_back({static_cast<int>(lines.size()) + 1, t, begin});
-      // A last line without newline: the file was cut (the writer always ends with '\n').
-      if (!ended) throw NarxFileError(file, lines.back().number, "truncated file (last line has no end of line)");
-    }
-  }
-  if (lines.empty()) throw NarxFileError(file, 0, "empty file (expected '" + std::string(kMagic) + " 1')");
-  {
-    const auto w = Words(lines[0].text);
-    if (w.size() != 2 || w[0] != kMagic)
-      throw NarxFileError(
-          file, 1, "not a NARX model file (expected '" + std::string(kMagic) + " " + std::to_string(kVersion) + "')");
-    if (w[1] != std::to_string(kVersion))
-      throw NarxFileError(file, 1,
-                          "version mismatch: file is version " + io::Shorten(w[1]) + ", this build reads version " +
-                              std::to_string(kVersion));
-  }
-
-  NarxModel m;
-  bool have_period = false, have_mean = false, have_scale = false, have_y0 = false, have_linear = false;
-  bool have_regressors = false, have_initial = false, have_output = false;
-  int inputs_seen = 0;
-  int declared_units = -1;
-  bool have_checksum = false;
-  ModelLines at;  // where each group of numbers is, for CheckModelNumbers
-
-  auto numbers = [&](const Line& l, const std::vector<std::string_view>& w, std::size_t first, std::size_t count,
-                     double* out) {
-    if (w.size() - first != count)
-      throw NarxFileError(file, l.number,
-                          "'" + std::string(w[0]) + "': expected " + std::to_string(count) + " numbers, got " +
-                              std::to_string(w.size() - first));
-    for (std::size_t k = 0; k < count; ++k) {
-      double v;
-      if (!io::ParseNumber(w[first + k], v))
-        throw NarxFileError(file, l.number, "bad number " + io::Quote(w[first + k]));
-      if (!std::isfinite(v)) throw NarxFileError(file, l.number, "number is not finite: " + io::Quote(w[first + k]));
-      out[k] = v;
-    }
-  };
-  auto rest = [](const Line& l, std::string_view key) { return io::Trim(l.text.substr(key.size())); };
-
-  for (std::size_t k = 1; k < lines.size(); ++k) {
-    const Line& l = lines[k];
-    if (have_checksum) throw NarxFileError(file, l.number, "content after the checksum line");
-    const auto w = Words(l.text);
-    if (w.empty()) throw NarxFileError(file, l.number, "empty line");
-    const std::string_view key = w[0];
-    if (key == "sample_period_s") {
-      numbers(l, w, 1, 1, &m.sample_period_s);
-      if (!(m.sample_period_s > 0.0)) throw NarxFileError(file, l.number, "sample_period_s must be > 0");
-      have_period = true;
-    } else if (key == "input") {
-      const std::string_view r = rest(l, key);
-      const char* const expected[] = {kInputVx, kInputPedal, kInputOmega};
-      if (inputs_seen >= 3) throw NarxFileError(file, l.number, "more than 3 'input' lines");
-      if (r != expected[inputs_seen])
-        throw NarxFileError(file, l.number,
-                            "input " + std::to_string(inputs_seen + 1) + " is " + io::Quote(r) +
-                                ", this build needs '" + expected[inputs_seen] +
-                                "' (units and the wheel-speed definition must match)");
-      ++inputs_seen;
-    } else if (key == "output") {
-      if (rest(l, key) != kOutput) throw NarxFileError(file, l.number, "output must be '" + std::string(kOutput) + "'");
-      have_output = true;
-    } else if (key == "initial_history") {
-      if (rest(l, key) != kInitial)
-        throw NarxFileError(file, l.number, "initial_history must be '" + std::string(kInitial) + "'");
-      have_initial = true;
-    } else if (key == "regressors") {
-      if (rest(l, key) != RegressorList())
-        throw NarxFileError(file, l.number,
-                            "regressor list differs from this build's 19 regressors (" + RegressorList() + ")");
-      have_regressors = true;
-    } else if (key == "description") {
-      m.description = std::string(rest(l, key));
-    } else if (key == "mean") {
-      numbers(l, w, 1, kRegressors, m.mean.data());
-      have_mean = true;
-      at.mean = l.number;
-    } else if (key == "scale") {
-      numbers(l, w, 1, kRegressors, m.scale.data());
-      for (double s : m.scale)
-        if (!(s > 0.0)) throw NarxFileError(file, l.number, "scale values must be > 0");
-      have_scale = true;
-      at.scale = l.number;
-    } else if (key == "y0") {
-      numbers(l, w, 1, 1, &m.y0);
-      have_y0 = true;
-      at.y0 = l.number;
-    } else if (key == "linear") {
-      numbers(l, w, 1, kRegressors, m.linear.data());
-      have_linear = true;
-      at.linear = l.number;
-    } else if (key == "units") {
-      double n;
-      numbers(l, w, 1, 1, &n);
-      if (n < 0 || n > kNarxMaxUnits || n != std::floor(n))
-        throw NarxFileError(file, l.number, "units must be a whole number 0.." + std::to_string(kNarxMaxUnits));
-      declared_units = static_cast<int>(n);
-      at.units = l.number;
-      m.dilation.reserve(declared_units);
-    } else if (key == "unit") {
-      if (declared_units < 0) throw NarxFileError(file, l.number, "'unit' before 'units'");
-      const int i = m.units();
-      if (i >= declared_units)
-        throw NarxFileError(file, l.number, "more 'unit' lines than units " + std::to_string(declared_units));
-      double values[2 + kRegressors + 1];
-      numbers(l, w, 1, 3 + kRegressors, values);
-      if (values[0] != i)
-        throw NarxFileError(file, l.number, "unit lines out of order: expected unit " + std::to_string(i));
-      m.translation.push_back(values[1]);
-      m.output_weight.push_back(values[2]);
-      Regressors s;
-      for (int j = 0; j < kRegressors; ++j) s[j] = values[3 + j];
-      m.dilation.push_back(s);
-      at.unit.push_back(l.number);
-    } else if (key == "checksum") {
-      if (w.size() != 3 || w[1] != "fnv1a64" || w[2].size() != 16)
-        throw NarxFileError(file, l.number, "checksum line must be 'checksum fnv1a64 <16 hex digits>'");
-      std::uint64_t stored = 0;
-      const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
-      if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size())
-        throw NarxFileError(file, l.number, "bad checksum " + io::Quote(w[2]));
-      const std::uint64_t actual = Fnv1a64(text.data(), l.begin);
-      if (actual != stored) {
-        char hex[17];
-        std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(actual));
-        throw NarxFileError(file, l.number,
-                            "checksum mismatch (file says " + std::string(w[2]) + ", content hashes to " + hex +
-                                "): the file was changed or corrupted");
-      }
-      have_checksum = true;
-    } else {
-      throw NarxFileError(file, l.number, "unknown key " + io::Quote(key));
-    }
-  }
-  const int last = lines.back().number;
-  auto require = [&](bool ok, const char* what) {
-    if (!ok) throw NarxFileError(file, last, std::string("truncated file: missing ") + what);
-  };
-  require(have_period, "'sample_period_s'");
-  require(inputs_seen == 3, "'input' lines (3)");
-  require(have_output, "'output'");
-  require(have_initial, "'initial_history'");
-  require(have_regressors, "'regressors'");
-  require(have_mean, "'mean'");
-  require(have_scale, "'scale'");
-  require(have_y0, "'y0'");
-  require(have_linear, "'linear'");
-  require(declared_units >= 0, "'units'");
-  if (m.units() != declared_units)
-    throw NarxFileError(file, last,
-                        "truncated file: " + std::to_string(m.units()) + " 'unit' lines, 'units' says " +
-                            std::to_string(declared_units));
-  require(have_checksum, "the final 'checksum' line");
-  CheckModelNumbers(m, at, file);
-  return m;
+  const std::vector<Line> lines = SplitLines(text, file);
+  CheckMagicLine(lines[0], file);
+  NarxParser parser(text, file);
+  for (std::size_t k = 1; k < lines.size(); ++k) parser.Read(lines[k]);
+  return parser.Finish(lines.back().number);
 }
 
 void SaveNarxModel(const NarxModel& model, const std::string& path) {

@@ -1,17 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The street vehicle model of ch. 2: a speed trace in, wheel speeds, moments, powertrain losses
-// and battery energy out.
+// and battery energy out. A loop over the cycle around the one vehicle model, LongitudinalVehicle
+// (longitudinal_vehicle.hpp: eq. 2.2, the road load, the wheels), stepped at the model step.
 //
 //  backward (eq. 2.1-2.10, 2.78-2.83): the cycle's speed and acceleration give the driving
 //    resistance F_d = F_A + F_R + F_C + m lambda* a; the driven wheels get M_drive = F_d r_e / 2;
-//    the wheel/tire dynamics (transient Pacejka slip) give the wheel speeds, P_mech = sum M w,
-//    then the loss chain and the battery.
-//  forward: a driver model (PI speed follower with feed-forward) turns the speed error into an
-//    accelerator pedal (motor torque within its torque/power limits) or a brake pedal (blended:
-//    regeneration first within f_regen and the motor limits, the rest by the hydraulic brakes);
-//    the vehicle speed follows from the tire forces. This is the mode that produces the bench
-//    references (issue 5).
+//    quasi-static wheels (WheelModel::kQuasiStatic: the slip at which the tire transmits it) give
+//    the wheel speeds, P_mech = sum M w, then the loss chain and the battery.
+//  forward: a driver model (CycleDriver: PI speed follower with feed-forward) turns the speed
+//    error into an accelerator pedal (motor torque within its torque/power limits) or a brake
+//    pedal (blended: regeneration first within f_regen and the motor limits, the rest by the
+//    hydraulic brakes); the vehicle speed follows from the tire forces (WheelModel::kTransientSlip:
+//    transient Pacejka slip). This is the mode that produces the bench references (issue 5).
 //
 // Straight driving: the two wheels of an axle see the same load, moment and speed, so one wheel
 // per axle is integrated and counted twice. Integration: every block runs at the fixed model
@@ -35,6 +36,7 @@
 #include "velbench/core/stop_token.hpp"
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/drive_cycle.hpp"
+#include "velbench/vehicle/longitudinal_vehicle.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::vehicle {
@@ -63,7 +65,7 @@ class MotorMomentModel {
 
 struct StreetOptions {
   enum class Mode { kBackward, kForward };
-  enum class WheelIntegrator { kFixed, kArkode };
+  using WheelIntegrator = vehicle::WheelIntegrator;
   Mode mode = Mode::kBackward;
   double step_s = 1e-3;
   WheelIntegrator wheel_integrator = WheelIntegrator::kFixed;

@@ -6,19 +6,19 @@
 // driven wheels' speed, the powertrain moment at the wheels M_drive,ref and the friction-brake
 // moment on the driven wheels.
 //
-// The longitudinal dynamics of the street model (ch. 2: m lambda dV/dt = F_drive - F_A - F_R - F_C,
-// eq. 2.2 with the same road-load blocks, rolling resistance with its tire temperature), with
-// rolling wheels (omega = V / r_e): the transient tire slip of the street model's forward mode is
-// left out here, since a real-time step must be cheap and bounded and the daemon's references are
-// followed by the bench's own speed loops anyway. The brakes: pressure x torque per pascal per
-// wheel (BrakeParams), opposing the rotation and fading out at standstill.
+// The vehicle is the street model's (LongitudinalVehicle: eq. 2.2 with the same road-load blocks,
+// rolling resistance with its tire temperature) with rolling wheels (WheelModel::kRolling,
+// omega = V / r_e): the transient tire slip of the street model's forward mode is left out here,
+// since a real-time step must be cheap and bounded and the daemon's references are followed by
+// the bench's own speed loops anyway. Around it: the motor's torque limit and the gear
+// efficiency, and the brakes as pressure x torque per pascal per wheel (BrakeParams).
 //
 // Usage:
 //   VirtualVehicle car(vehicle);
 //   car.Step({.motor_torque_nm = 80.0, .brake_pressure_pa = 0.0}, 1e-3);
 //   double w_ref = car.wheel_speed_rad_s(), m_ref = car.drive_moment_nm();
 
-#include "velbench/vehicle/road_load.hpp"
+#include "velbench/vehicle/longitudinal_vehicle.hpp"
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::vehicle {
@@ -37,19 +37,19 @@ class VirtualVehicle {
   /// pedal x the largest torque (peak torque, then peak power).
   double PedalTorque(double pedal) const;
 
+  /// The road load at the current speed, then the vehicle over dt (both every step).
   void Step(const VirtualVehicleInputs& in, double dt_s);
 
-  double speed_m_s() const { return v_; }
-  double wheel_speed_rad_s() const { return v_ / r_; }
+  double speed_m_s() const { return car_.speed_m_s(); }
+  double wheel_speed_rad_s() const { return car_.driven_wheel_speed_rad_s(); }
   double drive_moment_nm() const { return drive_moment_nm_; }  ///< both driven wheels, at the wheels
   double brake_moment_nm() const { return brake_driven_nm_; }  ///< magnitude, both driven wheels
-  double distance_m() const { return distance_m_; }
+  double distance_m() const { return car_.distance_m(); }
+  const LongitudinalVehicle& vehicle() const { return car_; }
 
  private:
-  VehicleParams p_;
-  RollingResistance rolling_;
-  double r_, ratio_, mass_factor_;
-  double v_ = 0.0, distance_m_ = 0.0;
+  LongitudinalVehicle car_;
+  double r_, ratio_;
   double drive_moment_nm_ = 0.0, brake_driven_nm_ = 0.0;
 };
 
