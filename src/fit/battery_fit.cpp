@@ -178,9 +178,11 @@ std::vector<double> OcvStart(const BatteryLog& log, double r0_ohm, const std::ve
 }
 
 // The unknowns Ceres moves: θ (log R, C relative to the start), the RC voltages at t = 0, the OCV knots.
+// Member order matters bit for bit: ceres::Covariance orders the blocks by address (the
+// covariance's rounding follows), and this order, OCV (heap) < v0 < θ, is the one of the first version.
 struct BatteryUnknowns {
-  std::array<double, kRc> theta{};
   std::array<double, 2> v0{};
+  std::array<double, kRc> theta{};
   std::vector<double> ocv;
 };
 

@@ -158,6 +158,83 @@ Segment NextSegment(const NarxDataOptions& o, core::Random& rng, double t0, doub
   return s;
 }
 
+// Hills as a function of distance: two sines with random phases (grade up to ~6 %, about
+// +-60 m of elevation; the RWD route of spec §6.6 spans > 400 m, which would need ~1 h of route).
+struct Hills {
+  double g1 = 0.0, g2 = 0.0, l1 = 0.0, l2 = 0.0, ph1 = 0.0, ph2 = 0.0;
+
+  [[nodiscard]] double SlopeAt(double x) const {
+    return std::atan(g1 * std::sin(2 * std::numbers::pi * x / l1 + ph1) +
+                     g2 * std::sin(2 * std::numbers::pi * x / l2 + ph2));
+  }
+};
+
+Hills RandomHills(bool route, core::Random& rng) {
+  Hills h;
+  h.g1 = route ? 0.045 : 0.02;
+  h.g2 = route ? 0.02 : 0.01;
+  h.l1 = rng.Uniform(6000.0, 9000.0);
+  h.l2 = rng.Uniform(1200.0, 2500.0);
+  h.ph1 = rng.Uniform(0.0, 2 * std::numbers::pi);
+  h.ph2 = rng.Uniform(0.0, 2 * std::numbers::pi);
+  return h;
+}
+
+// The synthetic driver: a target speed ramped to the segment's limit, a PI controller on the speed,
+// a noisy, lagged pedal and the friction brake.
+struct SyntheticDriver {
+  SyntheticDriver(const NarxDataOptions& options, double step_s)
+      : o(options),
+        dt(step_s),
+        noise_a(std::exp(-step_s / kNoiseTau_s)),
+        noise_b(options.pedal_noise_pct * std::sqrt(1.0 - noise_a * noise_a) * std::sqrt(3.0)) {
+  }  // uniform: std = b/sqrt(3)
+
+  static constexpr double kNoiseTau_s = 0.5, kPedalTau_s = 0.12;
+  const NarxDataOptions& o;
+  double dt;
+  double noise_a, noise_b;
+  double v_target = 0.0, integral = 0.0, pedal = 0.0, noise = 0.0;
+  double brake_n = 0.0;  // the friction brake force of the last Step
+
+  // The pedal in % (at most o.max_pedal_pct) at time t and speed v; sets brake_n.
+  double Step(const Segment& seg, double t, double v, const vehicle::BodyParams& body, core::Random& rng) {
+    // Target speed ramps to the limit with the segment's aggressiveness.
+    if (v_target < seg.limit_mps)
+      v_target = std::min(seg.limit_mps, v_target + seg.a_up * dt);
+    else
+      v_target = std::max(seg.limit_mps, v_target - seg.a_down * dt);
+
+    // PI driver: u > 0 pedal, u < 0 friction brake.
+    const double e = v_target - v;
+    integral = std::clamp(integral + e * dt, -5.0, 5.0);
+    const double u = 0.35 * e + 0.08 * integral + (v_target > 0.0 ? 0.05 : -0.1);
+    noise = noise_a * noise + noise_b * rng.Uniform(-1.0, 1.0);
+    double pedal_cmd = u > 0.0 ? std::clamp(100.0 * u + noise, 0.0, 100.0) : 0.0;
+    if (t >= seg.kick_start_s && t < seg.kick_end_s) pedal_cmd = 100.0;
+    pedal += (pedal_cmd - pedal) * (1.0 - std::exp(-dt / kPedalTau_s));
+    brake_n = u < 0.0 ? std::min(1.0, -u) * 0.8 * body.mass_kg * body.gravity_m_s2 : 0.0;
+    return std::min(pedal, o.max_pedal_pct);
+  }
+};
+
+// Longitudinal vehicle over one sample (semi-implicit Euler): the speed after it.
+double NextSpeed(const vehicle::BodyParams& body, double m_eff, double slope, double f_drive, double brake_n, double v,
+                 double dt) {
+  const double f_roll = 0.011 * body.mass_kg * body.gravity_m_s2 * std::cos(slope);
+  const double f_resist = vehicle::AeroDrag(body, v) + vehicle::GradeResistance(body, slope);
+  double f = f_drive - f_resist;
+  const double f_stop = f_roll + brake_n;  // only oppose motion
+  double v_next;
+  if (v > 1e-6) {
+    v_next = v + (f - f_stop) / m_eff * dt;
+    if (v_next < 0.0) v_next = 0.0;
+  } else {
+    v_next = f > f_stop ? (f - f_stop) / m_eff * dt : 0.0;  // standing: friction holds the car
+  }
+  return v_next;
+}
+
 }  // namespace
 
 NarxData GenerateNarxData(const NarxDataOptions& o) {
@@ -173,16 +250,8 @@ NarxData GenerateNarxData(const NarxDataOptions& o) {
   const double dt = o.sample_period_s;
   const auto n = static_cast<std::size_t>(std::floor(o.duration_s / dt)) + 1;
 
-  // Hills as a function of distance: two sines with random phases (grade up to ~6 %, about
-  // +-60 m of elevation; the RWD route of spec §6.6 spans > 400 m, which would need ~1 h of route).
   const bool route = o.maneuver == NarxDataOptions::Maneuver::kRoute;
-  const double g1 = route ? 0.045 : 0.02, g2 = route ? 0.02 : 0.01;
-  const double l1 = rng.Uniform(6000.0, 9000.0), l2 = rng.Uniform(1200.0, 2500.0);
-  const double ph1 = rng.Uniform(0.0, 2 * std::numbers::pi), ph2 = rng.Uniform(0.0, 2 * std::numbers::pi);
-  auto slope_at = [&](double x) {
-    return std::atan(g1 * std::sin(2 * std::numbers::pi * x / l1 + ph1) +
-                     g2 * std::sin(2 * std::numbers::pi * x / l2 + ph2));
-  };
+  const Hills hills = RandomHills(route, rng);
 
   VirtualControlUnit vcu(o);
   NarxData d;
@@ -190,31 +259,14 @@ NarxData GenerateNarxData(const NarxDataOptions& o) {
   d.sample_period_s = dt;
   d.Reserve(n);
 
-  double v = 0.0, x = 0.0, v_target = 0.0, integral = 0.0, pedal = 0.0, noise = 0.0, me_prev = 0.0;
+  double v = 0.0, x = 0.0, me_prev = 0.0;
   Segment seg = NextSegment(o, rng, 0.0, o.duration_s);
-  const double noise_tau = 0.5, pedal_tau = 0.12;
-  const double noise_a = std::exp(-dt / noise_tau);
-  const double noise_b =
-      o.pedal_noise_pct * std::sqrt(1.0 - noise_a * noise_a) * std::sqrt(3.0);  // uniform: std = b/sqrt(3)
+  SyntheticDriver driver(o, dt);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * dt;
     while (t >= seg.end_s) seg = NextSegment(o, rng, seg.end_s, o.duration_s);
-    // Target speed ramps to the limit with the segment's aggressiveness.
-    if (v_target < seg.limit_mps)
-      v_target = std::min(seg.limit_mps, v_target + seg.a_up * dt);
-    else
-      v_target = std::max(seg.limit_mps, v_target - seg.a_down * dt);
-
-    // PI driver: u > 0 pedal, u < 0 friction brake.
-    const double e = v_target - v;
-    integral = std::clamp(integral + e * dt, -5.0, 5.0);
-    const double u = 0.35 * e + 0.08 * integral + (v_target > 0.0 ? 0.05 : -0.1);
-    noise = noise_a * noise + noise_b * rng.Uniform(-1.0, 1.0);
-    double pedal_cmd = u > 0.0 ? std::clamp(100.0 * u + noise, 0.0, 100.0) : 0.0;
-    if (t >= seg.kick_start_s && t < seg.kick_end_s) pedal_cmd = 100.0;
-    pedal += (pedal_cmd - pedal) * (1.0 - std::exp(-dt / pedal_tau));
-    const double sd = std::min(pedal, o.max_pedal_pct);
-    const double brake_n = u < 0.0 ? std::min(1.0, -u) * 0.8 * body.mass_kg * body.gravity_m_s2 : 0.0;
+    const double sd = driver.Step(seg, t, v, body, rng);
+    const double brake_n = driver.brake_n;
 
     // Wheel speed with a little longitudinal slip, so w carries information beyond Vx.
     const double fx_drive = me_prev * o.total_ratio / r;
@@ -223,20 +275,7 @@ NarxData GenerateNarxData(const NarxDataOptions& o) {
     const double me = vcu.Step(vcu.Demand(sd, v, omega));
     d.Push(t, v, sd, omega, me);
 
-    // Longitudinal vehicle over one sample (semi-implicit Euler).
-    const double slope = slope_at(x);
-    const double f_drive = me * o.total_ratio / r;
-    const double f_roll = 0.011 * body.mass_kg * body.gravity_m_s2 * std::cos(slope);
-    const double f_resist = vehicle::AeroDrag(body, v) + vehicle::GradeResistance(body, slope);
-    double f = f_drive - f_resist;
-    const double f_stop = f_roll + brake_n;  // only oppose motion
-    double v_next;
-    if (v > 1e-6) {
-      v_next = v + (f - f_stop) / m_eff * dt;
-      if (v_next < 0.0) v_next = 0.0;
-    } else {
-      v_next = f > f_stop ? (f - f_stop) / m_eff * dt : 0.0;  // standing: friction holds the car
-    }
+    const double v_next = NextSpeed(body, m_eff, hills.SlopeAt(x), me * o.total_ratio / r, brake_n, v, dt);
     x += 0.5 * (v + v_next) * dt;
     v = v_next;
     me_prev = me;

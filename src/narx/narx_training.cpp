@@ -378,24 +378,16 @@ NarxModel FitLinearArx(const NarxData& train) {
   return m;
 }
 
-NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTrainingSummary* summary) {
-  const auto t_start = std::chrono::steady_clock::now();
-  if (o.units < 0) throw std::invalid_argument("units must be >= 0");
-  NarxTrainingSummary s;
-  s.samples = static_cast<int>(train.size());
+namespace {
 
-  // 1. Linear ARX.
-  s.linear = FitLinearArx(train);
-  s.linear_one_step_fit_pct = EvaluateOneStep(s.linear, train).fit_pct;
-  s.linear_free_run_fit_pct = EvaluateFreeRun(s.linear, train).fit_pct;
-
-  // 2. NARX from the ARX plus small random sigmoid units.
+// Stage 2's start: the ARX plus small random sigmoid units.
+NarxModel StartingNarx(const NarxModel& linear, const NarxTrainingOptions& o) {
   NarxModel m = NarxModel::Zero(o.units);
-  m.sample_period_s = s.linear.sample_period_s;
-  m.mean = s.linear.mean;
-  m.scale = s.linear.scale;
-  m.y0 = s.linear.y0;
-  m.linear = s.linear.linear;
+  m.sample_period_s = linear.sample_period_s;
+  m.mean = linear.mean;
+  m.scale = linear.scale;
+  m.y0 = linear.y0;
+  m.linear = linear.linear;
   core::Random rng(o.seed);
   const double a = o.initial_weight_scale;
   const double y_scale = m.scale[MomentIndex(1)];
@@ -408,65 +400,89 @@ NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTra
     m.translation[i] = rng.Uniform(-a, a);
     m.output_weight[i] = rng.Uniform(-0.01, 0.01) * y_scale;
   }
+  return m;
+}
+
+// Stage 2: one-step prediction error over (a stride of) the samples, in chunks of residuals.
+void TrainOneStep(const NarxData& train, const Normalised& n, const NarxTrainingOptions& o, std::vector<double>& p,
+                  NarxTrainingSummary& s) {
+  ceres::Problem problem;
+  const std::size_t usable = train.size() - kOutputLags;
+  const std::size_t stride =
+      std::max<std::size_t>(1, (usable + o.max_one_step_samples - 1) / std::max(1, o.max_one_step_samples));
+  std::vector<std::size_t> chunk;
+  for (std::size_t t = kOutputLags; t < train.size(); t += stride) {
+    chunk.push_back(t);
+    ++s.one_step_rows;
+    if (static_cast<int>(chunk.size()) == o.chunk_samples) {
+      problem.AddResidualBlock(new OneStepCost(n, std::move(chunk)), nullptr, p.data());
+      chunk.clear();
+    }
+  }
+  if (!chunk.empty()) problem.AddResidualBlock(new OneStepCost(n, std::move(chunk)), nullptr, p.data());
+  // In this stage the units see the 15 input regressors only; M_e(t-1..t-4) enter linearly.
+  // Why: at 100 Hz the one-step optimum uses the nonlinear M_e feedback to extrapolate the last
+  // samples, and that model diverges in free run (seen on the synthetic data: window cost
+  // 1e15 at the start of the free-run stage). With linear feedback the recursion's stability is
+  // that of the AR part, and the free-run stage below then frees the feedback dilations.
+  std::vector<int> held;
+  for (int i = 0; i < o.units; ++i)
+    for (int k = 1; k <= kOutputLags; ++k) held.push_back(1 + kRegressors + i * kUnitStride + 2 + MomentIndex(k));
+  problem.SetManifold(p.data(), new ceres::SubsetManifold(static_cast<int>(p.size()), held));
+  s.one_step = Solve(problem, o.one_step_iterations, o);
+}
+
+// Stage 3: free-run refinement over windows from the measured history.
+void TrainFreeRun(const NarxData& train, const Normalised& n, const NarxTrainingOptions& o, NarxModel& m,
+                  std::vector<double>& p, NarxTrainingSummary& s) {
+  const int length = std::max(1, static_cast<int>(std::lround(o.window_s / m.sample_period_s)));
+  const std::size_t usable = train.size() - kOutputLags;
+  if (usable < static_cast<std::size_t>(length)) return;
+  // Windows tile the whole record; the residual stride keeps the rows <= max_free_run_rows.
+  const std::size_t count = usable / length;
+  const std::size_t max_rows = static_cast<std::size_t>(std::max(1, o.max_free_run_rows));
+  const int stride = static_cast<int>(std::max<std::size_t>(1, (count * length + max_rows - 1) / max_rows));
+  ceres::Problem problem;
+  for (std::size_t w = 0; w < count; ++w) {
+    problem.AddResidualBlock(new FreeRunWindowCost(n, kOutputLags + w * length, length, stride), nullptr, p.data());
+    ++s.windows;
+  }
+  s.free_run_stride = stride;
+  const std::vector<double> before = p;
+  Unpack(p.data(), m);
+  const double fit_before = EvaluateFreeRun(m, train).fit_pct;
+  s.free_run = Solve(problem, o.free_run_iterations, o);
+  Unpack(p.data(), m);
+  const double fit_after = EvaluateFreeRun(m, train).fit_pct;
+  // Windows are a proxy for the whole record: keep the stage only if the full free run agrees.
+  if (!(fit_after >= fit_before) && std::isfinite(fit_before)) {
+    p = before;
+    s.free_run.termination += " [rejected: full-record free-run fit fell from " + std::to_string(fit_before) + " to " +
+                              std::to_string(fit_after) + "]";
+  }
+}
+
+}  // namespace
+
+NarxModel TrainNarx(const NarxData& train, const NarxTrainingOptions& o, NarxTrainingSummary* summary) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (o.units < 0) throw std::invalid_argument("units must be >= 0");
+  NarxTrainingSummary s;
+  s.samples = static_cast<int>(train.size());
+
+  // 1. Linear ARX.
+  s.linear = FitLinearArx(train);
+  s.linear_one_step_fit_pct = EvaluateOneStep(s.linear, train).fit_pct;
+  s.linear_free_run_fit_pct = EvaluateFreeRun(s.linear, train).fit_pct;
+
+  // 2. NARX from the ARX plus small random sigmoid units, one-step stage.
+  NarxModel m = StartingNarx(s.linear, o);
   const Normalised n = Normalise(train, m);
   std::vector<double> p = Pack(m);
-
-  if (o.units > 0 && o.one_step_iterations > 0) {
-    ceres::Problem problem;
-    const std::size_t usable = train.size() - kOutputLags;
-    const std::size_t stride =
-        std::max<std::size_t>(1, (usable + o.max_one_step_samples - 1) / std::max(1, o.max_one_step_samples));
-    std::vector<std::size_t> chunk;
-    for (std::size_t t = kOutputLags; t < train.size(); t += stride) {
-      chunk.push_back(t);
-      ++s.one_step_rows;
-      if (static_cast<int>(chunk.size()) == o.chunk_samples) {
-        problem.AddResidualBlock(new OneStepCost(n, std::move(chunk)), nullptr, p.data());
-        chunk.clear();
-      }
-    }
-    if (!chunk.empty()) problem.AddResidualBlock(new OneStepCost(n, std::move(chunk)), nullptr, p.data());
-    // In this stage the units see the 15 input regressors only; M_e(t-1..t-4) enter linearly.
-    // Why: at 100 Hz the one-step optimum uses the nonlinear M_e feedback to extrapolate the last
-    // samples, and that model diverges in free run (seen on the synthetic data: window cost
-    // 1e15 at the start of the free-run stage). With linear feedback the recursion's stability is
-    // that of the AR part, and the free-run stage below then frees the feedback dilations.
-    std::vector<int> held;
-    for (int i = 0; i < o.units; ++i)
-      for (int k = 1; k <= kOutputLags; ++k) held.push_back(1 + kRegressors + i * kUnitStride + 2 + MomentIndex(k));
-    problem.SetManifold(p.data(), new ceres::SubsetManifold(static_cast<int>(p.size()), held));
-    s.one_step = Solve(problem, o.one_step_iterations, o);
-  }
+  if (o.units > 0 && o.one_step_iterations > 0) TrainOneStep(train, n, o, p, s);
 
   // 3. Free-run refinement over windows from the measured history.
-  if (o.free_run_iterations > 0) {
-    const int length = std::max(1, static_cast<int>(std::lround(o.window_s / m.sample_period_s)));
-    const std::size_t usable = train.size() - kOutputLags;
-    if (usable >= static_cast<std::size_t>(length)) {
-      // Windows tile the whole record; the residual stride keeps the rows <= max_free_run_rows.
-      const std::size_t count = usable / length;
-      const std::size_t max_rows = static_cast<std::size_t>(std::max(1, o.max_free_run_rows));
-      const int stride = static_cast<int>(std::max<std::size_t>(1, (count * length + max_rows - 1) / max_rows));
-      ceres::Problem problem;
-      for (std::size_t w = 0; w < count; ++w) {
-        problem.AddResidualBlock(new FreeRunWindowCost(n, kOutputLags + w * length, length, stride), nullptr, p.data());
-        ++s.windows;
-      }
-      s.free_run_stride = stride;
-      const std::vector<double> before = p;
-      Unpack(p.data(), m);
-      const double fit_before = EvaluateFreeRun(m, train).fit_pct;
-      s.free_run = Solve(problem, o.free_run_iterations, o);
-      Unpack(p.data(), m);
-      const double fit_after = EvaluateFreeRun(m, train).fit_pct;
-      // Windows are a proxy for the whole record: keep the stage only if the full free run agrees.
-      if (!(fit_after >= fit_before) && std::isfinite(fit_before)) {
-        p = before;
-        s.free_run.termination += " [rejected: full-record free-run fit fell from " + std::to_string(fit_before) +
-                                  " to " + std::to_string(fit_after) + "]";
-      }
-    }
-  }
+  if (o.free_run_iterations > 0) TrainFreeRun(train, n, o, m, p, s);
   Unpack(p.data(), m);
   char desc[256];
   std::snprintf(
