@@ -304,23 +304,11 @@ struct CycleCsvReader {
 }  // namespace
 
 DriveCycle LoadDriveCycleCsv(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw DriveCycleError(path, 0, "no such file");
-  if (fs::is_directory(path, ec)) throw DriveCycleError(path, 0, "is a directory, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DriveCycleError(path, 0, "cannot open for reading");
-
+  std::string why;
+  std::ifstream in = OpenCsvFile(path, why);
+  if (!why.empty()) throw DriveCycleError(path, 0, why);
   CycleCsvReader reader(path);
-  SignificantLines lines(in);
-  std::string_view text;
-  while (lines.Next(text)) {
-    reader.line_no = lines.line();
-    if (reader.header.empty()) {
-      reader.ReadHeader(text);
-    } else {
-      reader.ReadRow(text);
-    }
-  }
+  ReadHeaderAndRows(in, reader);
   if (in.bad()) throw reader.Error("read error");
   if (reader.header.empty()) throw DriveCycleError(path, 0, "empty file: no header and no data");
   if (reader.t.size() < 2) {

@@ -214,23 +214,11 @@ Maneuver LoadManeuverCsv(const std::string& path, const ManeuverReadOptions& opt
   if (!(options.max_gap_s > 0.0)) {
     throw ManeuverFileError(path, 0, "max_gap_s must be > 0, got " + FormatShortest(options.max_gap_s));
   }
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw ManeuverFileError(path, 0, "no such file");
-  if (fs::is_directory(path, ec)) throw ManeuverFileError(path, 0, "is a directory, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ManeuverFileError(path, 0, "cannot open for reading");
-
+  std::string why;
+  std::ifstream in = OpenCsvFile(path, why);
+  if (!why.empty()) throw ManeuverFileError(path, 0, why);
   ManeuverCsvReader reader(path, options);
-  SignificantLines lines(in);
-  std::string_view text;
-  while (lines.Next(text)) {
-    reader.line_no = lines.line();
-    if (reader.header.empty()) {
-      reader.ReadHeader(text);
-    } else {
-      reader.ReadRow(text);
-    }
-  }
+  ReadHeaderAndRows(in, reader);
   if (in.bad()) throw reader.Error("read error");
   if (reader.header.empty()) throw ManeuverFileError(path, 0, "empty file: no header and no data");
   const std::size_t n = reader.values[static_cast<std::size_t>(Column::kTime)].size();

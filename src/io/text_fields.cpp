@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 
 namespace velbench::io {
 
@@ -100,6 +101,22 @@ std::string FormatShortest(double x) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, res.ptr);
+}
+
+std::ifstream OpenCsvFile(const std::string& path, std::string& why) {
+  std::error_code ec;
+  why.clear();
+  if (!std::filesystem::exists(path, ec)) {
+    why = "no such file";
+    return {};
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    why = "is a directory, not a CSV file";
+    return {};
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) why = "cannot open for reading";
+  return in;
 }
 
 }  // namespace velbench::io

@@ -12,6 +12,7 @@
 //   LineReader lines(in); while (lines.Next(line)) { ... }        // a stream, any line ending
 //   for (std::size_t pos = 0; NextLine(text, pos, line);) { ... }  // text in memory, likewise
 
+#include <fstream>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -76,6 +77,28 @@ class SignificantLines {
   LineReader lines_;
   int line_ = 0;
 };
+
+/// Opens a CSV file for reading. On failure the stream is not open and `why` says why, in the
+/// words the CSV loaders put after "file:0:": "no such file", "is a directory, not a CSV file",
+/// "cannot open for reading"; empty on success.
+std::ifstream OpenCsvFile(const std::string& path, std::string& why);
+
+/// Feeds the significant lines of `in` to a CSV reader: `reader.line_no` is set to each line's
+/// number, then the first line goes to `reader.ReadHeader(text)` (until `reader.header` is
+/// filled) and every other to `reader.ReadRow(text)`.
+template <class Reader>
+void ReadHeaderAndRows(std::istream& in, Reader& reader) {
+  SignificantLines lines(in);
+  std::string_view text;
+  while (lines.Next(text)) {
+    reader.line_no = lines.line();
+    if (reader.header.empty()) {
+      reader.ReadHeader(text);
+    } else {
+      reader.ReadRow(text);
+    }
+  }
+}
 
 /// Shortest round-trip decimal: "0.01", not "0.010000".
 std::string FormatShortest(double x);
