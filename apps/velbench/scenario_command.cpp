@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/scenario_command.hpp"
 
+#include "velbench/control/controller_registry.hpp"
 #include "velbench/core/exit_codes.hpp"
 
 #include <CLI/CLI.hpp>
@@ -246,7 +247,7 @@ CLI::App* AddScenarioCommand(CLI::App& app, ScenarioCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand("scenario", "Run a scenario of ch. 4.3.4-4.3.7 on the simulated two-wheel bench");
   cmd->add_option("name", o.name, "scenario name (see --list)");
   cmd->add_flag("--list", o.list, "list the scenarios");
-  cmd->add_option("--controller", o.controller, "PI, LQ, LQI or LQI* (default LQI*)");
+  cmd->add_option("--controller", o.controller, control::ControllerNameList() + " (default LQI*)");
   cmd->add_option("--seed", o.seed, "random seed (noise, Monte Carlo draws)");
   cmd->add_option("--csv", o.csv, "write the time series (Monte Carlo: one row per draw)");
   cmd->add_option("--rate", o.rate_hz, "CSV sample rate in Hz (default 1000)");

@@ -3,18 +3,6 @@
 
 namespace velbench::control {
 
-LoopController BenchControllers::Loop(ControllerKind kind) const {
-  switch (kind) {
-    case ControllerKind::kPi:
-      return LoopController::Pi(pi);
-    case ControllerKind::kLq:
-      return LoopController::Lq(lq, model);
-    case ControllerKind::kLqi:
-      return LoopController::Lqi(lqi, model);
-  }
-  return LoopController::Pi(pi);
-}
-
 namespace {
 
 // Runs one design step; its failure names the step.

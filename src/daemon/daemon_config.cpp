@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "velbench/loop/bench_config.hpp"
+#include "velbench/control/controller_registry.hpp"
 #include "velbench/io/config_reader.hpp"
 
 namespace velbench::daemon {
@@ -81,7 +82,7 @@ DaemonConfig LoadDaemonConfig(const std::string& path) {
   c.source_file = path;
   c.bench_config = FilePath(root, "bench", "bench/default.yaml");
   c.vehicle = VehiclePath(root);
-  c.controller = control::ParseAxleControllerKind(root.TextOr("controller", "LQI*", {"PI", "LQ", "LQI", "LQI*"}));
+  c.controller = control::ParseAxleControllerKind(root.TextOr("controller", "LQI*", control::ControllerNames()));
   c.vehicle_step_s = root.InRangeOr("vehicle_step_s", c.vehicle_step_s, {1e-5, 0.1});
   if (const auto rt = root.OptionalChild("realtime")) ReadRealtime(*rt, c.realtime);
   if (const auto can = root.OptionalChild("can")) {

@@ -34,7 +34,6 @@ struct BenchControllers {
   LqDesign lq;
   LqiDesign lqi;
   DesignSummary lq_summary, lqi_summary;  ///< zero when the gains are fixed
-  LoopController Loop(ControllerKind kind) const;
 };
 
 /// A design step that failed: "LQ design" or "LQI design", and the solver's reason
