@@ -84,8 +84,9 @@ constexpr std::array kRegistry{
 };
 
 bool SameName(const std::string& a, const char* b) {
-  return b != nullptr && std::equal(a.begin(), a.end(), b, b + std::char_traits<char>::length(b),
-                                    [](unsigned char x, unsigned char y) { return std::toupper(x) == std::toupper(y); });
+  return b != nullptr &&
+         std::equal(a.begin(), a.end(), b, b + std::char_traits<char>::length(b),
+                    [](unsigned char x, unsigned char y) { return std::toupper(x) == std::toupper(y); });
 }
 
 }  // namespace

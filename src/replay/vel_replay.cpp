@@ -85,8 +85,8 @@ SignalMetrics Compare(const std::vector<double>& a, const std::vector<double>& b
 namespace {
 
 // The references of the period at t: the wheel speeds and their slope, the moment at the wheels,
-// the brakes' magnitude, the vehicle's speed and the pedal.
-loop::LoopReferences ReferencesAt(const BenchReferences& ref, double t) {
+// the brakes' magnitude, the vehicle's speed, and the pedal (telemetry only: when `recorded`).
+loop::LoopReferences ReferencesAt(const BenchReferences& ref, double t, bool recorded) {
   loop::LoopReferences r;
   r.omega_ref_rad_s = {At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
   r.omega_ref_slope_rad_s2 =
@@ -94,7 +94,7 @@ loop::LoopReferences ReferencesAt(const BenchReferences& ref, double t) {
   r.drive_moment_ref_nm = At(ref.drive_moment_nm, ref.step_s, t);
   r.brake_moment_nm = At(ref.brake_moment_nm, ref.step_s, t);
   r.vehicle_speed_m_s = At(ref.speed_m_s, ref.step_s, t);
-  r.pedal = At(ref.pedal, ref.step_s, t);
+  r.pedal = recorded ? At(ref.pedal, ref.step_s, t) : 0.0;
   return r;
 }
 
@@ -206,7 +206,7 @@ VelReplayResult RunVelReplay(const loop::BenchSetup& setup, const vehicle::Vehic
     core::ReportProgress(o.progress, k, steps);
     const double t = static_cast<double>(k) * h;
     const bool last = k + 1 == steps;
-    const loop::BenchSnapshot& x = loop.Step(ReferencesAt(ref, t), last);
+    const loop::BenchSnapshot& x = loop.Step(ReferencesAt(ref, t, phase_record == 0), last);
     const std::array<double, 2>& w_ref = x.references.omega_ref_rad_s;
     const double w_ref_mean = 0.5 * (w_ref[0] + w_ref[1]);
     const double p_street = x.references.drive_moment_ref_nm * w_ref_mean;

@@ -134,7 +134,8 @@ TEST_P(RegistryEntry, DrivesTheDaemonCore) {
 
 std::string TestName(const ::testing::TestParamInfo<ControllerEntry>& info) {
   std::string name;
-  for (const char c : std::string(info.param.name)) name += std::isalnum(static_cast<unsigned char>(c)) ? std::string(1, c) : "Star";
+  for (const char c : std::string(info.param.name))
+    name += std::isalnum(static_cast<unsigned char>(c)) ? std::string(1, c) : "Star";
   return name;
 }
 

@@ -100,10 +100,8 @@ class BenchLoop {
     s_.hub_moment_ref_nm = axle.drive_moment_ref_nm;
     s_.command = cmd;
     s_.mech_power_w = cmd.drive_moment_nm * w_side;
-    if (meter_) {
-      meter_->Step(s_.mech_power_w, refs.vehicle_speed_m_s, ratio_ * w_side, last_step);
-      BookEnergy();
-    }
+    // The booking changes only when the meter closes an interval (every 10 ms at 10 kHz).
+    if (meter_ && meter_->Step(s_.mech_power_w, refs.vehicle_speed_m_s, ratio_ * w_side, last_step)) BookEnergy();
     s_.tripped = monitor_.tripped();
     s_.trip_reason = monitor_.reason();
     step_ = k + 1;

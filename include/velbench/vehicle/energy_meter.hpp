@@ -41,8 +41,9 @@ class EnergyMeter {
   EnergyMeter(const VehicleParams& vehicle, double step_s, const EnergyMeterOptions& options);
 
   /// One model step. `motor_speed_rad_s` is taken as held over the loss-chain interval (its last
-  /// value is used). `last_step` closes the open intervals (the run's final step).
-  void Step(double wheel_power_w, double speed_m_s, double motor_speed_rad_s, bool last_step = false) {
+  /// value is used). `last_step` closes the open intervals (the run's final step). True when the
+  /// step closed a loss-chain interval: energy(), battery() and stats() change only then.
+  bool Step(double wheel_power_w, double speed_m_s, double motor_speed_rad_s, bool last_step = false) {
     block_energy_ += wheel_power_w * h_;
     block_time_ += h_;
     block_v_ += speed_m_s * h_;
@@ -51,7 +52,9 @@ class EnergyMeter {
       load_phase_ = 0;
       CloseLoadInterval();
       if (battery_count_ >= battery_every_ || last_step) CloseBatteryInterval();
+      return true;
     }
+    return false;
   }
   /// Books what is open (an interrupted run), so the balance closes for the part that ran.
   void Finish();
