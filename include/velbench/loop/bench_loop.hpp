@@ -98,7 +98,11 @@ class BenchLoop {
     s_.hub_moment_sum_nm = m_hub;
     s_.brake_moment_nm = m_brake;
     s_.hub_moment_ref_nm = axle.drive_moment_ref_nm;
-    s_.command = cmd;
+    // Field by field: a 16-byte copy of the just-returned commands would load across two 8-byte
+    // stores (a store-forwarding stall, about 10 cycles, in the 10 kHz path).
+    s_.command.machine_moment_nm[0] = cmd.machine_moment_nm[0];
+    s_.command.machine_moment_nm[1] = cmd.machine_moment_nm[1];
+    s_.command.drive_moment_nm = cmd.drive_moment_nm;
     s_.mech_power_w = cmd.drive_moment_nm * w_side;
     // The booking changes only when the meter closes an interval (every 10 ms at 10 kHz).
     if (meter_ && meter_->Step(s_.mech_power_w, refs.vehicle_speed_m_s, ratio_ * w_side, last_step)) BookEnergy();
