@@ -24,7 +24,6 @@
 #include "velbench/io/lcm_log_writer.hpp"
 #include "velbench/loop_stats_t.hpp"
 #include "velbench/run_summary_t.hpp"
-#include "velbench/version.hpp"
 #include "velbench/core/errno_text.hpp"
 
 namespace velbench::rt {

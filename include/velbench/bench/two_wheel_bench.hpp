@@ -16,7 +16,6 @@
 
 #include "velbench/bench/differential.hpp"
 #include "velbench/bench/simulated_wheel.hpp"
-#include "velbench/core/friction_brake.hpp"
 
 namespace velbench::bench {
 
@@ -33,25 +32,14 @@ class TwoWheelBench {
       : differential_(params.differential), sides_{SimulatedWheel(params.left), SimulatedWheel(params.right)} {}
 
   /// `brake_moment_nm`: the car's friction brakes (total, signed like the drive moment it
-  /// subtracts from; brake_moment_nm(magnitude) gives it); it loads the side shafts like a
-  /// negative drive moment.
+  /// subtracts from; loop::BenchLoop signs it against the side shafts' rotation); it loads the
+  /// side shafts like a negative drive moment.
   void Step(const std::array<double, 2>& moment_ref_nm, double drive_moment_nm, double brake_moment_nm = 0.0) {
     const double dw = sides_[kLeft].wheel().omega_side_shaft_rad_s() - sides_[kRight].wheel().omega_side_shaft_rad_s();
     friction_nm_ = DifferentialFriction(differential_, dw, drive_moment_nm);
     const double side_moment = -0.5 * (drive_moment_nm - brake_moment_nm);
     sides_[kLeft].Step(moment_ref_nm[kLeft], side_moment, friction_nm_);
     sides_[kRight].Step(moment_ref_nm[kRight], side_moment, -friction_nm_);
-  }
-
-  /// The car's friction brakes as the signed `brake_moment_nm` of Step: `magnitude_nm` (total,
-  /// >= 0) against the rotation of the side shafts that Step loads with it. The direction comes
-  /// from those shafts, not from the hubs: across the axle compliance the brake would be
-  /// non-collocated and at standstill could pump the axle mode (a 24 Hz limit cycle of +-470 N*m
-  /// was seen on WLTC 3b with T_m = 0).
-  double brake_moment_nm(double magnitude_nm) const {
-    const double omega_side_shafts =
-        0.5 * (sides_[kLeft].wheel().omega_side_shaft_rad_s() + sides_[kRight].wheel().omega_side_shaft_rad_s());
-    return magnitude_nm * core::FrictionBrakeDirection(omega_side_shafts);
   }
 
   const SimulatedWheel& side(Side s) const { return sides_[s]; }

@@ -84,8 +84,6 @@ class BenchCore {
   /// The closed loop's last period (references, measurements, commands, energy, trip).
   const loop::BenchSnapshot& snapshot() const { return loop_.snapshot(); }
   const control::AxleController& controller() const { return loop_.controller(); }
-  /// The simulated bench behind the loop (a real bench's drives plug in as BenchHardware).
-  const bench::SimulatedTwoWheelBench& hardware() const { return hardware_; }
   double step_s() const { return h_; }
   /// RMS tracking errors since the start (wheel speed per side, drive moment).
   double SpeedRmse(int side) const;
@@ -95,7 +93,6 @@ class BenchCore {
   void StepVehicle(const CarInputs& in);
   void Track(const loop::BenchSnapshot& s);
 
-  vehicle::VehicleParams vehicle_;
   BenchCoreOptions o_;
   double h_, ratio_;
   long long vehicle_every_, vehicle_phase_ = 0;

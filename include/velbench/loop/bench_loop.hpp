@@ -79,8 +79,10 @@ class BenchLoop {
     hardware_.Read(m);
     const std::array<double, 2> y{m.side[0].encoder_speed_rad_s, m.side[1].encoder_speed_rad_s};
     const double w_side = 0.5 * (m.side[0].side_shaft_speed_rad_s + m.side[1].side_shaft_speed_rad_s);
-    // The brakes oppose the side shafts' rotation (collocated with the side-shaft moments they
-    // load, bench/two_wheel_bench.hpp); without braking no tanh in the 10 kHz path.
+    // The brakes oppose the side shafts' rotation: from those shafts, not from the hubs, since
+    // across the axle compliance the brake would be non-collocated and at standstill could pump
+    // the axle mode (a 24 Hz limit cycle of +-470 N*m was seen on WLTC 3b with T_m = 0). Without
+    // braking no tanh in the 10 kHz path.
     const double m_brake =
         refs.brake_moment_nm != 0.0 ? refs.brake_moment_nm * core::FrictionBrakeDirection(w_side) : 0.0;
     const double m_hub = m.side[0].hub_moment_nm + m.side[1].hub_moment_nm;
