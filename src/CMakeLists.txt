@@ -2,7 +2,7 @@
 # One library per folder of src/ (docs/design-notes.md "Layers": which folder may include which;
 # the layering ctest fails on a cycle). From the bottom up:
 #   core -> io, ode -> bench -> control -> vehicle -> loop -> telemetry, scenario, replay, can, rt, daemon,
-#   narx, fit, roller.
+#   narx, fit, roller; drive (bench, io: the drives over UDP).
 
 # --- core: dead times, ZOH, small numerics shared by everything; the version header.
 add_library(velbench_core core/dead_time.cpp core/zoh.cpp)
@@ -151,3 +151,10 @@ target_link_libraries(velbench_fit PUBLIC velbench_loop PRIVATE Ceres::ceres vel
 # --- roller: the chassis roller dynamometer of ch. 3 with LuGre tire-roller friction.
 add_library(velbench_roller roller/lugre.cpp roller/roller_dyno.cpp)
 target_link_libraries(velbench_roller PUBLIC velbench_vehicle PRIVATE velbench_warnings)
+
+# --- drive: the loading-machine drives in another process: the cyclic process image over UDP
+# (docs/drive-protocol.md), drive::UdpDriveBench (BenchHardware), the simulated drives behind it
+# (velbench drive-sim) and the bench hardware by URL (sim, udp:...).
+add_library(velbench_drive drive/process_image.cpp drive/udp_link.cpp drive/udp_drive_bench.cpp
+            drive/drive_sim_server.cpp drive/hardware_url.cpp)
+target_link_libraries(velbench_drive PUBLIC velbench_bench velbench_io PRIVATE velbench_warnings)

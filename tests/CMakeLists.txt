@@ -210,3 +210,12 @@ target_compile_definitions(version_test PRIVATE
   VELBENCH_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(version_test velbench velbenchd)
 gtest_discover_tests(version_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
+# Drives in another process (issue 16): the process image (layout, every malformed case) and
+# drive::UdpDriveBench against the drive simulator in a thread, over loopback: lockstep bit for
+# bit the in-process bench, missed cycles -> drive fault, the simulator's watchdog, handshake errors.
+add_executable(drive_test unit/process_image_test.cpp unit/udp_drive_bench_test.cpp)
+target_link_libraries(drive_test PRIVATE velbench_drive velbench_loop GTest::gtest_main velbench_warnings Threads::Threads)
+target_compile_definitions(drive_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(drive_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests drive_test)

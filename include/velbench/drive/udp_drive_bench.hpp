@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The bench's loading-machine drives in another process (a drive gateway, an EtherCAT master, or
+// `velbench drive-sim`) as bench::BenchHardware: once per period the cyclic process image over
+// UDP (drive/process_image.hpp, docs/drive-protocol.md): the moment references out, the drives'
+// speeds, moments and status in. Every frame is sequence-numbered and time-stamped; a period
+// whose expected reply is not there is counted, and more than `max_missed_cycles` of them in a
+// row fault the bench (drive_fault in the measurements, kError until Configure again).
+//
+// Usage:
+//   UdpDriveBench hw({.listen = "127.0.0.1:6001", .peer = "127.0.0.1:6002"});
+//   if (!hw.Configure()) throw ...(hw.error());   // "no drive answered at 127.0.0.1:6002 within 1 s"
+//   hw.Activate();                                // the drives enabled
+//   loop::BenchLoop loop(setup, hw, {});          // Read/Write once per period
+//   UdpDriveStats s = hw.stats();                 // frames, missed cycles, round trip p50/p99/max
+//
+// Lifecycle. Configure() opens the socket and connects: a connect frame (control word: connect,
+// fault reset, no enable) answered within `connect_timeout_s`. Activate() sends a connect frame
+// with enable and waits for both drives to report enabled (a drive in fault: kError). Deactivate()
+// clears the enable bit of the following frames. Read/Write run in kInactive too (the daemon keeps
+// the frames flowing between maneuvers so that the drives' watchdog stays fed): the drives are
+// then disabled, torque-free. In kError Write still sends, with the enable bit off.
+//
+// Which reply a period uses. Write at period n sends command frame n; Read at period n uses the
+// drive's reply to command n-1-delay_cycles (the reply to the last connect frame while there is
+// no such command yet). delay_cycles = 0 reads the state the drive reached with the previous
+// command, as the in-process bench does (a lockstep run over `velbench drive-sim` is then bit for
+// bit the in-process run); delay_cycles = 1 (default) allows one fieldbus cycle for the exchange,
+// so the measurement is one period older. In lockstep, Read waits for exactly that reply, up to
+// `lockstep_timeout_s` of wall time; live (default), it takes the newest reply received and never
+// waits. A period whose expected reply is not there is missed: it uses an older reply received
+// since (counted stale as well) or reuses the last measurement.
+//
+// Real-time: Read/Write do not allocate or lock; their only system calls are this backend's own
+// sendto (Write), recvfrom and, in lockstep, ppoll (Read), plus clock_gettime. Configure and
+// Activate block up to `connect_timeout_s`. stats() is for the loop thread (or after the run).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "velbench/bench/bench_hardware.hpp"
+#include "velbench/drive/process_image.hpp"
+#include "velbench/drive/udp_link.hpp"
+
+namespace velbench::drive {
+
+struct UdpDriveOptions {
+  std::string listen = "127.0.0.1:6001";  ///< HOST:PORT this end receives on
+  std::string peer = "127.0.0.1:6002";    ///< HOST:PORT of the drives
+  bool lockstep = false;                  ///< Read waits for the expected reply (simulated time)
+  int delay_cycles = 1;                   ///< 0 or 1: periods the exchange may take
+  int max_missed_cycles = 5;              ///< more missed periods in a row: drive fault, kError
+  double lockstep_timeout_s = 0.5;        ///< wall time Read waits in lockstep before a miss
+  double connect_timeout_s = 1.0;         ///< wall time Configure/Activate wait for an answer
+};
+
+struct UdpDriveStats {
+  long long frames_sent = 0;       ///< command frames (cyclic and connect)
+  long long send_failures = 0;     ///< frames the kernel did not take
+  long long replies_received = 0;  ///< well-formed status frames
+  long long missed_cycles = 0;     ///< periods without their expected reply
+  long long stale_cycles = 0;      ///< of those, periods that used an older reply received since
+  long long late_replies = 0;      ///< replies older than one already used: dropped
+  long long malformed = 0;         ///< datagrams rejected (by reason in `decode`)
+  int consecutive_missed = 0;      ///< now
+  int max_consecutive_missed = 0;
+  DecodeCounters decode;
+  long long round_trips = 0;  ///< replies timed (their command's send time still known)
+  /// Command sent -> its reply received by this process, microseconds (1 us bins; live, the reply
+  /// is seen at the next Read). p50/p99 are bin upper edges capped at the exact max.
+  std::int64_t rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;
+};
+
+/// Round-trip times in 1 us bins up to 10 ms (above: the top bin), fixed size: Record does not
+/// allocate. Percentile(q): upper edge of the bin of the ceil(q n)-th value, capped at max().
+class RoundTripHistogram {
+ public:
+  static constexpr int kBins = 10000;
+  void Record(std::int64_t us);
+  std::int64_t Percentile(double q) const;
+  std::int64_t max() const { return max_; }
+  long long count() const { return count_; }
+
+ private:
+  std::array<std::uint32_t, kBins> bins_{};
+  long long count_ = 0;
+  std::int64_t max_ = 0;
+};
+
+class UdpDriveBench final : public bench::BenchHardware {
+ public:
+  /// Checks the options (throws std::invalid_argument naming the bad one); opens nothing yet.
+  explicit UdpDriveBench(const UdpDriveOptions& options);
+  ~UdpDriveBench() override;
+
+  bool Configure() override;
+  bool Activate() override;
+  void Deactivate() override;
+  bench::HardwareState state() const override { return state_; }
+  const std::string& error() const override { return error_; }
+  void Read(bench::BenchMeasurements& out) override;
+  void Write(const bench::BenchCommands& commands) override;
+
+  UdpDriveStats stats() const;
+  const UdpDriveOptions& options() const { return o_; }
+  /// The status frame whose measurements the last Read reported.
+  const StatusFrame& last_status() const { return held_; }
+
+ private:
+  static constexpr std::size_t kRing = 16;  // replies kept by command seq (delay <= 1: two in flight)
+
+  struct Reply {
+    bool valid = false;
+    StatusFrame frame;
+  };
+
+  bool Fail(const std::string& why);
+  std::uint32_t Send(std::uint16_t control, const bench::BenchCommands& c);
+  /// Sends a connect frame and waits for its answer; false (error set) on timeout.
+  bool Exchange(std::uint16_t control);
+  void ReceiveAll();
+  void Accept(const std::uint8_t* data, long size, bool from_peer);
+  std::uint32_t TargetSeq() const;
+  /// The newest reply after the one in use (none: nullptr).
+  const Reply* Newest() const;
+  const Reply* Find(std::uint32_t command_seq) const;
+  void Use(const Reply& r);
+  void CountCycle(bool on_time, bool stale);
+
+  UdpDriveOptions o_;
+  std::unique_ptr<UdpLink> link_;
+  bench::HardwareState state_ = bench::HardwareState::kUnconfigured;
+  std::string error_, fault_text_;  // fault_text_: the missed-cycles error, built in Configure
+
+  std::uint32_t next_seq_ = 1;
+  std::uint32_t connect_seq_ = 0;  // the last connect frame answered
+  std::uint32_t used_seq_ = 0;     // the command whose reply is in use (held_)
+  long long cycles_ = 0;           // cyclic frames since Configure
+  std::array<std::uint32_t, 8> cycle_seq_{};
+  std::array<std::int64_t, 64> sent_us_{};  // by seq % 64
+  std::array<std::uint32_t, 64> sent_seq_{};
+  std::array<Reply, kRing> ring_{};  // by command_seq % kRing
+  StatusFrame held_;                 // the reply in use
+  std::array<std::uint8_t, kMaxFrameBytes> rx_{};
+
+  UdpDriveStats s_;
+  RoundTripHistogram rtt_;
+};
+
+}  // namespace velbench::drive
