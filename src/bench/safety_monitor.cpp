@@ -37,29 +37,7 @@ void SafetyMonitor::Trip(TripReason reason, std::int64_t step) {
   trip_step_ = step;
 }
 
-AxleCommands SafetyMonitor::Apply(const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step) {
-  if (!tripped()) {
-    for (int s = 0; s < 2 && !tripped(); ++s) {
-      const double w = signals.omega_meas_rad_s[s];
-      const double e = w - signals.omega_ref_rad_s[s];
-      const double u = proposed.machine_moment_nm[s];
-      if (!std::isfinite(w) || !std::isfinite(u) || !std::isfinite(proposed.drive_moment_nm)) {
-        Trip(TripReason::kNonFinite, step);
-      } else if (std::abs(w) > params_.max_speed_rad_s) {
-        Trip(TripReason::kOverspeed, step);
-      } else if (std::abs(e) > params_.max_tracking_error_rad_s) {
-        Trip(TripReason::kDivergence, step);
-      } else {
-        saturated_s_[s] = std::abs(u) >= params_.machine_moment_limit_nm ? saturated_s_[s] + step_s_ : 0.0;
-        if (saturated_s_[s] > params_.max_saturation_s) Trip(TripReason::kSaturation, step);
-      }
-      if (tripped()) side_ = s;
-    }
-  }
-  if (!tripped()) {
-    last_applied_ = proposed;
-    return proposed;
-  }
+AxleCommands SafetyMonitor::RampToSafeState() {
   const double delta = params_.ramp_nm_per_s * step_s_;
   for (double& m : last_applied_.machine_moment_nm) m = std::isfinite(m) ? Toward(m, delta) : 0.0;
   last_applied_.drive_moment_nm =

@@ -18,7 +18,9 @@ DeadTime::DeadTime(double delay_s, double step_s, double initial) : delay_s_(del
   const double exact = std::abs(samples - nearest) < 1e-9 ? nearest : samples;
   whole_ = static_cast<std::size_t>(std::floor(exact));
   fraction_ = exact - std::floor(exact);
-  buffer_.assign(whole_ + 2, initial);
+  interpolate_ = fraction_ != 0.0;
+  length_ = whole_ + 1;
+  buffer_.assign(length_, initial);
 }
 
 void DeadTime::Reset(double value) { std::fill(buffer_.begin(), buffer_.end(), value); }

@@ -14,6 +14,7 @@
 //   AxleCommands applied = monitor.Apply(commands, measurements, step);
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -44,8 +45,18 @@ class SafetyMonitor {
  public:
   SafetyMonitor(const SafetyParams& params, double step_s);
 
-  /// Checks this period and returns the commands to apply.
-  AxleCommands Apply(const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step);
+  /// Checks this period and returns the commands to apply. Inline: it runs every period of the
+  /// 10 kHz loop (the ramp of the safe state is out of line).
+  AxleCommands Apply(const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step) {
+    if (!tripped()) {
+      for (int s = 0; s < 2 && !tripped(); ++s) Check(s, proposed, signals, step);
+    }
+    if (!tripped()) {
+      last_applied_ = proposed;
+      return proposed;
+    }
+    return RampToSafeState();
+  }
   /// Trips from outside (e.g. a CAN watchdog); takes effect at the next Apply.
   void Trip(TripReason reason, std::int64_t step);
 
@@ -55,6 +66,24 @@ class SafetyMonitor {
   int tripped_side() const { return side_; }  ///< -1 if not side-specific
 
  private:
+  void Check(int s, const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step) {
+    const double w = signals.omega_meas_rad_s[s];
+    const double e = w - signals.omega_ref_rad_s[s];
+    const double u = proposed.machine_moment_nm[s];
+    if (!std::isfinite(w) || !std::isfinite(u) || !std::isfinite(proposed.drive_moment_nm)) {
+      Trip(TripReason::kNonFinite, step);
+    } else if (std::abs(w) > params_.max_speed_rad_s) {
+      Trip(TripReason::kOverspeed, step);
+    } else if (std::abs(e) > params_.max_tracking_error_rad_s) {
+      Trip(TripReason::kDivergence, step);
+    } else {
+      saturated_s_[s] = std::abs(u) >= params_.machine_moment_limit_nm ? saturated_s_[s] + step_s_ : 0.0;
+      if (saturated_s_[s] > params_.max_saturation_s) Trip(TripReason::kSaturation, step);
+    }
+    if (tripped()) side_ = s;
+  }
+  /// The tripped period's commands: the last applied ones ramped toward zero.
+  AxleCommands RampToSafeState();
   static double Toward(double value, double delta) {
     return value > delta ? value - delta : (value < -delta ? value + delta : 0.0);
   }

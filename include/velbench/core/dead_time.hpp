@@ -22,11 +22,15 @@ class DeadTime {
 
   /// Pushes x[k] and returns the delayed value for the same instant.
   double Step(double x) {
-    head_ = head_ + 1 == buffer_.size() ? 0 : head_ + 1;
-    buffer_[head_] = x;
-    const double newer = buffer_[Index(whole_)];
-    if (fraction_ == 0.0) return newer;
-    const double older = buffer_[Index(whole_ + 1)];
+    // The line holds x[k-L] .. x[k-1] (L = whole + 1), oldest_ points at x[k-L] = x[k-n-1]: it
+    // is read, overwritten with x[k], and the next slot is then x[k-n]. One compare per step, no
+    // index arithmetic (10 kHz x four dead times on the bench).
+    double* line = buffer_.data();
+    const double older = line[oldest_];
+    line[oldest_] = x;
+    oldest_ = oldest_ + 1 == length_ ? 0 : oldest_ + 1;
+    const double newer = line[oldest_];
+    if (!interpolate_) return newer;
     return (1.0 - fraction_) * newer + fraction_ * older;
   }
 
@@ -36,12 +40,13 @@ class DeadTime {
   double fraction() const { return fraction_; }
 
  private:
-  std::size_t Index(std::size_t back) const { return head_ >= back ? head_ - back : head_ + buffer_.size() - back; }
   double delay_s_;
   std::size_t whole_;
   double fraction_;
+  bool interpolate_;  ///< fraction_ != 0
   std::vector<double> buffer_;
-  std::size_t head_ = 0;
+  std::size_t length_;  ///< buffer_.size() = whole_ + 1
+  std::size_t oldest_ = 0;
 };
 
 }  // namespace velbench::core
