@@ -35,6 +35,8 @@ set(VELBENCH_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config" CACHE PATH "Default
 
 add_subdirectory(src)
 add_subdirectory(apps)
+# cmake --install, the exported CMake package and the Debian package (docs/deployment.md).
+include(cmake/VelbenchInstall.cmake)
 
 enable_testing()
 add_subdirectory(tests)
