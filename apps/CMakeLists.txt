@@ -18,21 +18,26 @@ add_executable(velbench
   velbench/narx_command.cpp
   velbench/narx_coverage_report.cpp
   velbench/fit_command.cpp
+  velbench/bench_command.cpp
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(velbench PRIVATE velbench_narx)
 target_link_libraries(velbench PRIVATE velbench_fit)
+target_link_libraries(velbench PRIVATE velbench_daemon)  # bench: daemon::OperatorClient
 target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_roller velbench_io velbench_can nlohmann_json::nlohmann_json velbench_app_json velbench_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(velbench PRIVATE CLI11::CLI11)
 endif()
 target_compile_definitions(velbench PRIVATE VELBENCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(velbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# drive-sim: the simulated drives behind the UDP process image (velbench_drive).
+target_sources(velbench PRIVATE velbench/drive_sim_command.cpp)
+target_link_libraries(velbench PRIVATE velbench_drive)
 
 # velbenchd: the bench daemon (issue 6).
 add_executable(velbenchd velbenchd/main.cpp velbenchd/daemon_runner.cpp velbenchd/loop_allocations.cpp)
 target_include_directories(velbenchd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/velbenchd)
-target_link_libraries(velbenchd PRIVATE velbench_daemon velbench_can velbench_rt nlohmann_json::nlohmann_json velbench_app_json velbench_warnings)
+target_link_libraries(velbenchd PRIVATE velbench_daemon velbench_drive velbench_can velbench_rt nlohmann_json::nlohmann_json velbench_app_json velbench_warnings)
 if(TARGET CLI11::CLI11)
   target_link_libraries(velbenchd PRIVATE CLI11::CLI11)
 endif()

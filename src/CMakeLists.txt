@@ -27,7 +27,8 @@ execute_process(COMMAND ${LCM_GEN} --version OUTPUT_VARIABLE _velbench_lcm_gen_v
 if(NOT _velbench_lcm_gen_version MATCHES "${LCM_VERSION}")
   message(WARNING "${LCM_GEN} is '${_velbench_lcm_gen_version}' but liblcm is ${LCM_VERSION}; set -DLCM_GEN=")
 endif()
-set(VELBENCH_LCM_TYPES bench_state_t energy_state_t bench_status_t controller_status_t can_inputs_t loop_stats_t run_summary_t)
+set(VELBENCH_LCM_TYPES bench_state_t energy_state_t bench_status_t controller_status_t can_inputs_t loop_stats_t run_summary_t
+    bench_command_t bench_command_ack_t)
 set(_velbench_lcm_src "${PROJECT_SOURCE_DIR}/lcmtypes/velbench")
 set(_velbench_lcm_out "${PROJECT_BINARY_DIR}/lcmtypes")
 set(_velbench_lcm_inputs)
@@ -140,8 +141,11 @@ target_link_libraries(velbench_rt PUBLIC velbench_telemetry Threads::Threads PRI
 
 # --- daemon: what the bench daemon computes every period (virtual vehicle + closed loop), its
 # configuration, the car's CAN link and the pieces of a daemon run.
-add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp daemon/car_can_link.cpp daemon/daemon_run.cpp)
-target_link_libraries(velbench_daemon PUBLIC velbench_loop velbench_can velbench_telemetry PRIVATE velbench_warnings)
+add_library(velbench_daemon daemon/bench_core.cpp daemon/daemon_config.cpp daemon/car_can_link.cpp daemon/daemon_run.cpp
+  daemon/bench_lifecycle.cpp daemon/maneuver.cpp daemon/command_listener.cpp daemon/bench_server.cpp)
+target_link_libraries(velbench_daemon PUBLIC velbench_loop velbench_can velbench_telemetry velbench_rt velbench_lcmtypes
+  PRIVATE velbench_warnings)
+target_sources(velbench_daemon PRIVATE daemon/operator_client.cpp)  # velbench bench: the operator's side of the commands
 
 # --- fit: offline identification with Ceres (three-mass plant, 2-RC battery, coast-down road load).
 add_library(velbench_fit fit/fit_log.cpp fit/fit_types.cpp fit/plant_fit.cpp fit/battery_fit.cpp

@@ -80,8 +80,9 @@ set_tests_properties(layering PROPERTIES LABELS integration)
 add_test(NAME moment_loop_bound_py COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/moment_loop_bound_test.py)
 set_tests_properties(moment_loop_bound_py PROPERTIES LABELS integration)
 
-# The bench daemon's core: tracking, watchdog, no allocation per step (counting operator new).
-add_executable(daemon_core_test unit/bench_core_test.cpp)
+# The bench daemon's core: tracking, watchdog, no allocation per step (counting operator new); the
+# lifecycle rules (issue 16).
+add_executable(daemon_core_test unit/bench_core_test.cpp unit/bench_lifecycle_test.cpp)
 target_link_libraries(daemon_core_test PRIVATE velbench_daemon GTest::gtest_main velbench_warnings)
 target_compile_definitions(daemon_core_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(daemon_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -211,6 +212,16 @@ target_compile_definitions(version_test PRIVATE
 add_dependencies(version_test velbench velbenchd)
 gtest_discover_tests(version_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 
+# Operator commands (issue 16): daemon::OperatorClient and `velbench bench` against a fake
+# velbenchd thread over LCM on loopback (a per-process port, a channel prefix per test).
+add_executable(operator_client_test unit/operator_client_test.cpp)
+target_link_libraries(operator_client_test PRIVATE velbench_daemon nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings Threads::Threads)
+target_compile_definitions(operator_client_test PRIVATE VELBENCH_CLI="$<TARGET_FILE:velbench>" VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(operator_client_test velbench)
+# Labelled integration: it runs the velbench CLI as a process (the sanitizer build of the unit
+# label does not build the CLI).
+gtest_discover_tests(operator_client_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+
 # Drives in another process (issue 16): the process image (layout, every malformed case) and
 # drive::UdpDriveBench against the drive simulator in a thread, over loopback: lockstep bit for
 # bit the in-process bench, missed cycles -> drive fault, the simulator's watchdog, handshake errors.
@@ -219,3 +230,19 @@ target_link_libraries(drive_test PRIVATE velbench_drive velbench_loop GTest::gte
 target_compile_definitions(drive_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(drive_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_dependencies(velbench_unit_tests drive_test)
+
+# Deployment (issue 16 item 5, docs/deployment.md): `cmake --install` into a prefix once (the
+# fixture), the installed programs and their configuration (also from a moved prefix), the
+# consumer project tests/consumer built against it, and the Debian package (cpack, contents, the
+# extracted tree, systemd-analyze verify of the unit). Label `install`.
+set(_install_work ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+set(_install_py ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/install_test.py
+    --cmake ${CMAKE_COMMAND} --ctest ${CMAKE_CTEST_COMMAND} --cpack ${CMAKE_CPACK_COMMAND} --version ${PROJECT_VERSION})
+add_test(NAME install_prefix COMMAND ${_install_py} install --build ${PROJECT_BINARY_DIR} --prefix ${_install_work}/prefix)
+add_test(NAME install_tree COMMAND ${_install_py} tree --prefix ${_install_work}/prefix --work ${_install_work}/tree)
+add_test(NAME install_consumer COMMAND ${_install_py} consumer --prefix ${_install_work}/prefix
+         --source ${CMAKE_CURRENT_SOURCE_DIR}/consumer --work ${_install_work}/consumer)
+add_test(NAME install_deb COMMAND ${_install_py} deb --build ${PROJECT_BINARY_DIR} --work ${_install_work}/deb)
+set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP velbench_installed)
+set_tests_properties(install_tree install_consumer PROPERTIES FIXTURES_REQUIRED velbench_installed)
+set_tests_properties(install_prefix install_tree install_consumer install_deb PROPERTIES LABELS install TIMEOUT 120)

@@ -1,27 +1,32 @@
 // SPDX-License-Identifier: Apache-2.0
 // velbenchd's run, put together from the library: the bench and vehicle of the configuration
-// (daemon/daemon_run.hpp), the car's CAN bus (daemon/car_can_link.hpp), BenchCore in an RtLoop,
-// the LCM publisher; then the run's summary on LCM and stdout.
+// (daemon/daemon_run.hpp), the hardware, the car's CAN bus (daemon/car_can_link.hpp), the operator's
+// commands (daemon/command_listener.hpp), daemon::BenchServer in an RtLoop, the LCM publisher;
+// the summary of every maneuver on stdout as it ends.
 #include "daemon_runner.hpp"
 #include "loop_allocations.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include <chrono>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "velbench/app/summary_json.hpp"
-#include "velbench/bench_status_t.hpp"
+#include "velbench/control/controller_registry.hpp"
 #include "velbench/core/exit_codes.hpp"
-#include "velbench/daemon/bench_core.hpp"
+#include "velbench/daemon/bench_server.hpp"
 #include "velbench/daemon/car_can_link.hpp"
+#include "velbench/daemon/command_listener.hpp"
 #include "velbench/daemon/daemon_run.hpp"
+#include "velbench/daemon/maneuver.hpp"
+#include "velbench/drive/hardware_url.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/rt/rt_loop.hpp"
-#include "velbench/telemetry/snapshot_messages.hpp"
 
 namespace velbench::app {
 namespace {
@@ -36,179 +41,18 @@ rt::RtLoopOptions LoopOptions(const DaemonRunOptions& o) {
   lo.overrun = c.realtime.catch_up ? rt::RtLoopOptions::Overrun::kCatchUp : rt::RtLoopOptions::Overrun::kSkip;
   lo.max_catch_up = c.realtime.max_catch_up;
   lo.clock = o.sim_clock ? rt::RtLoopOptions::Clock::kSimulated : rt::RtLoopOptions::Clock::kRealTime;
-  lo.max_steps = o.duration_s > 0.0 ? std::llround(o.duration_s / c.realtime.period_s) : 0;
   return lo;
 }
 
-// One period of the daemon, on the loop thread, without allocating: the car's frames in,
-// BenchCore, the telemetry at its rates, the torque command to the car.
-class DaemonStep {
- public:
-  DaemonStep(const DaemonRunOptions& o, daemon::BenchCore& core, daemon::CarCanLink& link, rt::LcmPublisher& publisher,
-             const daemon::DaemonBench& bench)
-      : o_(o),
-        core_(core),
-        link_(link),
-        publisher_(publisher),
-        ratio_(bench.vehicle.driveline.total_ratio()),
-        machine_limit_nm_(bench.setup.limits.machine_moment_nm) {
-    const double h = o.config.realtime.period_s;
-    auto every = [h](double hz) { return std::max<long long>(1, std::llround(1.0 / (hz * h))); };
-    state_every_ = every(o.config.state_rate_hz);
-    stats_every_ = every(o.config.stats_rate_hz);
-    torque_every_ = every(o.config.torque_command_rate_hz);
-  }
-
-  bool operator()(const rt::StepInfo& info) {
-    if (info.step == 0) MarkLoopThread();  // from here on every allocation on this thread counts
-    if (!link_.Receive(info.t_s)) {
-      input_ended_ = true;
-      end_reason_ = link_.input_end_reason();
-      if (!core_.stop_requested()) core_.RequestSafeStop();
-    }
-    const daemon::CarInputs in = link_.Inputs();
-    if (o_.stop != nullptr && o_.stop->requested() && !core_.stop_requested()) {
-      end_reason_ = "stopped (signal)";
-      core_.RequestSafeStop();
-    }
-    core_.Step(in);
-    Publish(info.step);
-    if (info.step % torque_every_ == 0) link_.SendTorque(core_.state().torque_command_nm / ratio_);  // motor shaft
-    // A stop (signal, end of input) ends the run once the machines have ramped down.
-    return !(core_.stop_requested() && core_.ramped_down());
-  }
-
-  void set_loop(const rt::RtLoop& loop) { loop_ = &loop; }
-  const char* end_reason() const { return end_reason_; }
-  void set_end_reason(const char* reason) { end_reason_ = reason; }
-  bool input_ended() const { return input_ended_; }
-
- private:
-  void Publish(std::int64_t step) {
-    const std::int64_t utime = telemetry::Microseconds(core_.snapshot().t_s);
-    if (step % state_every_ == 0) {
-      publisher_.Post(telemetry::ToBenchState(core_.snapshot()));
-      publisher_.Post(telemetry::ToEnergyState(core_.snapshot()));
-      publisher_.Post(daemon::ControllerStatusMessage(core_, utime, machine_limit_nm_));
-      publisher_.Post(link_.CanInputsMessage(utime, core_.state().watchdog_tripped));
-    }
-    if (step % stats_every_ == 0 && loop_ != nullptr) {
-      publisher_.Post(rt::MakeLoopStats(utime, loop_->Stats(), publisher_.dropped()));
-    }
-  }
-
-  const DaemonRunOptions& o_;
-  daemon::BenchCore& core_;
-  daemon::CarCanLink& link_;
-  rt::LcmPublisher& publisher_;
-  double ratio_, machine_limit_nm_;
-  long long state_every_ = 1, stats_every_ = 1, torque_every_ = 1;
-  const rt::RtLoop* loop_ = nullptr;
-  const char* end_reason_ = "duration reached";  // no std::string in the loop: it could allocate
-  bool input_ended_ = false;
-};
-
-// What the summary reports, gathered after the loop.
-struct RunOutcome {
-  telemetry::RunSummary summary;
-  rt::LoopStatistics stats;
-  rt::LcmPublisherStats lcm;
-  bool faulted = false;
-};
-
-// The run summary and the final bench status on LCM; stops the publisher.
-RunOutcome PublishSummary(const daemon::BenchCore& core, const daemon::CarCanLink& link, const DaemonStep& step,
-                          const rt::RtLoop& loop, rt::LcmPublisher& publisher) {
-  RunOutcome out;
-  out.stats = loop.Stats();
-  out.faulted = core.faulted();
-  telemetry::RunSummary& sum = out.summary;
-  sum.utime = telemetry::Microseconds(core.snapshot().t_s);
-  sum.duration_s = core.snapshot().t_s;
-  sum.steps = out.stats.steps;
-  sum.overruns = out.stats.overruns;
-  sum.exit_reason.Set(daemon::ExitReasonText(core, step.end_reason()));
-  sum.energy_j = core.snapshot().energy_j;
-  sum.speed_rmse_rad_s = {core.SpeedRmse(0), core.SpeedRmse(1)};
-  sum.drive_moment_rmse_nm = core.MomentRmse();
-  sum.latency = rt::ToLatencies(out.stats);
-  sum.lcm_dropped = publisher.dropped();
-  publisher.Post(sum);
-  telemetry::BenchStatus st;
-  st.utime = sum.utime;
-  st.state = out.faulted ? velbench::bench_status_t::TRIPPED
-             : core.stop_requested() && !step.input_ended() && std::string(step.end_reason()) != "duration reached"
-                 ? velbench::bench_status_t::STOPPED
-                 : velbench::bench_status_t::FINISHED;
-  st.message.Set(sum.exit_reason.view());
-  st.malformed_frames = link.malformed();
-  st.overruns = out.stats.overruns;
-  publisher.Post(st);
-  publisher.Stop();
-  out.lcm = publisher.Stats();
-  return out;
-}
-
-void PrintJsonSummary(const DaemonRunOptions& o, const daemon::BenchCore& core, const daemon::CarCanLink& link,
-                      const RunOutcome& out, const std::vector<std::string>& warnings) {
-  const telemetry::RunSummary& sum = out.summary;
-  const auto& L = sum.latency;
-  const nlohmann::json j = {
-      {"exit_reason", std::string(sum.exit_reason.view())},
-      {"clock", o.sim_clock ? "sim" : "real"},
-      {"duration_s", core.snapshot().t_s},
-      {"steps", out.stats.steps},
-      {"overruns", out.stats.overruns},
-      {"skipped", out.stats.skipped},
-      {"wakeup_us",
-       {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
-      {"compute_us",
-       {{"p50", L.compute_p50_us}, {"p99", L.compute_p99_us}, {"p999", L.compute_p999_us}, {"max", L.compute_max_us}}},
-      {"can",
-       {{"frames", link.frames()},
-        {"malformed", link.malformed()},
-        {"out_of_range", link.out_of_range()},
-        {"torque_commands_sent", link.torque_commands_sent()},
-        {"watchdog_tripped", core.state().watchdog_tripped}}},
-      {"lcm", {{"published", out.lcm.published}, {"dropped", out.lcm.dropped}, {"errors", out.lcm.errors}}},
-      {"tracking",
-       {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
-        {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
-      {"energy_j", core.snapshot().energy_j},
-      {"distance_m", core.state().distance_m},
-      {"tripped", core.snapshot().tripped},
-      {"loop_allocations", LoopAllocations()},
-      {"trip_reason", daemon::TripReasonText(core)},
-      {"warnings", warnings}};
-  std::printf("%s\n", SummaryJsonText(j).c_str());
-}
-
-void PrintHumanSummary(const DaemonRunOptions& o, const daemon::BenchCore& core, const daemon::CarCanLink& link,
-                       const RunOutcome& out) {
-  const telemetry::RunSummary& sum = out.summary;
-  const auto& L = sum.latency;
-  const loop::BenchSnapshot& s = core.snapshot();
-  std::printf("velbenchd: %s after %.3f s (%s clock), %lld steps, %lld overruns\n",
-              std::string(sum.exit_reason.view()).c_str(), s.t_s, o.sim_clock ? "simulated" : "real",
-              static_cast<long long>(out.stats.steps), static_cast<long long>(out.stats.overruns));
-  if (!o.sim_clock) {
-    std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", L.wakeup_p50_us,
-                L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
-  }
-  std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us; %lld heap allocations in the loop\n",
-              L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
-  std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n",
-              link.frames(), link.malformed(), link.out_of_range(), link.torque_commands_sent(),
-              core.state().watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
-  std::printf("  LCM                 %lld messages published, %lld dropped, %lld errors (%s)\n",
-              static_cast<long long>(out.lcm.published), static_cast<long long>(out.lcm.dropped),
-              static_cast<long long>(out.lcm.errors), o.config.lcm_url.c_str());
-  std::printf(
-      "  tracking            wheel speed RMSE FL %.4f, FR %.4f rad/s; drive moment RMSE %.3f N·m (motor level)\n",
-      sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1], sum.drive_moment_rmse_nm);
-  std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", core.state().distance_m, s.energy_j / 3.6e6,
-              s.soc);
-  if (s.tripped) std::printf("  safe state          %s\n", daemon::TripReasonText(core));
+daemon::BenchServerOptions ServerOptions(const DaemonRunOptions& o) {
+  const daemon::DaemonConfig& c = o.config;
+  return {.sim_clock = o.sim_clock,
+          .period_s = c.realtime.period_s,
+          .state_rate_hz = c.state_rate_hz,
+          .stats_rate_hz = c.stats_rate_hz,
+          .torque_command_rate_hz = c.torque_command_rate_hz,
+          .heartbeat_rate_hz = c.status_rate_hz,
+          .shutdown_after_first_maneuver = o.auto_start};
 }
 
 rt::LcmPublisherOptions PublisherOptions(const DaemonRunOptions& o) {
@@ -219,6 +63,98 @@ rt::LcmPublisherOptions PublisherOptions(const DaemonRunOptions& o) {
   return po;
 }
 
+// One maneuver's summary as JSON (the same fields for a batch run as before the lifecycle).
+void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, const rt::LcmPublisherStats& lcm,
+                      const std::vector<std::string>& warnings) {
+  const daemon::ManeuverOutcome& out = m.outcome;
+  const telemetry::RunSummary& sum = out.summary;
+  const auto& L = sum.latency;
+  const nlohmann::json j = {
+      {"exit_reason", std::string(sum.exit_reason.view())},
+      {"clock", o.sim_clock ? "sim" : "real"},
+      {"duration_s", sum.duration_s},
+      {"steps", sum.steps},
+      {"overruns", out.loop.overruns},
+      {"skipped", out.loop.skipped},
+      {"wakeup_us",
+       {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
+      {"compute_us",
+       {{"p50", L.compute_p50_us}, {"p99", L.compute_p99_us}, {"p999", L.compute_p999_us}, {"max", L.compute_max_us}}},
+      {"can",
+       {{"frames", out.can_frames},
+        {"malformed", out.can_malformed},
+        {"out_of_range", out.can_out_of_range},
+        {"torque_commands_sent", out.torque_commands_sent},
+        {"watchdog_tripped", out.watchdog_tripped}}},
+      {"lcm", {{"published", lcm.published}, {"dropped", lcm.dropped}, {"errors", lcm.errors}}},
+      {"tracking",
+       {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
+        {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
+      {"energy_j", sum.energy_j},
+      {"distance_m", out.distance_m},
+      {"tripped", out.tripped},
+      {"loop_allocations", LoopAllocations()},
+      {"trip_reason", out.trip_reason},
+      {"warnings", warnings}};
+  std::printf("%s\n", SummaryJsonText(j).c_str());
+  std::fflush(stdout);
+}
+
+void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, const rt::LcmPublisherStats& lcm) {
+  const daemon::ManeuverOutcome& out = m.outcome;
+  const telemetry::RunSummary& sum = out.summary;
+  const auto& L = sum.latency;
+  std::printf("velbenchd: maneuver %d (%s, %s): %s after %.3f s (%s clock), %lld steps, %lld overruns\n", m.index,
+              m.name.c_str(), control::FindController(m.controller).name, std::string(sum.exit_reason.view()).c_str(),
+              sum.duration_s, o.sim_clock ? "simulated" : "real", static_cast<long long>(sum.steps),
+              static_cast<long long>(out.loop.overruns));
+  if (!o.sim_clock) {
+    std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", L.wakeup_p50_us,
+                L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
+  }
+  std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us; %lld heap allocations in the loop\n",
+              L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
+  std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n",
+              out.can_frames, out.can_malformed, out.can_out_of_range, out.torque_commands_sent,
+              out.watchdog_tripped ? "; WATCHDOG TRIPPED" : "");
+  std::printf("  LCM                 %lld messages published, %lld dropped, %lld errors (%s)\n",
+              static_cast<long long>(lcm.published), static_cast<long long>(lcm.dropped),
+              static_cast<long long>(lcm.errors), o.config.lcm_url.c_str());
+  std::printf(
+      "  tracking            wheel speed RMSE FL %.4f, FR %.4f rad/s; drive moment RMSE %.3f N·m (motor level)\n",
+      sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1], sum.drive_moment_rmse_nm);
+  std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", out.distance_m, sum.energy_j / 3.6e6,
+              out.soc);
+  if (out.tripped) std::printf("  safe state          %s\n", out.trip_reason);
+  if (!m.log_path.empty()) std::printf("  log                 %s\n", m.log_path.c_str());
+  std::fflush(stdout);
+}
+
+// Prints the summaries of the maneuvers that have ended; true if one of them faulted.
+bool PrintEnded(const DaemonRunOptions& o, daemon::BenchServer& server, const rt::LcmPublisher& publisher,
+                const std::vector<std::string>& warnings) {
+  bool faulted = false;
+  for (auto m = server.TakeEnded(); m != nullptr; m = server.TakeEnded()) {
+    if (!m->accepted) continue;  // a START the loop rejected: destroyed here, off the loop thread
+    faulted = faulted || m->outcome.faulted;
+    const rt::LcmPublisherStats lcm = publisher.Stats();
+    if (o.json) {
+      PrintJsonSummary(o, *m, lcm, warnings);
+    } else {
+      PrintHumanSummary(o, *m, lcm);
+    }
+  }
+  return faulted;
+}
+
+// The configured hardware, connected and checked (throws naming the backend's reason).
+std::unique_ptr<bench::BenchHardware> OpenHardware(const DaemonRunOptions& o, const daemon::DaemonBench& bench) {
+  std::unique_ptr<bench::BenchHardware> hw =
+      drive::OpenBenchHardware(o.config.hardware_url, bench.setup.bench, o.sim_clock);
+  if (!hw->Configure()) throw std::runtime_error("hardware '" + o.config.hardware_url + "': " + hw->error());
+  return hw;
+}
+
 }  // namespace
 
 int RunDaemon(const DaemonRunOptions& o) {
@@ -227,40 +163,48 @@ int RunDaemon(const DaemonRunOptions& o) {
   const daemon::DaemonBench bench = daemon::LoadDaemonBench(c);
   daemon::CarCanLink link(io::LoadDbc(c.dbc),
                           {.url = c.can_url, .lockstep = o.sim_clock, .idle_timeout_s = o.sim_idle_timeout_s});
-  // The loop's CPU is the loop's: every other thread (CAN in and out, LCM, this one) is kept off it
-  // by the affinity they inherit from here; the loop thread then pins itself to it.
+  // The loop's CPU is the loop's: every other thread (CAN in and out, LCM, commands, this one) is
+  // kept off it by the affinity they inherit from here; the loop thread then pins itself to it.
   if (!o.sim_clock && c.realtime.cpu >= 0 && !rt::KeepOtherThreadsOffCpu(c.realtime.cpu)) {
     std::fprintf(stderr, "velbenchd: warning: cannot keep the I/O threads off CPU %d\n", c.realtime.cpu);
   }
   rt::LcmPublisher publisher(PublisherOptions(o));
-  daemon::BenchCore core(
-      bench.setup, bench.vehicle,
-      {.controller = c.controller, .vehicle_step_s = c.vehicle_step_s, .input_timeout_s = c.input_timeout_s});
-  link.Start();
-
-  // --- The loop. DaemonStep runs on the loop thread without allocating.
-  DaemonStep step(o, core, link, publisher, bench);
-  rt::RtLoop loop(LoopOptions(o), [&step](const rt::StepInfo& info) { return step(info); });
-  step.set_loop(loop);
-  {
-    telemetry::BenchStatus st;
-    st.state = velbench::bench_status_t::RUNNING;
-    publisher.Post(st);
+  const std::unique_ptr<bench::BenchHardware> hardware = OpenHardware(o, bench);
+  const daemon::ManeuverFactory factory(bench, *hardware, c);
+  daemon::CommandListener listener({.url = c.lcm_url, .channel_prefix = c.channel_prefix}, &factory);
+  daemon::BenchServer server(ServerOptions(o), bench, *hardware, link, publisher, &listener, o.stop);
+  if (o.auto_start) {
+    daemon::StartRequest first;
+    first.maneuver = o.maneuver;
+    first.duration_s = o.duration_s;
+    server.StartNow(factory.Prepare(first));
+  } else {
+    std::fprintf(stderr, "velbenchd: INACTIVE, waiting for commands on %s (velbench bench start ...)\n",
+                 listener.channel().c_str());
   }
+  link.Start();
+  listener.Start();
+
+  // --- The loop. BenchServer::Step runs on the loop thread without allocating.
+  rt::RtLoop loop(LoopOptions(o), [&server](const rt::StepInfo& info) {
+    if (info.step == 0) MarkLoopThread();  // from here on every allocation on this thread counts
+    return server.Step(info);
+  });
+  server.set_loop(loop);
   loop.Start();
   for (const std::string& w : loop.warnings()) std::fprintf(stderr, "velbenchd: warning: %s\n", w.c_str());
-  loop.Join();
-  link.Stop();
-
-  // --- Summary.
-  if (loop.exit_reason() == rt::ExitReason::kMaxSteps) step.set_end_reason("duration reached");
-  const RunOutcome out = PublishSummary(core, link, step, loop, publisher);
-  if (o.json) {
-    PrintJsonSummary(o, core, link, out, loop.warnings());
-  } else {
-    PrintHumanSummary(o, core, link, out);
+  bool faulted = false;
+  while (loop.running()) {
+    if (!o.auto_start) faulted = PrintEnded(o, server, publisher, loop.warnings()) || faulted;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  return out.faulted ? core::kExitSafetyTrip : core::kExitOk;  // a requested stop ramps down too, but is no fault
+  loop.Join();
+  listener.Stop();
+  link.Stop();
+  publisher.Stop();
+  faulted = PrintEnded(o, server, publisher, loop.warnings()) || faulted;
+  // A batch run that ended in the safe state exits 4; a server that was shut down exits 0.
+  return o.auto_start && faulted ? core::kExitSafetyTrip : core::kExitOk;
 }
 
 }  // namespace velbench::app

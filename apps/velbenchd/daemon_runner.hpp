@@ -25,7 +25,9 @@ namespace velbench::app {
 struct DaemonRunOptions {
   daemon::DaemonConfig config;
   bool sim_clock = false;
-  double duration_s = 0.0;          ///< simulated/real seconds to run; 0: until stopped or inputs end
+  bool auto_start = false;          ///< batch: one maneuver from the start, then exit (--duration implies it)
+  std::string maneuver;             ///< auto_start: its cycle or maneuver file (its length ends it); may be empty
+  double duration_s = 0.0;          ///< auto_start: seconds to run; 0: the maneuver's length, a stop or the input's end
   double sim_idle_timeout_s = 5.0;  ///< sim clock: wall seconds without any frame end the run
   std::string lcm_log;              ///< also write every published message here
   const core::StopFlag* stop = nullptr;

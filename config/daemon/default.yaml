@@ -4,6 +4,9 @@ vehicle: a_class_research_ev       # the virtual vehicle around the bench
 controller: LQI*
 vehicle_step_s: 1.0e-3             # virtual vehicle and reference update
 
+hardware:
+  url: sim                         # sim (in-process) | udp:listen=H:P,peer=H:P (drives, docs/drive-protocol.md)
+
 realtime:
   period_s: 1.0e-4                 # 10 kHz
   priority: 80                     # SCHED_FIFO; 0 = normal scheduling; without privileges: a warning
@@ -23,3 +26,4 @@ lcm:
   channel_prefix: ""
   state_rate_hz: 1000              # bench state, energy, controller, CAN inputs
   stats_rate_hz: 10                # loop statistics
+  status_rate_hz: 20               # bench status heartbeat (and on every change), >= 10

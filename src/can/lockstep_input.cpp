@@ -19,6 +19,16 @@ LockstepClock LockstepClock::Find(const io::DbcDatabase& db) {
 LockstepInput::LockstepInput(CanBus& bus, const LockstepClock& clock, const LockstepInputOptions& options)
     : bus_(bus), clock_(clock), o_(options) {}
 
+int LockstepInput::Discard() {
+  std::array<TimedFrame, 64> rx;
+  int total = 0;
+  for (int n = bus_.Receive(rx.data(), static_cast<int>(rx.size()), 0.0); n > 0;
+       n = bus_.Receive(rx.data(), static_cast<int>(rx.size()), 0.0)) {
+    total += n;
+  }
+  return total;
+}
+
 void LockstepInput::ReceiveUntil(double t_s) {
   auto last_frame_wall = std::chrono::steady_clock::now();
   while (sender_time_s_ < t_s && !ended_) {

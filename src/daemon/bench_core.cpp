@@ -6,17 +6,14 @@
 
 namespace velbench::daemon {
 
-BenchCore::BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& o)
+BenchCore::BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle,
+                     bench::BenchHardware& hardware, const BenchCoreOptions& o)
     : o_(o),
       h_(setup.step_s),
       ratio_(vehicle.driveline.total_ratio()),
       vehicle_every_(std::max(1LL, std::llround(o.vehicle_step_s / setup.step_s))),
-      hardware_(setup.bench),
-      loop_(setup, hardware_, {.controller = o.controller, .vehicle = &vehicle}),
-      car_(vehicle) {
-  hardware_.Configure();
-  hardware_.Activate();
-}
+      loop_(setup, hardware, {.controller = o.controller, .vehicle = &vehicle}),
+      car_(vehicle) {}
 
 void BenchCore::Step(const CarInputs& in) {
   const long long k = s_.steps;

@@ -70,6 +70,19 @@ bool CarCanLink::Receive(double t_s) {
   return true;
 }
 
+void CarCanLink::Idle(double t_s) {
+  if (lockstep_input_) {
+    lockstep_input_->Discard();
+    return;
+  }
+  Receive(t_s);
+}
+
+void CarCanLink::RestartManeuver() {
+  if (lockstep_input_) lockstep_input_->Restart();
+  mailbox_.Clear();
+}
+
 double CarCanLink::Age(int signal) const {
   const can::SignalSample& s = mailbox_[static_cast<std::size_t>(signal)];
   return s.valid || s.clamped ? now_s_ - s.time_s : CarInputs::kNever;

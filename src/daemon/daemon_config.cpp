@@ -85,6 +85,10 @@ DaemonConfig LoadDaemonConfig(const std::string& path) {
   c.controller = control::ParseAxleControllerKind(root.TextOr("controller", "LQI*", control::ControllerNames()));
   c.vehicle_step_s = root.InRangeOr("vehicle_step_s", c.vehicle_step_s, {1e-5, 0.1});
   if (const auto rt = root.OptionalChild("realtime")) ReadRealtime(*rt, c.realtime);
+  if (const auto hw = root.OptionalChild("hardware")) {
+    c.hardware_url = hw->TextOr("url", c.hardware_url, {});
+    hw->RejectUnknownKeys();
+  }
   if (const auto can = root.OptionalChild("can")) {
     c.can_url = CanUrl(*can, c.can_url);
     c.dbc = FilePath(*can, "dbc", "can/vehicle.dbc");
@@ -99,6 +103,8 @@ DaemonConfig LoadDaemonConfig(const std::string& path) {
     c.channel_prefix = lcm->TextOr("channel_prefix", "", {});
     c.state_rate_hz = Rate(*lcm, "state_rate_hz", c.state_rate_hz, c.realtime.period_s);
     c.stats_rate_hz = Rate(*lcm, "stats_rate_hz", c.stats_rate_hz, c.realtime.period_s);
+    c.status_rate_hz = Rate(*lcm, "status_rate_hz", c.status_rate_hz, c.realtime.period_s);
+    if (c.status_rate_hz < 10.0) lcm->Fail("status_rate_hz", "below 10 Hz: a lost status would go unnoticed too long");
     lcm->RejectUnknownKeys();
   }
   root.RejectUnknownKeys();

@@ -40,12 +40,16 @@ telemetry::ControllerStatus ControllerStatusMessage(const BenchCore& core, std::
 }
 
 const char* TripReasonText(const BenchCore& core) {
+  if (core.emergency_stopped() && !core.tripped_before_estop()) return "operator E-stop";
   return core.state().watchdog_tripped ? "CAN watchdog" : bench::ToString(core.snapshot().trip_reason);
 }
 
 const char* ExitReasonText(const BenchCore& core, const char* end_reason) {
   if (!core.faulted()) return end_reason;
-  return core.state().watchdog_tripped ? "safe state: CAN watchdog" : "safe state: safety trip";
+  if (core.emergency_stopped() && !core.tripped_before_estop()) return "safe state: operator E-stop";
+  if (core.state().watchdog_tripped) return "safe state: CAN watchdog";
+  return core.snapshot().trip_reason == bench::TripReason::kDriveFault ? "safe state: drive fault"
+                                                                       : "safe state: safety trip";
 }
 
 }  // namespace velbench::daemon

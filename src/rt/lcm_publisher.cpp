@@ -24,6 +24,7 @@
 #include "velbench/io/lcm_log_writer.hpp"
 #include "velbench/loop_stats_t.hpp"
 #include "velbench/run_summary_t.hpp"
+#include "velbench/bench_command_ack_t.hpp"
 #include "velbench/core/errno_text.hpp"
 
 namespace velbench::rt {
@@ -183,7 +184,8 @@ void LcmPublisher::Stop() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   Drain();  // whatever was posted between the thread's last drain and `accepting_` going false
-  CloseLog();
+  CloseLog(maneuver_log_);
+  CloseLog(log_);
 }
 
 void LcmPublisher::ThreadMain() {
@@ -203,12 +205,16 @@ std::size_t LcmPublisher::Drain() {
   OutMessage m;
   while (queue_->TryPop(m)) {
     const std::size_t channel = m.index();
+    const auto* status = std::get_if<telemetry::BenchStatus>(&m);
+    const auto mark = status != nullptr ? status->maneuver_log : telemetry::BenchStatus::ManeuverLog::kKeep;
+    if (mark == telemetry::BenchStatus::ManeuverLog::kOpen) OpenManeuverLog(status->maneuver_log_token);
     std::visit(
         [&](const auto& x) {
           auto msg = ToLcm(x);
           Send(channel, x.utime, msg);
         },
         m);
+    if (mark == telemetry::BenchStatus::ManeuverLog::kClose) CloseLog(maneuver_log_);
     ++n;
   }
   return n;
@@ -239,10 +245,18 @@ void LcmPublisher::PublishEncoded(std::size_t channel, std::int64_t utime, int s
     last_error_ =
         "lcm_publish on " + channels_[channel] + " failed" + (err != 0 ? ": " + core::ErrnoText(err) : std::string());
   }
-  if (!log_) return;
+  for (std::unique_ptr<io::LcmLogWriter>* log : {&log_, &maneuver_log_}) {
+    if (*log) {
+      OnLog(*log, [&](io::LcmLogWriter& w) { w.WriteEncoded(channels_[channel], utime, buffer_.data(), size); });
+      log_events_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+}
+
+template <class Op>
+void LcmPublisher::OnLog(std::unique_ptr<io::LcmLogWriter>& log, Op&& op) {
   try {
-    log_->WriteEncoded(channels_[channel], utime, buffer_.data(), size);
-    log_events_.fetch_add(1, std::memory_order_relaxed);
+    op(*log);
   } catch (const std::exception& e) {
     {
       std::lock_guard lock(error_mutex_);
@@ -250,42 +264,54 @@ void LcmPublisher::PublishEncoded(std::size_t channel, std::int64_t utime, int s
     }
     // Logging ends here (a torn record may follow, see LcmLogWriter); publishing goes on.
     try {
-      log_->Close();
+      log->Close();
     } catch (...) {
     }
-    log_.reset();
+    log.reset();
   }
 }
 
 void LcmPublisher::MaybeFlushLog(bool force) {
-  if (!log_) return;
   const std::int64_t now = SteadyNs();
   if (!force && static_cast<double>(now - last_flush_ns_) < options_.log_flush_interval_s * 1e9) return;
   last_flush_ns_ = now;
-  try {
-    log_->Flush();
-  } catch (const std::exception& e) {
-    {
-      std::lock_guard lock(error_mutex_);
-      log_error_ = e.what();
-    }
-    try {
-      log_->Close();
-    } catch (...) {
-    }
-    log_.reset();
+  for (std::unique_ptr<io::LcmLogWriter>* log : {&log_, &maneuver_log_}) {
+    if (*log) OnLog(*log, [](io::LcmLogWriter& w) { w.Flush(); });
   }
 }
 
-void LcmPublisher::CloseLog() {
-  if (!log_) return;
+void LcmPublisher::CloseLog(std::unique_ptr<io::LcmLogWriter>& log) {
+  if (!log) return;
   try {
-    log_->Close();
+    log->Close();
   } catch (const std::exception& e) {
     std::lock_guard lock(error_mutex_);
     log_error_ = e.what();
   }
-  log_.reset();
+  log.reset();
+}
+
+void LcmPublisher::PrepareManeuverLog(std::int64_t token, const std::string& path) {
+  std::lock_guard lock(error_mutex_);
+  pending_maneuver_logs_[token] = path;
+}
+
+void LcmPublisher::OpenManeuverLog(std::int64_t token) {
+  std::string path;
+  {
+    std::lock_guard lock(error_mutex_);
+    const auto it = pending_maneuver_logs_.find(token);
+    if (it != pending_maneuver_logs_.end()) path = it->second;
+    pending_maneuver_logs_.erase(pending_maneuver_logs_.begin(), pending_maneuver_logs_.upper_bound(token));
+  }
+  CloseLog(maneuver_log_);
+  if (path.empty()) return;
+  try {
+    maneuver_log_ = std::make_unique<io::LcmLogWriter>(path);
+  } catch (const std::exception& e) {
+    std::lock_guard lock(error_mutex_);
+    log_error_ = e.what();
+  }
 }
 
 LcmPublisherStats LcmPublisher::Stats() const {

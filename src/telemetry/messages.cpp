@@ -13,6 +13,7 @@
 #include "velbench/io/lcm_channels.hpp"
 #include "velbench/loop_stats_t.hpp"
 #include "velbench/run_summary_t.hpp"
+#include "velbench/bench_command_ack_t.hpp"
 #include "velbench/version.hpp"
 
 namespace velbench::telemetry {
@@ -98,6 +99,29 @@ velbench::bench_status_t ToLcm(const BenchStatus& x) {
   m.message = std::string(x.message.view());
   m.malformed_frames = x.malformed_frames;
   m.overruns = x.overruns;
+  m.lifecycle = x.lifecycle;
+  m.trip_reason = std::string(x.trip_reason.view());
+  m.maneuver = std::string(x.maneuver.view());
+  m.maneuver_index = x.maneuver_index;
+  m.maneuver_time_s = x.maneuver_time_s;
+  m.maneuver_duration_s = x.maneuver_duration_s;
+  m.progress = x.progress;
+  m.commands_accepted = x.commands_accepted;
+  m.commands_rejected = x.commands_rejected;
+  m.commands_malformed = x.commands_malformed;
+  m.heartbeat_period_s = x.heartbeat_period_s;
+  return m;
+}
+
+velbench::bench_command_ack_t ToLcm(const CommandAck& x) {
+  velbench::bench_command_ack_t m{};
+  m.utime = x.utime;
+  m.request_id = x.request_id;
+  m.command = x.command;
+  m.accepted = x.accepted;
+  m.reason = std::string(x.reason.view());
+  m.lifecycle = x.lifecycle;
+  m.maneuver_index = x.maneuver_index;
   return m;
 }
 
@@ -157,6 +181,8 @@ const char* DefaultChannelName(Channel c) {
       return io::kLoopStatsChannel;
     case Channel::kSummary:
       return io::kSummaryChannel;
+    case Channel::kCommandAck:
+      return io::kCommandAckChannel;
   }
   return "?";
 }

@@ -123,7 +123,7 @@ def hil_udp_once(cli, daemon, tmp, speed):
     cfg = hil_config(tmp, "udp", f"udp:listen=127.0.0.1:{port},peer=127.0.0.1:{port + 1}")
     out_path = os.path.join(tmp, "daemon_udp.out")
     with open(out_path, "w") as out:
-        d = subprocess.Popen([daemon, "--config", cfg, "--clock", "sim", "--json"], cwd=ROOT, stdout=out,
+        d = subprocess.Popen([daemon, "--config", cfg, "--clock", "sim", "--auto-start", "--json"], cwd=ROOT, stdout=out,
                              stderr=subprocess.STDOUT)
     try:
         end = time.monotonic() + 20.0
@@ -167,7 +167,7 @@ def hil_run(name, cli, daemon, want=None):
             with gzip.open(HIL_LOG, "rb") as src, open(log, "wb") as dst:
                 shutil.copyfileobj(src, dst)
             cfg = hil_config(tmp, "log", f"log:{log}?fast")
-            proc = subprocess.run([daemon, "--config", cfg, "--clock", "sim", "--json"], cwd=ROOT,
+            proc = subprocess.run([daemon, "--config", cfg, "--clock", "sim", "--auto-start", "--json"], cwd=ROOT,
                                   capture_output=True, text=True, timeout=300)
             if proc.returncode not in (0, 4):
                 raise RuntimeError(f"velbenchd (log): exit {proc.returncode}\n{proc.stdout}{proc.stderr}")

@@ -176,8 +176,10 @@ std::string WriteConfig(const std::string& name, double state_rate_hz, const std
   return path;
 }
 
+// velbenchd in batch use: one maneuver from its start, then exit (--auto-start; without it the
+// daemon is a server waiting for `velbench bench start`, tests/integration/daemon_lifecycle_test.cpp).
 std::vector<std::string> Daemon(const std::string& config, const std::vector<std::string>& extra) {
-  std::vector<std::string> a = {VELBENCHD, "--config", config};
+  std::vector<std::string> a = {VELBENCHD, "--config", config, "--auto-start"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/vehicle/vehicle_config.hpp"
 
@@ -21,10 +22,19 @@ namespace {
 
 std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
 
-BenchCore MakeCore() {
-  const auto setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(Source("config/bench/default.yaml")));
-  return BenchCore(setup, vehicle::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")), {});
-}
+// The simulated bench (configured, active) and a BenchCore on it; Step() forwards.
+struct Rig {
+  loop::BenchSetup setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(Source("config/bench/default.yaml")));
+  bench::SimulatedTwoWheelBench hardware{setup.bench};
+  BenchCore core{
+      setup, vehicle::LoadVehicleConfig(Source("config/vehicles/a_class_research_ev.yaml")), Activated(hardware), {}};
+
+  static bench::SimulatedTwoWheelBench& Activated(bench::SimulatedTwoWheelBench& hw) {
+    hw.Configure();
+    hw.Activate();
+    return hw;
+  }
+};
 
 CarInputs Fresh(double pedal_pct) {
   CarInputs in;
@@ -34,7 +44,8 @@ CarInputs Fresh(double pedal_pct) {
 }
 
 TEST(BenchCore, BenchFollowsThePedalDrivenCar) {
-  BenchCore core = MakeCore();
+  Rig rig;
+  BenchCore& core = rig.core;
   // The pedal: up to 30 % within 1 s, held 2 s, released within 1 s, then 1 s coasting.
   for (int k = 0; k < 50000; ++k) {
     const double t = k * 1e-4;
@@ -51,7 +62,8 @@ TEST(BenchCore, BenchFollowsThePedalDrivenCar) {
 }
 
 TEST(BenchCore, TorqueRequestDrivesTheCarWhenSent) {
-  BenchCore core = MakeCore();
+  Rig rig;
+  BenchCore& core = rig.core;
   CarInputs in = Fresh(0.0);
   in.motor_torque_req_nm = 100.0;
   in.torque_req_age_s = 0.001;
@@ -64,7 +76,8 @@ TEST(BenchCore, TorqueRequestDrivesTheCarWhenSent) {
 // Pedal frames stop: once their age passes the 50 ms timeout the safe state holds from the next
 // period on — torque command zero, machine moments ramping to zero.
 TEST(BenchCore, WatchdogTripsWithinOnePeriodOfTheTimeout) {
-  BenchCore core = MakeCore();
+  Rig rig;
+  BenchCore& core = rig.core;
   for (int k = 0; k < 20000; ++k) core.Step(Fresh(40.0));
   ASSERT_FALSE(core.snapshot().tripped);
   const double h = core.step_s();
@@ -90,7 +103,8 @@ TEST(BenchCore, WatchdogTripsWithinOnePeriodOfTheTimeout) {
 
 // Before the car's first pedal frame the watchdog is not armed: the bench holds standstill.
 TEST(BenchCore, WatchdogArmsWithTheFirstPedalFrame) {
-  BenchCore core = MakeCore();
+  Rig rig;
+  BenchCore& core = rig.core;
   for (int k = 0; k < 5000; ++k) core.Step(CarInputs{});  // nothing received yet
   EXPECT_FALSE(core.snapshot().tripped);
   EXPECT_EQ(core.snapshot().references.vehicle_speed_m_s, 0.0);
@@ -102,7 +116,8 @@ TEST(BenchCore, WatchdogArmsWithTheFirstPedalFrame) {
 }
 
 TEST(BenchCore, StepDoesNotAllocate) {
-  BenchCore core = MakeCore();
+  Rig rig;
+  BenchCore& core = rig.core;
   core.Step(Fresh(20.0));  // first step outside the count (nothing is lazy, but be fair)
   const long long before = velbench::testing::Allocations();
   for (int k = 0; k < 20000; ++k) core.Step(Fresh(k < 10000 ? 50.0 : 0.0));

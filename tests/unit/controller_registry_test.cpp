@@ -18,6 +18,7 @@
 #include <velbench/controller_status_t.hpp>
 
 #include "velbench/control/bench_analysis.hpp"
+#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/daemon/bench_core.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/loop/bench_setup.hpp"
@@ -121,7 +122,11 @@ TEST_P(RegistryEntry, RunsAScenario) {
 TEST_P(RegistryEntry, DrivesTheDaemonCore) {
   const ControllerEntry& e = GetParam();
   const loop::BenchSetup setup = loop::BenchSetup::FromConfig(Config());
-  daemon::BenchCore core(setup, vehicle::LoadVehicleConfig(vehicle::DefaultVehiclePath()), {.controller = e.kind});
+  bench::SimulatedTwoWheelBench hardware(setup.bench);
+  hardware.Configure();
+  hardware.Activate();
+  daemon::BenchCore core(setup, vehicle::LoadVehicleConfig(vehicle::DefaultVehiclePath()), hardware,
+                         {.controller = e.kind});
   EXPECT_EQ(core.controller().kind(), e.kind);
   daemon::CarInputs in;
   in.accel_pedal_pct = 20.0;

@@ -128,6 +128,11 @@ class SignalMailbox {
   const SignalSample& operator[](std::size_t i) const { return slots_[i].sample; }
   const SignalName& name(std::size_t i) const { return slots_[i].name; }
 
+  /// Forgets every signal's value (as before the first frame); the counts stay. No allocation.
+  void Clear() {
+    for (Slot& s : slots_) s.sample = {};
+  }
+
   long long out_of_range() const { return out_of_range_; }
   long long nan_count() const { return nan_count_; }
   long long malformed() const { return malformed_; }

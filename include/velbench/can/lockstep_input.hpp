@@ -64,6 +64,17 @@ class LockstepInput {
     return sender_time_s_ >= t_s || !ended_;
   }
 
+  /// A new sender run (the next maneuver on a daemon that outlives it): its time starts at 0
+  /// again. Forgets the frames waiting and the end of the last run; the counts stay.
+  void Restart() {
+    sender_time_s_ = -1.0;
+    ended_ = idle_ = end_flag_ = false;
+    head_ = count_ = unstamped_count_ = 0;
+  }
+  /// Between maneuvers: reads and drops whatever the bus has now (never blocks), so that a
+  /// sender still running after a maneuver ended early does not feed the next one. Returns the
+  /// number of frames dropped (not counted in overflowed()).
+  int Discard();
   bool idle_timeout() const { return idle_; }           ///< ended: no frame for idle_timeout_s
   bool end_of_maneuver() const { return end_flag_; }    ///< ended: the SIM_Clock said so
   long long overflowed() const { return overflowed_; }  ///< frames dropped (capacity)

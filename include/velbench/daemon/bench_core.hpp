@@ -15,16 +15,21 @@
 //
 // No allocation, lock or system call in Step (everything is built in the constructor).
 //
+// The bench is the hardware the caller owns (bench::BenchHardware: the in-process simulation, the
+// drives over UDP), configured and active: BenchCore neither configures nor activates it, so that
+// one hardware serves many maneuvers, each with a fresh BenchCore (daemon/bench_server.hpp).
+//
 // Usage:
-//   BenchCore core(setup, vehicle, {});
+//   bench::SimulatedTwoWheelBench hw(setup.bench);  hw.Configure();  hw.Activate();
+//   BenchCore core(setup, vehicle, hw, {});
 //   core.Step(inputs);                                  // 10 kHz
 //   Publish(core.snapshot());  core.state().torque_command_nm goes on CAN
 
 #include <array>
 #include <limits>
 
+#include "velbench/bench/bench_hardware.hpp"
 #include "velbench/bench/safety_monitor.hpp"
-#include "velbench/bench/simulated_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
 #include "velbench/loop/bench_loop.hpp"
 #include "velbench/loop/bench_setup.hpp"
@@ -60,7 +65,9 @@ struct BenchCoreState {
 
 class BenchCore {
  public:
-  BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle, const BenchCoreOptions& options);
+  /// `hardware` must outlive the core and be active (or inactive: torque-free) when Step runs.
+  BenchCore(const loop::BenchSetup& setup, const vehicle::VehicleParams& vehicle, bench::BenchHardware& hardware,
+            const BenchCoreOptions& options);
 
   void Step(const CarInputs& in);
   /// The operator's stop (SIGINT/SIGTERM): the safe state from the next step on, as a trip; the
@@ -71,9 +78,19 @@ class BenchCore {
     if (!tripped()) loop_.Trip(bench::TripReason::kExternal);
     stop_requested_ = true;
   }
+  /// The operator's E-stop: the same ramp at once, but a fault (faulted() is true).
+  void EmergencyStop() {
+    if (estop_) return;
+    tripped_before_estop_ = tripped();
+    if (!tripped()) loop_.Trip(bench::TripReason::kExternal);
+    estop_ = true;
+  }
+  bool emergency_stopped() const { return estop_; }
+  /// The E-stop came after a trip of its own (the trip is the reason to report).
+  bool tripped_before_estop() const { return tripped_before_estop_; }
   bool tripped() const { return loop_.monitor().tripped(); }
   /// A trip (watchdog or safety monitor) that was not the operator's stop.
-  bool faulted() const { return tripped() && (!stop_requested_ || faulted_before_stop_); }
+  bool faulted() const { return estop_ || (tripped() && (!stop_requested_ || faulted_before_stop_)); }
   bool ramped_down() const {
     const bench::AxleCommands& c = loop_.snapshot().command;
     return tripped() && c.machine_moment_nm[0] == 0.0 && c.machine_moment_nm[1] == 0.0 && c.drive_moment_nm == 0.0;
@@ -96,11 +113,10 @@ class BenchCore {
   BenchCoreOptions o_;
   double h_, ratio_;
   long long vehicle_every_, vehicle_phase_ = 0;
-  bench::SimulatedTwoWheelBench hardware_;
-  loop::BenchLoop<bench::SimulatedTwoWheelBench> loop_;
+  loop::BenchLoop<bench::BenchHardware> loop_;
   vehicle::VirtualVehicle car_;
   double omega_ref_prev_ = 0.0, domega_ref_ = 0.0, pedal_ = 0.0;
-  bool stop_requested_ = false, faulted_before_stop_ = false;
+  bool stop_requested_ = false, faulted_before_stop_ = false, estop_ = false, tripped_before_estop_ = false;
   BenchCoreState s_;
 };
 

@@ -65,6 +65,13 @@ class CarCanLink {
   /// The frames of the period at t_s into the signals. False once the lockstep input has ended
   /// before t_s (the live input never ends).
   bool Receive(double t_s);
+  /// The next maneuver begins: in lockstep the sender's time restarts at 0 (the next `ecu-sim
+  /// --clock sim` run) and the signals are forgotten (their ages +inf: the watchdog waits for the
+  /// car's first pedal frame again); live, only the signals are forgotten. Loop thread.
+  void RestartManeuver();
+  /// A period without a maneuver: live, the frames update the signals as in Receive; in
+  /// lockstep, what the bus has is dropped (nothing waits for a sender). Never blocks.
+  void Idle(double t_s);
   /// The signals with their ages at now_s(), as BenchCore reads them.
   CarInputs Inputs() const;
   /// Queues DriveTorqueCmd = `motor_moment_nm` (with the rolling Counter, if the DBC has it).

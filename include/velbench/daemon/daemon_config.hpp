@@ -30,6 +30,9 @@ struct DaemonConfig {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string channel_prefix;
   double state_rate_hz = 1000.0, stats_rate_hz = 10.0;
+  double status_rate_hz = 20.0;  ///< bench_status_t heartbeat (besides every change), >= 10 Hz
+  /// The bench's hardware (drive::OpenBenchHardware): "sim" (in-process) or "udp:listen=..,peer=..".
+  std::string hardware_url = "sim";
   // Real time
   struct Realtime {
     double period_s = 1e-4;

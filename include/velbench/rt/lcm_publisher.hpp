@@ -54,6 +54,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -128,6 +129,12 @@ class LcmPublisher {
     return false;
   }
 
+  /// Any thread but the producer's (it takes a lock): the log that the status message marked
+  /// ManeuverLog::kOpen with this `token` (> 0, increasing) opens; it is closed after the status
+  /// marked kClose. Every message between the two also goes to it, besides the run's log_path.
+  /// A kOpen forgets the paths of smaller tokens (STARTs that were rejected).
+  void PrepareManeuverLog(std::int64_t token, const std::string& path);
+
   /// Stops accepting, publishes everything still queued, joins the thread, closes the log (an
   /// error is reported in Stats().log_error, not thrown). Idempotent. Stop the producer first:
   /// a message posted while Stop runs may stay unpublished.
@@ -147,12 +154,16 @@ class LcmPublisher {
   template <class Lcm>
   void Send(std::size_t channel, std::int64_t utime, Lcm& msg);
   void MaybeFlushLog(bool force);
-  void CloseLog();
+  template <class Op>
+  void OnLog(std::unique_ptr<io::LcmLogWriter>& log, Op&& op);  // op(*log); a failure ends that log
+  void CloseLog(std::unique_ptr<io::LcmLogWriter>& log);
+  void OpenManeuverLog(std::int64_t token);
 
   LcmPublisherOptions options_;
   std::array<std::string, kChannelCount> channels_;
   _lcm_t* lcm_ = nullptr;
-  std::unique_ptr<io::LcmLogWriter> log_;
+  std::unique_ptr<io::LcmLogWriter> log_, maneuver_log_;
+  std::map<std::int64_t, std::string> pending_maneuver_logs_;  // token -> path (error_mutex_)
   std::unique_ptr<Queue> queue_;
 
   std::atomic<bool> accepting_{true};

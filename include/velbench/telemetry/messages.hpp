@@ -25,6 +25,7 @@ class controller_status_t;
 class can_inputs_t;
 class loop_stats_t;
 class run_summary_t;
+class bench_command_ack_t;
 }  // namespace velbench
 
 namespace velbench::telemetry {
@@ -56,6 +57,17 @@ struct BenchStatus {
   std::int8_t state = 0;  ///< bench_status_t::IDLE .. FINISHED
   FixedText message;
   std::int64_t malformed_frames = 0, overruns = 0;
+  std::int8_t lifecycle = 0;  ///< bench_status_t::UNCONFIGURED .. ESTOP
+  FixedText trip_reason, maneuver;
+  std::int32_t maneuver_index = 0;
+  double maneuver_time_s = 0.0, maneuver_duration_s = 0.0, progress = 0.0;
+  std::int64_t commands_accepted = 0, commands_rejected = 0, commands_malformed = 0;
+  double heartbeat_period_s = 0.0;
+  /// Not published: the publisher opens the log prepared by LcmPublisher::PrepareManeuverLog
+  /// before this message (kOpen) or closes it after it (kClose): a maneuver's log spans exactly
+  /// its messages, from its first status to its last.
+  enum class ManeuverLog : std::int8_t { kKeep, kOpen, kClose } maneuver_log = ManeuverLog::kKeep;
+  std::int64_t maneuver_log_token = 0;  ///< kOpen: the token given to PrepareManeuverLog
 };
 struct ControllerStatus {
   std::int64_t utime = 0;
@@ -95,13 +107,21 @@ struct RunSummary {
   LoopLatencies latency;
   std::int64_t lcm_dropped = 0;
 };
+struct CommandAck {
+  std::int64_t utime = 0, request_id = -1;
+  std::int8_t command = -1;
+  bool accepted = false;
+  FixedText reason;
+  std::int8_t lifecycle = 0;
+  std::int32_t maneuver_index = 0;
+};
 
 /// The queue element; the alternative's index is its channel (Channel below).
 using OutMessage =
-    std::variant<BenchState, EnergyState, BenchStatus, ControllerStatus, CanInputs, LoopStats, RunSummary>;
+    std::variant<BenchState, EnergyState, BenchStatus, ControllerStatus, CanInputs, LoopStats, RunSummary, CommandAck>;
 static_assert(std::is_trivially_copyable_v<OutMessage>, "OutMessage goes through an SPSC queue by copy");
 
-enum class Channel { kState, kEnergy, kStatus, kController, kCanInputs, kLoopStats, kSummary };
+enum class Channel { kState, kEnergy, kStatus, kController, kCanInputs, kLoopStats, kSummary, kCommandAck };
 inline constexpr std::size_t kChannelCount = std::variant_size_v<OutMessage>;
 /// The lcm types of the message structs (seq left 0: the publisher sets it). Also used by the
 /// replay's LCM recorder, so a log from a replay and one from the daemon carry the same fields.
@@ -113,6 +133,7 @@ velbench::can_inputs_t ToLcm(const CanInputs& x);
 velbench::loop_stats_t ToLcm(const LoopStats& x);
 /// run_summary_t.version is velbench::kVersion (a constant: not carried through the loop's queue).
 velbench::run_summary_t ToLcm(const RunSummary& x);
+velbench::bench_command_ack_t ToLcm(const CommandAck& x);
 
 /// The default name (io/lcm_channels.hpp) of a channel, without prefix.
 const char* DefaultChannelName(Channel c);
