@@ -246,19 +246,3 @@ add_test(NAME install_deb COMMAND ${_install_py} deb --build ${PROJECT_BINARY_DI
 set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP velbench_installed)
 set_tests_properties(install_tree install_consumer PROPERTIES FIXTURES_REQUIRED velbench_installed)
 set_tests_properties(install_prefix install_tree install_consumer install_deb PROPERTIES LABELS install TIMEOUT 120)
-
-# Deployment (issue 16 item 5, docs/deployment.md): `cmake --install` into a prefix once (the
-# fixture), the installed programs and their configuration (also from a moved prefix), the
-# consumer project tests/consumer built against it, and the Debian package (cpack, contents, the
-# extracted tree, systemd-analyze verify of the unit). Label `install`.
-set(_install_work ${CMAKE_CURRENT_BINARY_DIR}/install_test)
-set(_install_py ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/install_test.py
-    --cmake ${CMAKE_COMMAND} --ctest ${CMAKE_CTEST_COMMAND} --cpack ${CMAKE_CPACK_COMMAND} --version ${PROJECT_VERSION})
-add_test(NAME install_prefix COMMAND ${_install_py} install --build ${PROJECT_BINARY_DIR} --prefix ${_install_work}/prefix)
-add_test(NAME install_tree COMMAND ${_install_py} tree --prefix ${_install_work}/prefix --work ${_install_work}/tree)
-add_test(NAME install_consumer COMMAND ${_install_py} consumer --prefix ${_install_work}/prefix
-         --source ${CMAKE_CURRENT_SOURCE_DIR}/consumer --work ${_install_work}/consumer)
-add_test(NAME install_deb COMMAND ${_install_py} deb --build ${PROJECT_BINARY_DIR} --work ${_install_work}/deb)
-set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP velbench_installed)
-set_tests_properties(install_tree install_consumer PROPERTIES FIXTURES_REQUIRED velbench_installed)
-set_tests_properties(install_prefix install_tree install_consumer install_deb PROPERTIES LABELS install TIMEOUT 120)
