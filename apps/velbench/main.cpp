@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, fit, narx).
+// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, fit, narx, bench).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "velbench/analyze_command.hpp"
+#include "velbench/bench_command.hpp"
 #include "velbench/ecu_sim_command.hpp"
 #include "velbench/narx_command.hpp"
 #include "velbench/fit_command.hpp"
@@ -56,6 +57,8 @@ int Main(int argc, char** argv) {
   velbench::app::AddNarxCommand(app, narx);
   velbench::app::FitCommandOptions fit;
   velbench::app::AddFitCommand(app, fit);
+  velbench::app::BenchCommandOptions bench;
+  velbench::app::AddBenchCommand(app, bench);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,6 +72,7 @@ int Main(int argc, char** argv) {
     if (app.got_subcommand("ecu-sim")) return velbench::app::RunEcuSim(ecu_sim);
     if (app.got_subcommand("narx")) return velbench::app::RunNarxCommand(narx);
     if (app.got_subcommand("fit")) return velbench::app::RunFitCommand(fit);
+    if (app.got_subcommand("bench")) return velbench::app::RunBenchCommand(bench);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
     return velbench::core::kExitBadInput;

@@ -11,6 +11,9 @@
 //        balance did not close, SOC outside [0, 1], a non-positive battery voltage, a NaN in the
 //        summary; `analyze`: an unstable design; `fit`: ill-conditioned or not converged)
 //   4    safety trip: the bench's safety monitor tripped; the figures cover the part before it
+//   5    command rejected: `velbench bench`: velbenchd answered and refused the command (the
+//        reason is printed, e.g. "START while ACTIVE")
+//   6    no answer: `velbench bench`: no velbenchd answered within the timeout
 //   130  interrupted (SIGINT/SIGTERM): outputs are complete for the part that ran
 //
 // Usage:
@@ -23,6 +26,8 @@ inline constexpr int kExitError = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInvalidResult = 3;
 inline constexpr int kExitSafetyTrip = 4;
+inline constexpr int kExitRejected = 5;
+inline constexpr int kExitNoAnswer = 6;
 inline constexpr int kExitInterrupted = 130;
 
 }  // namespace velbench::core
