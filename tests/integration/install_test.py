@@ -196,7 +196,9 @@ def cmd_deb(a):
     for line in ["ExecStart=/usr/bin/velbenchd --config /etc/velbench/daemon/default.yaml", "LimitRTPRIO=99",
                  "LimitMEMLOCK=infinity", "Restart=on-failure", "Type=simple"]:
         check(line in text.splitlines(), f"unit: {line}")
-    check("--duration" not in text.split("ExecStart=")[1].splitlines()[0], "the unit does not auto-start a maneuver")
+    exec_start = text.split("\nExecStart=")[1].splitlines()[0]
+    check("--duration" not in exec_start and "--auto-start" not in exec_start,
+          "the unit does not auto-start a maneuver (no --duration, no --auto-start)")
     verify_unit(unit, velbenchd, work)
     return 0
 
