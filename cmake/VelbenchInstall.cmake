@@ -10,6 +10,8 @@
 #   lib/libvelbench_*.a                     every library of src/ (no list to keep: see below)
 #   include/velbench/                       headers, version.hpp, the generated LCM type headers
 #   share/velbench/config/                  the shipped configuration tree (config/)
+#   share/velbench/python/velbench/         the generated Python LCM types
+#   share/velbench/scripts/                 lcm_subscriber_example.py, replay_report.py
 #   lib/cmake/velbench/                     velbenchConfig.cmake, ...ConfigVersion, velbenchTargets
 #   share/doc/velbench/                     deployment.md, daemon.md
 # The Debian package adds, from the install component `system` (not part of `cmake --install`):
@@ -83,6 +85,11 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/velbench" DESTINATION ${CMAKE_I
 install(FILES "${PROJECT_BINARY_DIR}/generated/velbench/version.hpp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/velbench)
 install(DIRECTORY "${PROJECT_BINARY_DIR}/lcmtypes/include/velbench" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/config/" DESTINATION ${VELBENCH_INSTALL_CONFIG_DIR})
+# The generated Python LCM types (PYTHONPATH for subscribers) and the scripts the programs and
+# the docs name: the example subscriber, the replay's HTML report (VELBENCH_SCRIPTS_DIR).
+install(DIRECTORY "${PROJECT_BINARY_DIR}/lcmtypes/python/velbench" DESTINATION ${CMAKE_INSTALL_DATADIR}/velbench/python)
+install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/lcm_subscriber_example.py" "${PROJECT_SOURCE_DIR}/scripts/replay_report.py"
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/velbench/scripts)
 install(FILES "${PROJECT_SOURCE_DIR}/docs/deployment.md" "${PROJECT_SOURCE_DIR}/docs/daemon.md"
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 

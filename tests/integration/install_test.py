@@ -82,10 +82,25 @@ def cmd_install(a):
     run([TOOLS["cmake"], "--install", a.build, "--prefix", prefix])
     for f in ["bin/velbenchd", "bin/velbench", "lib/cmake/velbench/velbenchConfig.cmake",
               "include/velbench/version.hpp", "include/velbench/bench_state_t.hpp",
-              "share/velbench/config/daemon/default.yaml"]:
+              "share/velbench/config/daemon/default.yaml", "share/velbench/python/velbench/bench_state_t.py",
+              "share/velbench/scripts/replay_report.py"]:
         check((prefix / f).is_file(), f"installed {f}")
     check(not (prefix / "etc").exists(), "a prefix install writes no etc/ (that is the package's)")
     return 0
+
+
+def python_types(prefix, env):
+    """The installed Python LCM types encode and decode (PyPI lcm; skipped without it)."""
+    env = dict(env, PYTHONPATH=str(prefix / "share/velbench/python"))
+    code = ("import lcm, velbench; from velbench import bench_state_t as t; m = t(); m.seq = 7; "
+            "print(t.decode(m.encode()).seq, velbench.__file__)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd="/")
+    if "No module named 'lcm'" in p.stderr:
+        print("skip: installed Python LCM types (no PyPI lcm module)")
+        return
+    seq, where = (p.stdout.split() + ["", ""])[:2]
+    check(p.returncode == 0 and seq == "7" and where.startswith(str(prefix)),
+          f"installed Python LCM types round-trip bench_state_t ({where or p.stderr.strip()})")
 
 
 def cmd_tree(a):
@@ -102,6 +117,8 @@ def cmd_tree(a):
     base = sim_run(prefix / "bin/velbenchd", shipped / PEDAL_LOG, env)
     check(base["can"]["torque_commands_sent"] == commands_expected(base, 100),
           "the daemon ran the installed configuration (100 Hz torque commands)")
+
+    python_types(prefix, env)
 
     # A moved prefix finds its own tree; its etc/velbench, when there is one, comes first.
     work = Path(a.work)
