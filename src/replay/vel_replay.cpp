@@ -15,20 +15,29 @@
 namespace velbench::replay {
 namespace {
 
-// Linear interpolation in a uniformly sampled trace.
-double At(const std::vector<double>& v, double step_s, double t) {
+// Where t falls in a uniformly sampled trace: sample i and the fraction f towards i + 1. One
+// division for all the traces of a period (they share the step).
+struct TracePoint {
+  std::size_t i;
+  double f;
+};
+TracePoint Locate(double step_s, double t) {
   const double s = t / step_s;
   const auto i = static_cast<std::size_t>(s);
-  if (i + 1 >= v.size()) return v.empty() ? 0.0 : v.back();
-  const double f = s - static_cast<double>(i);
-  return v[i] + f * (v[i + 1] - v[i]);
+  return {i, s - static_cast<double>(i)};
 }
 
+// Linear interpolation in a uniformly sampled trace.
+double At(const std::vector<double>& v, TracePoint p) {
+  if (p.i + 1 >= v.size()) return v.empty() ? 0.0 : v.back();
+  return v[p.i] + p.f * (v[p.i + 1] - v[p.i]);
+}
+double At(const std::vector<double>& v, double step_s, double t) { return At(v, Locate(step_s, t)); }
+
 // Slope of a uniformly sampled trace at t (the interval containing t).
-double SlopeAt(const std::vector<double>& v, double step_s, double t) {
-  const auto i = static_cast<std::size_t>(t / step_s);
-  if (i + 1 >= v.size()) return 0.0;
-  return (v[i + 1] - v[i]) / step_s;
+double SlopeAt(const std::vector<double>& v, double step_s, TracePoint p) {
+  if (p.i + 1 >= v.size()) return 0.0;
+  return (v[p.i + 1] - v[p.i]) / step_s;
 }
 
 long long EverySteps(double rate_hz, double step_s) {
@@ -87,14 +96,15 @@ namespace {
 // The references of the period at t: the wheel speeds and their slope, the moment at the wheels,
 // the brakes' magnitude, the vehicle's speed, and the pedal (telemetry only: when `recorded`).
 loop::LoopReferences ReferencesAt(const BenchReferences& ref, double t, bool recorded) {
+  const TracePoint p = Locate(ref.step_s, t);
   loop::LoopReferences r;
-  r.omega_ref_rad_s = {At(ref.omega_fl_rad_s, ref.step_s, t), At(ref.omega_fr_rad_s, ref.step_s, t)};
+  r.omega_ref_rad_s = {At(ref.omega_fl_rad_s, p), At(ref.omega_fr_rad_s, p)};
   r.omega_ref_slope_rad_s2 =
-      0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, t) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, t));
-  r.drive_moment_ref_nm = At(ref.drive_moment_nm, ref.step_s, t);
-  r.brake_moment_nm = At(ref.brake_moment_nm, ref.step_s, t);
-  r.vehicle_speed_m_s = At(ref.speed_m_s, ref.step_s, t);
-  r.pedal = recorded ? At(ref.pedal, ref.step_s, t) : 0.0;
+      0.5 * (SlopeAt(ref.omega_fl_rad_s, ref.step_s, p) + SlopeAt(ref.omega_fr_rad_s, ref.step_s, p));
+  r.drive_moment_ref_nm = At(ref.drive_moment_nm, p);
+  r.brake_moment_nm = At(ref.brake_moment_nm, p);
+  r.vehicle_speed_m_s = At(ref.speed_m_s, p);
+  r.pedal = recorded ? At(ref.pedal, p) : 0.0;
   return r;
 }
 
