@@ -9,9 +9,12 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "velbench/control/bench_analysis.hpp"
+#include "velbench/io/text_fields.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/json_format.hpp"
 #include "velbench/app/summary_json.hpp"
@@ -173,6 +176,52 @@ void PrintText(const loop::BenchConfig& cfg, const control::BenchControllers& ct
                                        : "WARNING: a controller is unstable with the configured delays.");
 }
 
+// The loop with a transport dead time S on the measurement path: T_m + S (the drives' process
+// image over a fieldbus or UDP, docs/drive-protocol.md). The gains stay the configured ones.
+struct ExtraDelayAnalysis {
+  double extra_s = 0.0;
+  control::BenchAnalysis analysis;
+};
+
+nlohmann::json ExtraDelayJson(const std::vector<ExtraDelayAnalysis>& extra) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ExtraDelayAnalysis& e : extra) {
+    nlohmann::json cs = nlohmann::json::object();
+    for (const auto& c : e.analysis.controllers) {
+      nlohmann::json cj = ReportJson(c.with_delays);
+      cj["stable"] = c.stable;
+      cj["spectral_abscissa"] = c.spectral_abscissa;
+      cj["Tm_margin_s"] = c.max_stable_Tm_s - e.analysis.delays.T_m_s;
+      cs[control::ToString(c.kind)] = cj;
+    }
+    out.push_back({{"extra_delay_s", e.extra_s},
+                   {"T_m_s", e.analysis.delays.T_m_s},
+                   {"controllers", cs},
+                   {"all_stable", e.analysis.all_stable()}});
+  }
+  return out;
+}
+
+void PrintExtraDelays(const std::vector<ExtraDelayAnalysis>& extra) {
+  std::printf("\nWith a transport dead time on the measurement path (T_m + extra; docs/drive-protocol.md):\n");
+  std::printf("%-4s %-9s %-8s %-14s %-20s %-20s %-12s %s\n", "", "extra", "T_m", "Ms @ rad/s", "min PM @ rad/s",
+              "GM @ rad/s", "Tm margin", "stable");
+  for (const ExtraDelayAnalysis& e : extra) {
+    for (const auto& c : e.analysis.controllers) {
+      const auto& r = c.with_delays;
+      char ms[32], extra_us[16], tm[16], left[16];
+      std::snprintf(ms, sizeof ms, "%.2f @ %.0f", r.Ms, r.Ms_omega_rad_s);
+      std::snprintf(extra_us, sizeof extra_us, "%.0f us", e.extra_s * 1e6);
+      std::snprintf(tm, sizeof tm, "%.2f ms", e.analysis.delays.T_m_s * 1e3);
+      std::snprintf(left, sizeof left, "%.2f ms", (c.max_stable_Tm_s - e.analysis.delays.T_m_s) * 1e3);
+      std::printf("%-4s %-9s %-8s %-14s %-20s %-20s %-12s %s\n", control::ToString(c.kind), extra_us, tm, ms,
+                  Margin(r.phase_margin_deg, r.phase_margin_omega_rad_s, "deg").c_str(),
+                  Margin(r.gain_margin_db, r.gain_margin_omega_rad_s, "dB").c_str(), left,
+                  c.stable ? "yes" : "NO (unstable)");
+    }
+  }
+}
+
 }  // namespace
 
 int RunAnalyze(const AnalyzeOptions& options) {
@@ -181,12 +230,25 @@ int RunAnalyze(const AnalyzeOptions& options) {
   const control::BenchControllers ctl = cfg.Controllers();  // a failed design: file:line error, exit 2
   const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
   const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);
+  std::vector<ExtraDelayAnalysis> extra;
+  bool all_stable = a.all_stable();
+  for (const double s : options.extra_delay_s) {
+    if (!std::isfinite(s) || s < 0.0)
+      throw std::invalid_argument("analyze: --extra-delay " + io::FormatShortest(s) + ": a dead time >= 0 s");
+    control::LoopDelays d = delays;
+    d.T_m_s += s;
+    extra.push_back({s, control::AnalyzeBench(cfg.PlantModel(), ctl, d)});
+    all_stable = all_stable && extra.back().analysis.all_stable();
+  }
   if (options.json) {
-    std::cout << SummaryJsonText(AnalysisJson(cfg, ctl, a)) << "\n";
+    nlohmann::json j = AnalysisJson(cfg, ctl, a);
+    if (!extra.empty()) j["extra_delay"] = ExtraDelayJson(extra);
+    std::cout << SummaryJsonText(j) << "\n";
   } else {
     PrintText(cfg, ctl, a);
+    if (!extra.empty()) PrintExtraDelays(extra);
   }
-  return a.all_stable() ? core::kExitOk : core::kExitInvalidResult;  // an unstable design must not be run
+  return all_stable ? core::kExitOk : core::kExitInvalidResult;  // an unstable design must not be run
 }
 
 void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {
@@ -194,6 +256,10 @@ void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {
   cmd->add_option("--config", options.config, "bench configuration (default: config/bench/default.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", options.json, "print the analysis as JSON (keys: docs/analyze.md)");
+  cmd->add_option("--extra-delay", options.extra_delay_s,
+                  "seconds of transport dead time added to T_m (the drives over UDP); repeat or comma-separate "
+                  "for several, e.g. --extra-delay 0,100e-6")
+      ->delimiter(',');
 }
 
 }  // namespace velbench::app

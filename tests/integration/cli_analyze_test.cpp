@@ -83,4 +83,32 @@ TEST(CliAnalyze, UnknownOptionAndMissingFileFailCleanly) {
   EXPECT_NE(RunCli("analyze --config /nonexistent.yaml").status, 0);
 }
 
+// Issue 16: a transport dead time on the measurement path (the drives over UDP) adds to T_m; the
+// margins shrink with it and match a configuration whose T_m is that much longer.
+TEST(CliAnalyze, ExtraDelayAddsToTheMeasurementDeadTime) {
+  const Result r = RunCli("analyze --json --extra-delay 0,100e-6");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["extra_delay"].size(), 2u);
+  const auto& none = j["extra_delay"][0];
+  const auto& one_cycle = j["extra_delay"][1];
+  EXPECT_EQ(none["T_m_s"].get<double>(), j["delays"]["T_m_s"].get<double>());
+  EXPECT_NEAR(one_cycle["T_m_s"].get<double>() - none["T_m_s"].get<double>(), 100e-6, 1e-15);
+  for (const char* c : {"PI", "LQ", "LQI"}) {
+    // With no extra delay: exactly the configured loop's margins.
+    EXPECT_EQ(none["controllers"][c]["phase_margin_deg"], j["controllers"][c]["phase_margin_deg"]) << c;
+    EXPECT_LT(one_cycle["controllers"][c]["phase_margin_deg"].get<double>(),
+              none["controllers"][c]["phase_margin_deg"].get<double>())
+        << c;
+    EXPECT_NEAR(
+        none["controllers"][c]["Tm_margin_s"].get<double>() - one_cycle["controllers"][c]["Tm_margin_s"].get<double>(),
+        100e-6, 1e-9)
+        << c;
+    EXPECT_TRUE(one_cycle["controllers"][c]["stable"].get<bool>()) << c;
+  }
+  // A dead time the loops cannot take: exit 3, as for an unstable configuration.
+  EXPECT_EQ(RunCli("analyze --extra-delay 0.01").status, 3);
+  EXPECT_EQ(RunCli("analyze --extra-delay -1").status, 2);
+}
+
 }  // namespace
