@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, fit, narx, bench).
+// velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, drive-sim, fit, narx,
+// bench).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "velbench/analyze_command.hpp"
 #include "velbench/bench_command.hpp"
+#include "velbench/drive_sim_command.hpp"
 #include "velbench/ecu_sim_command.hpp"
 #include "velbench/narx_command.hpp"
 #include "velbench/fit_command.hpp"
@@ -53,6 +55,9 @@ int Main(int argc, char** argv) {
   velbench::app::EcuSimOptions ecu_sim;
   ecu_sim.stop = &g_stop;
   velbench::app::AddEcuSimCommand(app, ecu_sim);
+  velbench::app::DriveSimOptions drive_sim;
+  drive_sim.stop = &g_stop;
+  velbench::app::AddDriveSimCommand(app, drive_sim);
   velbench::app::NarxCommandOptions narx;
   velbench::app::AddNarxCommand(app, narx);
   velbench::app::FitCommandOptions fit;
@@ -70,6 +75,7 @@ int Main(int argc, char** argv) {
     if (app.got_subcommand("scenario")) return velbench::app::RunScenarioCommand(scenario);
     if (app.got_subcommand("replay")) return velbench::app::RunReplay(replay);
     if (app.got_subcommand("ecu-sim")) return velbench::app::RunEcuSim(ecu_sim);
+    if (app.got_subcommand("drive-sim")) return velbench::app::RunDriveSim(drive_sim);
     if (app.got_subcommand("narx")) return velbench::app::RunNarxCommand(narx);
     if (app.got_subcommand("fit")) return velbench::app::RunFitCommand(fit);
     if (app.got_subcommand("bench")) return velbench::app::RunBenchCommand(bench);

@@ -125,7 +125,7 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
       sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1], sum.drive_moment_rmse_nm);
   std::printf("  vehicle             %.1f m, energy %.4f kWh, SOC %.4f\n", out.distance_m, sum.energy_j / 3.6e6,
               out.soc);
-  if (out.tripped) std::printf("  safe state          %s\n", out.trip_reason);
+  if (out.faulted) std::printf("  safe state          %s\n", out.trip_reason);
   if (!m.log_path.empty()) std::printf("  log                 %s\n", m.log_path.c_str());
   std::fflush(stdout);
 }

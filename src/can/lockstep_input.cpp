@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "velbench/can/lockstep_input.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace velbench::can {
 
@@ -29,23 +31,28 @@ int LockstepInput::Discard() {
   return total;
 }
 
-void LockstepInput::ReceiveUntil(double t_s) {
-  auto last_frame_wall = std::chrono::steady_clock::now();
+bool LockstepInput::ReceiveUntil(double t_s, double max_wait_s) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!waiting_) last_frame_wall_ = start;  // the idle timeout counts from the first wait
+  waiting_ = true;
   while (sender_time_s_ < t_s && !ended_) {
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (waited >= max_wait_s) return false;
     std::array<TimedFrame, 64> rx;
-    const int n = bus_.Receive(rx.data(), static_cast<int>(rx.size()), 0.2);
+    const int n = bus_.Receive(rx.data(), static_cast<int>(rx.size()), std::min(0.2, max_wait_s - waited));
     if (n == 0) {
       if (bus_.at_end()) ended_ = true;
-      const double idle = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_frame_wall).count();
+      const double idle = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_frame_wall_).count();
       if (idle > o_.idle_timeout_s) {
         ended_ = true;
         idle_ = true;
       }
       continue;
     }
-    last_frame_wall = std::chrono::steady_clock::now();
+    last_frame_wall_ = std::chrono::steady_clock::now();
     for (int i = 0; i < n; ++i) Take(rx[static_cast<std::size_t>(i)]);
   }
+  return true;
 }
 
 void LockstepInput::Take(const TimedFrame& f) {

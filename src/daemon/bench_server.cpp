@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "velbench/bench_status_t.hpp"
@@ -46,7 +47,7 @@ bool BenchServer::Step(const rt::StepInfo& info) {
   TakeCommands();
   if (stop_ != nullptr && stop_->requested() && !signal_handled_) OnSignal();
   if (maneuver_ != nullptr) {
-    StepManeuver(info);
+    StepManeuver();
   } else {
     IdlePeriod();
   }
@@ -150,7 +151,6 @@ void BenchServer::Begin(Maneuver* m) {
   m->index = maneuvers_run_.load(std::memory_order_relaxed) + 1;
   maneuvers_run_.store(m->index, std::memory_order_relaxed);
   maneuver_ = m;
-  first_step_ = step_;
   summary_taken_ = stopped_by_operator_ = false;
   end_reason_ = "";
   link_.RestartManeuver();
@@ -166,15 +166,30 @@ void BenchServer::Begin(Maneuver* m) {
   PostStatus(m->log_token > 0 ? ManeuverLog::kOpen : ManeuverLog::kKeep);
 }
 
-void BenchServer::StepManeuver(const rt::StepInfo&) {
+void BenchServer::StepManeuver() {
   BenchCore& core = *maneuver_->core;
-  const double t_m = static_cast<double>(step_ - first_step_) * o_.period_s;
-  if (!link_.Receive(t_m)) {
+  // The maneuver's time is its own periods: with --clock sim a period may wait for the sender.
+  const double t_m = static_cast<double>(core.state().steps) * o_.period_s;
+  // The operator's STOP or E-stop ramps down without waiting for the car (its timing is the
+  // operator's, not the inputs'); everything else stays in lockstep with the car's time.
+  const bool operator_ramp = core.emergency_stopped() || stopped_by_operator_;
+  const double max_wait_s = !o_.sim_clock   ? std::numeric_limits<double>::infinity()
+                            : operator_ramp ? 0.0
+                                            : status_.heartbeat_period_s;
+  const CarCanLink::InputState in = link_.Receive(t_m, max_wait_s);
+  stepped_ = false;
+  waiting_ = in == CarCanLink::InputState::kWaiting && !operator_ramp;
+  if (waiting_) {  // commands and the status go on; this maneuver period comes again
+    hardware_.KeepAlive();
+    return;
+  }
+  if (in == CarCanLink::InputState::kEnded) {
     maneuver_->outcome.input_ended = true;
     if (!summary_taken_ && !core.stop_requested()) end_reason_ = link_.input_end_reason();
     if (!core.stop_requested()) core.RequestSafeStop();
   }
   core.Step(link_.Inputs());
+  stepped_ = true;
   CheckManeuverEnd();
 }
 
@@ -231,7 +246,7 @@ void BenchServer::EndManeuver() {
                   : stopped_by_operator_ ? velbench::bench_status_t::STOPPED
                                          : velbench::bench_status_t::FINISHED;
   // The last period's state, whatever the rate: a log or subscriber ends on the machines at zero.
-  if ((step_ - first_step_) % state_every_ != 0) PublishState(*m.core);
+  if ((m.core->state().steps - 1) % state_every_ != 0) PublishState(*m.core);
   publisher_.Post(out.summary);
   if (out.faulted && lifecycle() == Lifecycle::kActive) status_.trip_reason.Set(out.trip_reason);
   SetLifecycle(out.faulted || lifecycle() == Lifecycle::kEstop || lifecycle() == Lifecycle::kFault
@@ -256,6 +271,7 @@ void BenchServer::Retire(Maneuver* m) {
 }
 
 void BenchServer::IdlePeriod() {
+  stepped_ = waiting_ = false;
   link_.Idle(now_s_);
   hardware_.Read(idle_measurements_);
   hardware_.Write({});  // torque-free: no machine moment, no drive or brake moment
@@ -270,9 +286,9 @@ void BenchServer::IdlePeriod() {
 // --- Telemetry --------------------------------------------------------------------------------
 
 void BenchServer::Publish(std::int64_t step) {
-  if (maneuver_ != nullptr) {
+  if (maneuver_ != nullptr && stepped_) {
     const BenchCore& core = *maneuver_->core;
-    const std::int64_t k = step - first_step_;
+    const std::int64_t k = core.state().steps - 1;  // the maneuver's period just run
     if (k % state_every_ == 0) PublishState(core);
     if (k % torque_every_ == 0) link_.SendTorque(core.state().torque_command_nm / ratio_);  // motor shaft
     status_.maneuver_time_s = core.snapshot().t_s;
@@ -281,7 +297,9 @@ void BenchServer::Publish(std::int64_t step) {
   if (step % stats_every_ == 0 && loop_ != nullptr) {
     publisher_.Post(rt::MakeLoopStats(telemetry::Microseconds(now_s_), loop_->Stats(), publisher_.dropped()));
   }
-  if (status_changed_ || static_cast<std::int8_t>(lifecycle()) != status_.lifecycle || step % heartbeat_every_ == 0) {
+  // A lockstep wait returns once per heartbeat period of wall time: a heartbeat each time.
+  if (status_changed_ || static_cast<std::int8_t>(lifecycle()) != status_.lifecycle || step % heartbeat_every_ == 0 ||
+      waiting_) {
     PostStatus();
   }
 }

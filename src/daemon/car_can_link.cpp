@@ -55,10 +55,13 @@ void CarCanLink::Apply(const can_frame& f, double stamp) {
   ++frames_;
 }
 
-bool CarCanLink::Receive(double t_s) {
+CarCanLink::InputState CarCanLink::Receive(double t_s, double max_wait_s) {
   if (lockstep_input_) {
+    using P = can::LockstepInput::Progress;
+    const P p = lockstep_input_->Poll(t_s, max_wait_s, [this](const can_frame& f, double stamp) { Apply(f, stamp); });
+    if (p == P::kWaiting) return InputState::kWaiting;
     now_s_ = t_s;
-    return lockstep_input_->AdvanceTo(t_s, [this](const can_frame& f, double stamp) { Apply(f, stamp); });
+    return p == P::kEnded ? InputState::kEnded : InputState::kReady;
   }
   now_s_ = can::MonotonicSeconds() - t0_mono_s_;
   std::array<can::TimedFrame, 64> rx;
@@ -67,7 +70,7 @@ bool CarCanLink::Receive(double t_s) {
       Apply(rx[static_cast<std::size_t>(i)].frame, rx[static_cast<std::size_t>(i)].time_s - t0_mono_s_);
     }
   }
-  return true;
+  return InputState::kReady;
 }
 
 void CarCanLink::Idle(double t_s) {

@@ -80,7 +80,8 @@ void CommandListener::OnMessage(const lcm::ReceiveBuffer* buffer, const std::str
       item.maneuver = prepared.release();
     } catch (const std::exception& e) {
       item.invalid = true;
-      item.reason.Set(e.what());
+      item.reason.Set(e.what());  // the ack's 63 characters; the whole reason here:
+      if (o_.echo) std::fprintf(stderr, "velbenchd: START rejected: %s\n", e.what());
     }
   }
   Push(item);

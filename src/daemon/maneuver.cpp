@@ -17,8 +17,14 @@ double ManeuverLength(const std::string& name_or_path, std::string& name) {
     const io::DriveCycle c = io::LoadDriveCycle(name_or_path);
     name = c.name;
     return c.duration_s();
-  } catch (const io::DriveCycleError& cycle_error) {
-    if (!std::filesystem::is_regular_file(name_or_path)) throw ManeuverError(cycle_error.what());
+  } catch (const io::DriveCycleError& cycle_error) {  // a file that is no cycle: try a maneuver file
+    // The ack carries 63 characters: the short reason first, the cycle reader's after it.
+    if (!std::filesystem::is_regular_file(name_or_path)) {
+      std::string cycles;
+      for (const std::string& c : io::ShippedDriveCycles()) cycles += (cycles.empty() ? "" : ", ") + c;
+      throw ManeuverError("unknown maneuver '" + name_or_path +
+                          "': neither a shipped cycle nor a file; the cycles: " + cycles);
+    }
     try {
       const io::Maneuver m = io::LoadManeuverCsv(name_or_path);
       name = m.name;

@@ -13,11 +13,15 @@
 //          any state --a fault--> kError (error() says why; Configure() again to recover)
 //
 // Configure() connects and checks (opens the drives' link, reads their parameters); Activate()
-// enables the drives (torque may flow); Deactivate() disables them. Read/Write are only called in
-// kActive, once per period, by the loop thread: Read then Write, strictly alternating, with no
+// enables the drives (torque may flow); Deactivate() disables them (torque-free). Read/Write are
+// called once per period by the loop thread in kActive and in kInactive (a daemon keeps the cyclic
+// exchange going between maneuvers, so that the drives' own watchdog stays fed; inactive drives
+// stay torque-free whatever is written): Read then Write, strictly alternating, with no
 // allocation, lock or system call of their own beyond what the backend documents (a real backend
-// exchanges one datagram per period on its own socket). A drive that faults while active says so
-// in its SideMeasurement (drive_fault): the loop trips its safety monitor in that period.
+// exchanges one datagram per period on its own socket). A period in which the loop waits for its
+// inputs instead (a lockstep run whose sender is behind) calls KeepAlive(): the drives' watchdog
+// is fed, nothing advances. A drive that faults while active says so in its SideMeasurement
+// (drive_fault): the loop trips its safety monitor in that period.
 //
 // Usage:
 //   SimulatedTwoWheelBench hw(setup.bench);
@@ -72,10 +76,13 @@ class BenchHardware {
   /// Why the hardware is in kError (empty otherwise).
   virtual const std::string& error() const = 0;
 
-  /// The sensors at t_k. Loop thread, kActive only.
+  /// The sensors at t_k. Loop thread, kActive or kInactive.
   virtual void Read(BenchMeasurements& out) = 0;
-  /// The commands held over [t_k, t_k+1). Loop thread, kActive only, after Read.
+  /// The commands held over [t_k, t_k+1). Loop thread, kActive or kInactive, after Read.
   virtual void Write(const BenchCommands& commands) = 0;
+  /// A period without Read/Write (the loop waits for its inputs): feeds the drives' watchdog
+  /// without advancing them. Loop thread. The default does nothing (no watchdog to feed).
+  virtual void KeepAlive() {}
 };
 
 }  // namespace velbench::bench

@@ -22,7 +22,9 @@
 #include <linux/can.h>
 
 #include <array>
+#include <chrono>
 #include <cstddef>
+#include <limits>
 
 #include "velbench/can/can_bus.hpp"
 #include "velbench/io/dbc.hpp"
@@ -55,20 +57,30 @@ class LockstepInput {
   /// by t_s to `apply(frame, stamp)`. False once the input has ended before t_s.
   template <class Apply>
   bool AdvanceTo(double t_s, Apply&& apply) {
-    ReceiveUntil(t_s);
+    return Poll(t_s, std::numeric_limits<double>::infinity(), apply) != Progress::kWaiting && !ended_before(t_s);
+  }
+  enum class Progress { kReached, kWaiting, kEnded };
+  /// AdvanceTo that waits at most `max_wait_s` wall seconds: kWaiting when the sender has not
+  /// reached t_s by then (nothing applied: call again), so that the caller's loop stays
+  /// responsive (an operator's E-stop) while the sender is slow or not there yet. The idle
+  /// timeout counts across the calls.
+  template <class Apply>
+  Progress Poll(double t_s, double max_wait_s, Apply&& apply) {
+    if (!ReceiveUntil(t_s, max_wait_s)) return Progress::kWaiting;
+    waiting_ = false;
     while (count_ > 0 && ring_[head_].time_s <= t_s + 1e-9) {
       apply(ring_[head_].frame, ring_[head_].time_s);
       head_ = (head_ + 1) % ring_.size();
       --count_;
     }
-    return sender_time_s_ >= t_s || !ended_;
+    return ended_before(t_s) ? Progress::kEnded : Progress::kReached;
   }
 
   /// A new sender run (the next maneuver on a daemon that outlives it): its time starts at 0
   /// again. Forgets the frames waiting and the end of the last run; the counts stay.
   void Restart() {
     sender_time_s_ = -1.0;
-    ended_ = idle_ = end_flag_ = false;
+    ended_ = idle_ = end_flag_ = waiting_ = false;
     head_ = count_ = unstamped_count_ = 0;
   }
   /// Between maneuvers: reads and drops whatever the bus has now (never blocks), so that a
@@ -81,7 +93,8 @@ class LockstepInput {
   std::size_t waiting() const { return count_; }        ///< stamped frames not yet due
 
  private:
-  void ReceiveUntil(double t_s);
+  bool ended_before(double t_s) const { return ended_ && sender_time_s_ < t_s; }
+  bool ReceiveUntil(double t_s, double max_wait_s);  // false: still waiting after max_wait_s
   void Take(const TimedFrame& f);
   void Push(const can_frame& frame, double t);
 
@@ -89,7 +102,8 @@ class LockstepInput {
   LockstepClock clock_;
   LockstepInputOptions o_;
   double sender_time_s_ = -1.0;
-  bool ended_ = false, idle_ = false, end_flag_ = false;
+  bool ended_ = false, idle_ = false, end_flag_ = false, waiting_ = false;
+  std::chrono::steady_clock::time_point last_frame_wall_{};
   std::array<TimedFrame, kCapacity> ring_{};
   std::size_t head_ = 0, count_ = 0;
   std::array<can_frame, kUnstampedCapacity> unstamped_{};

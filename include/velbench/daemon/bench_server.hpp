@@ -16,7 +16,9 @@
 // Period k's order: commands, then the state's work, then the status. A command's ack goes out
 // in the period that decided it. Loop thread only (Step), except TakeEnded (main thread).
 // No allocation, lock or system call in Step beyond the hardware backend's and the CAN link's
-// (with --clock sim and no maneuver, Step sleeps one period: simulated time has no sender then).
+// (with --clock sim and no maneuver, Step sleeps one period: simulated time has no sender then;
+// with a maneuver, a period waits for the sender's time at most one heartbeat period and is
+// repeated, so that commands are taken and the heartbeat goes on while the car is not there).
 //
 // Usage:
 //   BenchServer server(options, bench, hardware, link, publisher, &listener, &stop_flag);
@@ -75,7 +77,7 @@ class BenchServer {
   void TakeCommands();
   void Apply(const CommandItem& item);
   void Begin(Maneuver* m);
-  void StepManeuver(const rt::StepInfo& info);
+  void StepManeuver();
   void CheckManeuverEnd();
   void TakeSummary(const char* end_reason);
   void EndManeuver();
@@ -102,7 +104,8 @@ class BenchServer {
   std::atomic<Lifecycle> lifecycle_{Lifecycle::kInactive};
   std::atomic<int> maneuvers_run_{0};
   Maneuver* maneuver_ = nullptr;  // the running one (ACTIVE, or ramping down into FAULT/INACTIVE)
-  std::int64_t first_step_ = 0, step_ = 0;
+  std::int64_t step_ = 0;
+  bool stepped_ = false, waiting_ = false;  // this period: the maneuver ran / waits for its sender
   double now_s_ = 0.0;
   const char* end_reason_ = "";
   bool summary_taken_ = false, stopped_by_operator_ = false, shutdown_ = false, signal_handled_ = false;

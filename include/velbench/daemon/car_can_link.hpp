@@ -12,7 +12,7 @@
 //   CarCanLink link(dbc, {.url = "udp:listen=..,peer=..", .lockstep = true});  // checks the DBC, opens the bus
 //   link.Start();                                 // the receiver/sender threads (after the affinity is set)
 //   // every period (no allocation, no lock; live: no system call):
-//   if (!link.Receive(t_s)) ... the lockstep input ended: link.input_end_reason()
+//   if (link.Receive(t_s) == CarCanLink::InputState::kEnded) ... link.input_end_reason()
 //   core.Step(link.Inputs());
 //   link.SendTorque(core.state().torque_command_nm / ratio);   // at the motor shaft, as the DBC has it
 //   publisher.Post(link.CanInputsMessage(utime, core.state().watchdog_tripped));
@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,9 +63,11 @@ class CarCanLink {
   /// Ends both threads (the sender sends what is queued first); idempotent.
   void Stop();
 
-  /// The frames of the period at t_s into the signals. False once the lockstep input has ended
-  /// before t_s (the live input never ends).
-  bool Receive(double t_s);
+  enum class InputState { kReady, kWaiting, kEnded };
+  /// The frames of the period at t_s into the signals: kReady; kEnded once the lockstep input
+  /// has ended before t_s (the live input never ends); kWaiting when in lockstep the sender has
+  /// not reached t_s within `max_wait_s` wall seconds (nothing applied: call again for t_s).
+  InputState Receive(double t_s, double max_wait_s = std::numeric_limits<double>::infinity());
   /// The next maneuver begins: in lockstep the sender's time restarts at 0 (the next `ecu-sim
   /// --clock sim` run) and the signals are forgotten (their ages +inf: the watchdog waits for the
   /// car's first pedal frame again); live, only the signals are forgotten. Loop thread.
