@@ -21,6 +21,8 @@
 #include <thread>
 #include <utility>
 
+// Counting operator new (tests/unit/counting_new.hpp): Read/Write and Serve must not allocate.
+#include "counting_new.hpp"
 #include "velbench/bench/simulated_bench.hpp"
 #include "velbench/drive/drive_sim_server.hpp"
 #include "velbench/drive/hardware_url.hpp"
@@ -116,7 +118,9 @@ class ServerThread {
               server_.InjectDriveFault(0);
               fault_from_.store(cycles);  // a burst may have taken it past fault_at_cycle
             }
+            const long long before = testing::ThreadAllocations();
             server_.Serve(0.005);
+            if (cycles > 10) serve_allocations_.fetch_add(testing::ThreadAllocations() - before);
           }
         }) {}
   ~ServerThread() { Stop(); }
@@ -130,11 +134,14 @@ class ServerThread {
   const DriveSimServer& server() const { return server_; }
   /// The first cyclic frame answered with the fault (-1: none yet).
   long long fault_from() const { return fault_from_.load(); }
+  /// Allocations in Serve after the first ten cycles.
+  long long serve_allocations() const { return serve_allocations_.load(); }
 
  private:
   DriveSimServer server_;
   std::atomic<bool> stop_{false};
   std::atomic<long long> fault_from_{-1};
+  std::atomic<long long> serve_allocations_{0};
   std::thread thread_;
 };
 
@@ -227,15 +234,20 @@ TEST(UdpDriveBench, LockstepDelay1IsTheInProcessLoopWithAOnePeriodOldMeasurement
   loop::BenchLoop over_udp(TestSetup(), udp, {});
   loop::BenchLoop one_late(TestSetup(), late, {});
   loop::BenchLoop in_process(TestSetup(), sim, {});
-  long long differ = 0;
+  long long differ = 0, allocations = 0;
   for (long long k = 0; k < kPeriods; ++k) {
     const LoopReferences r = Refs(k);
+    const long long before = testing::ThreadAllocations();
     const BenchSnapshot& b = over_udp.Step(r);
+    if (k >= 10) allocations += testing::ThreadAllocations() - before;
     ASSERT_EQ(Diff(one_late.Step(r), b), "") << "period " << k;
     if (!Diff(in_process.Step(r), b).empty()) ++differ;
   }
   EXPECT_GT(differ, kPeriods / 2) << "one period of extra dead time changes the run";
   EXPECT_EQ(udp.stats().missed_cycles, 0);
+  EXPECT_EQ(allocations, 0) << "BenchLoop::Step over UdpDriveBench (Read, Write)";
+  drives.Stop();
+  EXPECT_EQ(drives.serve_allocations(), 0) << "DriveSimServer::Serve";
 }
 
 TEST(UdpDriveBench, MissedCyclesFaultTheBenchAfterMaxMissedPlusOnePeriods) {
@@ -248,7 +260,13 @@ TEST(UdpDriveBench, MissedCyclesFaultTheBenchAfterMaxMissedPlusOnePeriods) {
   ASSERT_TRUE(udp.Configure()) << udp.error();
   ASSERT_TRUE(udp.Activate()) << udp.error();
   loop::BenchLoop loop(TestSetup(), udp, {});
-  for (long long k = 0; k < kAnswered + 10; ++k) loop.Step(Refs(k));
+  long long allocations = 0;
+  for (long long k = 0; k < kAnswered + 10; ++k) {
+    const long long before = testing::ThreadAllocations();
+    loop.Step(Refs(k));
+    if (k >= 10) allocations += testing::ThreadAllocations() - before;
+  }
+  EXPECT_EQ(allocations, 0) << "missed cycles and the fault do not allocate";
   drives.Stop();
   const long long answered = drives.server().stats().cycles;
   EXPECT_GE(answered, kAnswered);
