@@ -38,8 +38,7 @@ int Main(int argc, char** argv) {
   std::string config = velbench::io::ConfigPath("daemon/default.yaml"), clock = "real", can_url, lcm_url, lcm_log,
               hardware_url;
   velbench::app::DaemonRunOptions o;
-  app.add_option("--config", config, "daemon configuration (default config/daemon/default.yaml)")
-      ->check(CLI::ExistingFile);
+  app.add_option("--config", config, "daemon configuration (default " + config + ")")->check(CLI::ExistingFile);
   app.add_option("--clock", clock,
                  "real (10 kHz on the wall clock, default) or sim (lockstep with the CAN sender's time)")
       ->check(CLI::IsMember({"real", "sim"}));

@@ -255,6 +255,7 @@ void BenchServer::EndManeuver() {
   if (hardware_.state() == bench::HardwareState::kActive) hardware_.Deactivate();
   status_.state = out.run_state;
   status_.message.Set(out.summary.exit_reason.view());
+  status_.maneuver_time_s = m.core->snapshot().t_s;
   status_.progress = m.duration_s > 0.0 ? std::min(1.0, out.summary.duration_s / m.duration_s) : 0.0;
   PostStatus(m.log_token > 0 ? ManeuverLog::kClose : ManeuverLog::kKeep);
   maneuver_ = nullptr;

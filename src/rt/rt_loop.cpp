@@ -53,11 +53,16 @@ void SleepUntilNs(std::int64_t deadline_ns) {
 }  // namespace
 
 bool KeepOtherThreadsOffCpu(int cpu) {
+  // The inherited mask (e.g. a systemd unit's CPUAffinity=) without `cpu`: the I/O threads stay
+  // where the host put them. Only if that leaves nothing: every online CPU but `cpu`.
   cpu_set_t others;
   CPU_ZERO(&others);
-  const long n = sysconf(_SC_NPROCESSORS_ONLN);
-  for (int i = 0; i < n; ++i) {
-    if (i != cpu) CPU_SET(i, &others);
+  if (sched_getaffinity(0, sizeof others, &others) == 0 && cpu < CPU_SETSIZE) CPU_CLR(cpu, &others);
+  if (CPU_COUNT(&others) == 0) {
+    const long n = sysconf(_SC_NPROCESSORS_ONLN);
+    for (int i = 0; i < n; ++i) {
+      if (i != cpu) CPU_SET(i, &others);
+    }
   }
   return CPU_COUNT(&others) == 0 || sched_setaffinity(0, sizeof others, &others) == 0;
 }

@@ -99,11 +99,11 @@ struct LoopStatistics {
 };
 
 /// Keeps the calling thread, and every thread it starts from now on, off `cpu`: its affinity
-/// becomes every online CPU but `cpu`, and new threads inherit it. Call it before starting the
-/// I/O threads (CAN receiver and sender, LCM publisher) of a loop pinned to `cpu`
-/// (RtLoopOptions::cpu pins the loop thread itself). False when the affinity cannot be set (the
-/// caller warns: the loop still runs, with company on its CPU); a machine with `cpu` as its only
-/// CPU is left as it is (true).
+/// becomes its inherited mask without `cpu` (a systemd unit's CPUAffinity= confines the I/O
+/// threads; if that leaves nothing, every online CPU but `cpu`), and new threads inherit it. Call it before starting
+/// the I/O threads (CAN receiver and sender, LCM publisher) of a loop pinned to `cpu` (RtLoopOptions::cpu pins the loop
+/// thread itself). False when the affinity cannot be set (the caller warns: the loop still runs, with company on its
+/// CPU); a machine with `cpu` as its only CPU is left as it is (true).
 bool KeepOtherThreadsOffCpu(int cpu);
 
 enum class ExitReason { kNotFinished, kCallback, kStopRequested, kMaxSteps, kException };
