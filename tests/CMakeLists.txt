@@ -230,6 +230,11 @@ target_link_libraries(drive_test PRIVATE velbench_drive velbench_loop GTest::gte
 target_compile_definitions(drive_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(drive_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_dependencies(velbench_unit_tests drive_test)
+# `velbench drive-sim` as a process against a controller written from docs/drive-protocol.md in
+# Python: handshake, cycles, the watchdog line on stderr, fault reset, the --json summary.
+add_test(NAME drive_sim_cli COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/drive_sim_cli_test.py
+         --cli $<TARGET_FILE:velbench>)
+set_tests_properties(drive_sim_cli PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
 
 # Deployment (issue 16 item 5, docs/deployment.md): `cmake --install` into a prefix once (the
 # fixture), the installed programs and their configuration (also from a moved prefix), the

@@ -67,7 +67,7 @@ nlohmann::json SummaryJson(const DriveSimOptions& o, const std::string& bench, d
   nlohmann::json malformed = nlohmann::json::object();
   for (int i = 1; i < static_cast<int>(drive::DecodeError::kCount); ++i) {
     const auto e = static_cast<drive::DecodeError>(i);
-    malformed[drive::ToString(e)] = s.decode.of(e);
+    malformed[drive::ToKey(e)] = s.decode.of(e);
   }
   return {{"command", "drive-sim"},
           {"listen", o.listen},

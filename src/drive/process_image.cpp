@@ -92,6 +92,30 @@ const char* ToString(DecodeError e) {
   return "?";
 }
 
+const char* ToKey(DecodeError e) {
+  switch (e) {
+    case DecodeError::kNone:
+      return "none";
+    case DecodeError::kTooShort:
+      return "too_short";
+    case DecodeError::kBadMagic:
+      return "bad_magic";
+    case DecodeError::kBadVersion:
+      return "bad_version";
+    case DecodeError::kWrongType:
+      return "wrong_type";
+    case DecodeError::kBadLength:
+      return "bad_length";
+    case DecodeError::kNonFinite:
+      return "non_finite";
+    case DecodeError::kWrongSender:
+      return "wrong_sender";
+    case DecodeError::kCount:
+      break;
+  }
+  return "?";
+}
+
 long long DecodeCounters::total() const { return std::accumulate(by_reason.begin() + 1, by_reason.end(), 0LL); }
 
 std::size_t EncodeCommand(const CommandFrame& f, std::uint8_t* out) {

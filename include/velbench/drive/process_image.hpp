@@ -89,6 +89,9 @@ enum class DecodeError : std::uint8_t {
   kCount
 };
 const char* ToString(DecodeError e);
+/// A JSON key for the reason: "too_short", "bad_magic", "bad_version", "wrong_type", "bad_length",
+/// "non_finite", "wrong_sender" ("none" for kNone).
+const char* ToKey(DecodeError e);
 
 /// Malformed frames by reason (fixed size; Count does not allocate).
 struct DecodeCounters {
