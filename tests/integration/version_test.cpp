@@ -65,7 +65,7 @@ TEST(Version, DaemonSummaryAndLcmRunSummaryCarryIt) {
                         << "/config/can/vehicle.dbc', input_timeout_s: 0.05}\n"
                         << "lcm: {url: 'memq://', state_rate_hz: 100, stats_rate_hz: 10}\n";
   const velbench::testing::CliResult r = RunShell(std::string(VELBENCHD) + " --config " + config +
-                                                  " --clock sim --json --lcm-log " + lcm_log + " 2>/dev/null");
+                                                  " --clock sim --auto-start --json --lcm-log " + lcm_log + " 2>/dev/null");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(nlohmann::json::parse(r.out).at("version"), kProjectVersion);
 
