@@ -48,9 +48,8 @@ class SafetyMonitor {
   /// Checks this period and returns the commands to apply. Inline: it runs every period of the
   /// 10 kHz loop (the ramp of the safe state is out of line).
   AxleCommands Apply(const AxleCommands& proposed, const AxleSignals& signals, std::int64_t step) {
-    if (!tripped()) {
-      for (int s = 0; s < 2 && !tripped(); ++s) Check(s, proposed, signals, step);
-    }
+    if (!tripped()) Check(0, proposed, signals, step);
+    if (!tripped()) Check(1, proposed, signals, step);
     if (!tripped()) {
       last_applied_ = proposed;
       return proposed;

@@ -29,8 +29,9 @@ class SimulatedWheel {
  public:
   explicit SimulatedWheel(const LoopParams& params);
 
-  /// One period with the moment reference u held; M_Sx and M_F as in eq. 4.3.
-  void Step(double moment_ref_nm, double side_moment_nm, double friction_moment_nm) {
+  /// One period with the moment reference u held; M_Sx and M_F as in eq. 4.3. Always inline:
+  /// twice per period of the 10 kHz loop (GCC's size estimate of the Eigen product keeps it out).
+  [[gnu::always_inline]] void Step(double moment_ref_nm, double side_moment_nm, double friction_moment_nm) {
     wheel_.Step(drive_delay_.Step(moment_ref_nm), side_moment_nm, friction_moment_nm);
     measured_ = encoder_.Step(measurement_delay_.Step(wheel_.omega_machine_rad_s()));
   }
