@@ -24,6 +24,7 @@
 #include "velbench/daemon/daemon_run.hpp"
 #include "velbench/daemon/maneuver.hpp"
 #include "velbench/drive/hardware_url.hpp"
+#include "velbench/drive/udp_drive_bench.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/rt/rt_loop.hpp"
@@ -65,11 +66,11 @@ rt::LcmPublisherOptions PublisherOptions(const DaemonRunOptions& o) {
 
 // One maneuver's summary as JSON (the same fields for a batch run as before the lifecycle).
 void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, const rt::LcmPublisherStats& lcm,
-                      const std::vector<std::string>& warnings) {
+                      const std::vector<std::string>& warnings, const nlohmann::json& drives) {
   const daemon::ManeuverOutcome& out = m.outcome;
   const telemetry::RunSummary& sum = out.summary;
   const auto& L = sum.latency;
-  const nlohmann::json j = {
+  nlohmann::json j = {
       {"exit_reason", std::string(sum.exit_reason.view())},
       {"clock", o.sim_clock ? "sim" : "real"},
       {"duration_s", sum.duration_s},
@@ -96,6 +97,7 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
       {"loop_allocations", LoopAllocations()},
       {"trip_reason", out.trip_reason},
       {"warnings", warnings}};
+  if (!drives.is_null()) j["drives"] = drives;  // the UDP backend's link (batch: the whole run)
   std::printf("%s\n", SummaryJsonText(j).c_str());
   std::fflush(stdout);
 }
@@ -131,20 +133,49 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
 }
 
 // Prints the summaries of the maneuvers that have ended; true if one of them faulted.
+// `drives`: the drives' link (DriveStatsJson) for the JSON summaries, null for none.
 bool PrintEnded(const DaemonRunOptions& o, daemon::BenchServer& server, const rt::LcmPublisher& publisher,
-                const std::vector<std::string>& warnings) {
+                const std::vector<std::string>& warnings, const nlohmann::json& drives) {
   bool faulted = false;
   for (auto m = server.TakeEnded(); m != nullptr; m = server.TakeEnded()) {
     if (!m->accepted) continue;  // a START the loop rejected: destroyed here, off the loop thread
     faulted = faulted || m->outcome.faulted;
     const rt::LcmPublisherStats lcm = publisher.Stats();
     if (o.json) {
-      PrintJsonSummary(o, *m, lcm, warnings);
+      PrintJsonSummary(o, *m, lcm, warnings, drives);
     } else {
       PrintHumanSummary(o, *m, lcm);
     }
   }
   return faulted;
+}
+
+// The drives' link over the run, as JSON (null unless the UDP backend; after the loop has ended).
+nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const bench::BenchHardware& hw) {
+  const auto* udp = dynamic_cast<const drive::UdpDriveBench*>(&hw);
+  if (udp == nullptr) return nullptr;
+  const drive::UdpDriveStats d = udp->stats();
+  return {{"url", o.config.hardware_url},
+          {"frames_sent", d.frames_sent},
+          {"replies_received", d.replies_received},
+          {"missed_cycles", d.missed_cycles},
+          {"stale_cycles", d.stale_cycles},
+          {"max_consecutive_missed", d.max_consecutive_missed},
+          {"malformed", d.malformed},
+          {"round_trip_us", {{"p50", d.rtt_p50_us}, {"p99", d.rtt_p99_us}, {"max", d.rtt_max_us}}},
+          {"state", bench::ToString(hw.state())},
+          {"error", hw.error()}};
+}
+
+void PrintDriveStats(const nlohmann::json& d) {
+  std::printf(
+      "velbenchd: drives (%s): %lld frames out, %lld replies, %lld missed cycles (at most %d in a row), "
+      "%lld malformed; round trip p50 %lld us, p99 %lld us, max %lld us%s%s\n",
+      d["url"].get<std::string>().c_str(), d["frames_sent"].get<long long>(), d["replies_received"].get<long long>(),
+      d["missed_cycles"].get<long long>(), d["max_consecutive_missed"].get<int>(), d["malformed"].get<long long>(),
+      d["round_trip_us"]["p50"].get<long long>(), d["round_trip_us"]["p99"].get<long long>(),
+      d["round_trip_us"]["max"].get<long long>(), d["error"].get<std::string>().empty() ? "" : "; ",
+      d["error"].get<std::string>().c_str());
 }
 
 // The configured hardware, connected and checked (throws naming the backend's reason).
@@ -195,14 +226,16 @@ int RunDaemon(const DaemonRunOptions& o) {
   for (const std::string& w : loop.warnings()) std::fprintf(stderr, "velbenchd: warning: %s\n", w.c_str());
   bool faulted = false;
   while (loop.running()) {
-    if (!o.auto_start) faulted = PrintEnded(o, server, publisher, loop.warnings()) || faulted;
+    if (!o.auto_start) faulted = PrintEnded(o, server, publisher, loop.warnings(), nullptr) || faulted;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   loop.Join();
   listener.Stop();
   link.Stop();
   publisher.Stop();
-  faulted = PrintEnded(o, server, publisher, loop.warnings()) || faulted;
+  const nlohmann::json drives = DriveStatsJson(o, *hardware);
+  faulted = PrintEnded(o, server, publisher, loop.warnings(), drives) || faulted;
+  if (!o.json && !drives.is_null()) PrintDriveStats(drives);
   // A batch run that ended in the safe state exits 4; a server that was shut down exits 0.
   return o.auto_start && faulted ? core::kExitSafetyTrip : core::kExitOk;
 }
