@@ -30,13 +30,13 @@ BenchServer::BenchServer(const BenchServerOptions& o, const DaemonBench& bench, 
       stop_(stop),
       ratio_(bench.vehicle.driveline.total_ratio()),
       machine_limit_nm_(bench.setup.limits.machine_moment_nm),
-      state_every_(Every(o.state_rate_hz, o.period_s)),
-      stats_every_(Every(o.stats_rate_hz, o.period_s)),
-      torque_every_(Every(o.torque_command_rate_hz, o.period_s)),
-      heartbeat_every_(Every(o.heartbeat_rate_hz, o.period_s)) {
+      state_{Every(o.state_rate_hz, o.period_s)},
+      stats_{Every(o.stats_rate_hz, o.period_s)},
+      torque_{Every(o.torque_command_rate_hz, o.period_s)},
+      heartbeat_{Every(o.heartbeat_rate_hz, o.period_s)} {
   status_.lifecycle = static_cast<std::int8_t>(Lifecycle::kInactive);
   status_.state = velbench::bench_status_t::IDLE;
-  status_.heartbeat_period_s = static_cast<double>(heartbeat_every_) * o.period_s;
+  status_.heartbeat_period_s = static_cast<double>(heartbeat_.every) * o.period_s;
 }
 
 void BenchServer::StartNow(std::unique_ptr<Maneuver> m) { Begin(m.release()); }
@@ -151,6 +151,9 @@ void BenchServer::Begin(Maneuver* m) {
   m->index = maneuvers_run_.load(std::memory_order_relaxed) + 1;
   maneuvers_run_.store(m->index, std::memory_order_relaxed);
   maneuver_ = m;
+  length_steps_ = std::llround(m->duration_s / o_.period_s);
+  state_.Restart();
+  torque_.Restart();
   summary_taken_ = stopped_by_operator_ = false;
   end_reason_ = "";
   link_.RestartManeuver();
@@ -195,8 +198,7 @@ void BenchServer::StepManeuver() {
 
 void BenchServer::CheckManeuverEnd() {
   BenchCore& core = *maneuver_->core;
-  const long long length_steps = std::llround(maneuver_->duration_s / o_.period_s);
-  if (!summary_taken_ && length_steps > 0 && core.state().steps >= length_steps) {
+  if (!summary_taken_ && length_steps_ > 0 && core.state().steps >= length_steps_) {
     TakeSummary("duration reached");
     core.RequestSafeStop();
   }
@@ -246,7 +248,7 @@ void BenchServer::EndManeuver() {
                   : stopped_by_operator_ ? velbench::bench_status_t::STOPPED
                                          : velbench::bench_status_t::FINISHED;
   // The last period's state, whatever the rate: a log or subscriber ends on the machines at zero.
-  if ((m.core->state().steps - 1) % state_every_ != 0) PublishState(*m.core);
+  if ((m.core->state().steps - 1) % state_.every != 0) PublishState(*m.core);
   publisher_.Post(out.summary);
   if (out.faulted && lifecycle() == Lifecycle::kActive) status_.trip_reason.Set(out.trip_reason);
   SetLifecycle(out.faulted || lifecycle() == Lifecycle::kEstop || lifecycle() == Lifecycle::kFault
@@ -255,8 +257,6 @@ void BenchServer::EndManeuver() {
   if (hardware_.state() == bench::HardwareState::kActive) hardware_.Deactivate();
   status_.state = out.run_state;
   status_.message.Set(out.summary.exit_reason.view());
-  status_.maneuver_time_s = m.core->snapshot().t_s;
-  status_.progress = m.duration_s > 0.0 ? std::min(1.0, out.summary.duration_s / m.duration_s) : 0.0;
   PostStatus(m.log_token > 0 ? ManeuverLog::kClose : ManeuverLog::kKeep);
   maneuver_ = nullptr;
   Retire(&m);
@@ -290,16 +290,14 @@ void BenchServer::Publish(std::int64_t step) {
   if (maneuver_ != nullptr && stepped_) {
     const BenchCore& core = *maneuver_->core;
     const std::int64_t k = core.state().steps - 1;  // the maneuver's period just run
-    if (k % state_every_ == 0) PublishState(core);
-    if (k % torque_every_ == 0) link_.SendTorque(core.state().torque_command_nm / ratio_);  // motor shaft
-    status_.maneuver_time_s = core.snapshot().t_s;
-    if (maneuver_->duration_s > 0.0) status_.progress = std::min(1.0, core.snapshot().t_s / maneuver_->duration_s);
+    if (state_.Due(k)) PublishState(core);
+    if (torque_.Due(k)) link_.SendTorque(core.state().torque_command_nm / ratio_);  // motor shaft
   }
-  if (step % stats_every_ == 0 && loop_ != nullptr) {
+  if (stats_.Due(step) && loop_ != nullptr) {
     publisher_.Post(rt::MakeLoopStats(telemetry::Microseconds(now_s_), loop_->Stats(), publisher_.dropped()));
   }
   // A lockstep wait returns once per heartbeat period of wall time: a heartbeat each time.
-  if (status_changed_ || static_cast<std::int8_t>(lifecycle()) != status_.lifecycle || step % heartbeat_every_ == 0 ||
+  if (heartbeat_.Due(step) || status_changed_ || static_cast<std::int8_t>(lifecycle()) != status_.lifecycle ||
       waiting_) {
     PostStatus();
   }
@@ -314,6 +312,11 @@ void BenchServer::PublishState(const BenchCore& core) {
 }
 
 void BenchServer::PostStatus(ManeuverLog log) {
+  if (maneuver_ != nullptr) {
+    const double t = maneuver_->core->snapshot().t_s;
+    status_.maneuver_time_s = t;
+    status_.progress = maneuver_->duration_s > 0.0 ? std::min(1.0, t / maneuver_->duration_s) : 0.0;
+  }
   status_.utime = telemetry::Microseconds(now_s_);
   status_.lifecycle = static_cast<std::int8_t>(lifecycle());
   status_.malformed_frames = link_.malformed();

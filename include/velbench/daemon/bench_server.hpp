@@ -98,8 +98,21 @@ class BenchServer {
   CommandListener* commands_;
   const core::StopFlag* stop_;
   const rt::RtLoop* loop_ = nullptr;
+  /// Due at periods 0, every, 2 every, ... of a count that goes up by one per call (k % every == 0
+  /// without the division in every period).
+  struct Schedule {
+    long long every, next = 0;
+    bool Due(long long k) {
+      if (k < next) return false;
+      next = k + every;
+      return true;
+    }
+    void Restart() { next = 0; }
+  };
+
   double ratio_, machine_limit_nm_;
-  long long state_every_, stats_every_, torque_every_, heartbeat_every_;
+  Schedule state_, stats_, torque_, heartbeat_;  // state messages, loop stats, torque to the car, status
+  long long length_steps_ = 0;                   // the maneuver's length in periods (0: none)
 
   std::atomic<Lifecycle> lifecycle_{Lifecycle::kInactive};
   std::atomic<int> maneuvers_run_{0};
