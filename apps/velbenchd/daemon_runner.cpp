@@ -202,7 +202,7 @@ int RunDaemon(const DaemonRunOptions& o) {
   rt::LcmPublisher publisher(PublisherOptions(o));
   const std::unique_ptr<bench::BenchHardware> hardware = OpenHardware(o, bench);
   const daemon::ManeuverFactory factory(bench, *hardware, c);
-  daemon::CommandListener listener({.url = c.lcm_url, .channel_prefix = c.channel_prefix}, &factory);
+  daemon::CommandListener listener({.url = c.lcm_url, .channel_prefix = c.channel_prefix}, &factory, &publisher);
   daemon::BenchServer server(ServerOptions(o), bench, *hardware, link, publisher, &listener, o.stop);
   if (o.auto_start) {
     daemon::StartRequest first;

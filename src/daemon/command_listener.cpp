@@ -23,9 +23,11 @@ StartRequest ToStartRequest(const velbench::bench_command_t& m) {
 
 }  // namespace
 
-CommandListener::CommandListener(const CommandListenerOptions& options, const ManeuverFactory* factory)
+CommandListener::CommandListener(const CommandListenerOptions& options, const ManeuverFactory* factory,
+                                 rt::LcmPublisher* publisher)
     : o_(options),
       factory_(factory),
+      publisher_(publisher),
       channel_(options.channel_prefix + io::kCommandChannel),
       lcm_(std::make_unique<lcm::LCM>(options.url)) {
   if (!lcm_->good()) throw std::runtime_error("LCM: cannot open '" + options.url + "' for the operator commands");
@@ -77,6 +79,10 @@ void CommandListener::OnMessage(const lcm::ReceiveBuffer* buffer, const std::str
     try {
       std::unique_ptr<Maneuver> prepared = factory_->Prepare(ToStartRequest(m));
       prepared->request_id = m.request_id;
+      if (!prepared->log_path.empty() && publisher_ != nullptr) {
+        prepared->log_token = ++log_tokens_;
+        publisher_->PrepareManeuverLog(prepared->log_token, prepared->log_path);
+      }
       item.maneuver = prepared.release();
     } catch (const std::exception& e) {
       item.invalid = true;

@@ -12,7 +12,7 @@
 // network isolated (docs/deployment.md); ESTOP is always accepted.
 //
 // Usage:
-//   CommandListener listener({.url = c.lcm_url, .channel_prefix = c.channel_prefix}, &factory);
+//   CommandListener listener({.url = c.lcm_url, .channel_prefix = c.channel_prefix}, &factory, &publisher);
 //   listener.Start();
 //   loop thread:  CommandItem item;  while (listener.TryTake(item)) ...;
 //   listener.Stop();   // joins; a START still queued is destroyed here
@@ -26,6 +26,7 @@
 #include "velbench/core/spsc_queue.hpp"
 #include "velbench/daemon/bench_lifecycle.hpp"
 #include "velbench/daemon/maneuver.hpp"
+#include "velbench/rt/lcm_publisher.hpp"
 #include "velbench/telemetry/messages.hpp"
 
 namespace lcm {
@@ -57,8 +58,9 @@ class CommandListener {
   static constexpr std::size_t kQueueCapacity = 64;
 
   /// Opens LCM and subscribes (throws std::runtime_error naming the URL); `factory` prepares
-  /// STARTs (it must outlive the listener). No thread yet.
-  CommandListener(const CommandListenerOptions& options, const ManeuverFactory* factory);
+  /// STARTs, `publisher` (may be null: no maneuver logs) gets the log path of a START that asks
+  /// for one (rt::LcmPublisher::PrepareManeuverLog); both must outlive the listener. No thread yet.
+  CommandListener(const CommandListenerOptions& options, const ManeuverFactory* factory, rt::LcmPublisher* publisher);
   ~CommandListener();
   CommandListener(const CommandListener&) = delete;
   CommandListener& operator=(const CommandListener&) = delete;
@@ -80,6 +82,8 @@ class CommandListener {
 
   CommandListenerOptions o_;
   const ManeuverFactory* factory_;
+  rt::LcmPublisher* publisher_;
+  std::int64_t log_tokens_ = 0;  // the last maneuver log token handed out
   std::string channel_;
   std::unique_ptr<lcm::LCM> lcm_;
   core::SpscQueue<CommandItem, kQueueCapacity> queue_;
