@@ -78,6 +78,7 @@ nlohmann::json SummaryJson(const DriveSimOptions& o, const std::string& bench, d
           {"cycles", s.cycles},
           {"simulated_s", static_cast<double>(s.cycles) * step_s},
           {"connects", s.connects},
+          {"keepalives", s.keepalives},
           {"commands_lost", s.seq_gaps},
           {"malformed", s.malformed},
           {"malformed_by_reason", malformed},
@@ -93,10 +94,10 @@ nlohmann::json SummaryJson(const DriveSimOptions& o, const std::string& bench, d
 void PrintSummary(const DriveSimOptions& o, double step_s, const drive::DriveSimServer& drives, const Served& r) {
   const drive::DriveSimStats& s = drives.stats();
   std::printf(
-      "drive-sim: %lld cycles (%.3f s simulated) in %.2f s wall%s; %lld connects, %lld command frames lost, "
-      "%lld malformed\n",
+      "drive-sim: %lld cycles (%.3f s simulated) in %.2f s wall%s; %lld connects, %lld keepalives, %lld command "
+      "frames lost, %lld malformed\n",
       s.cycles, static_cast<double>(s.cycles) * step_s, r.wall_s, r.interrupted ? ", INTERRUPTED" : "", s.connects,
-      s.seq_gaps, s.malformed);
+      s.keepalives, s.seq_gaps, s.malformed);
   std::printf("  watchdog %.1f ms: %d trip%s", o.watchdog_s * 1e3, s.watchdog_trips, s.watchdog_trips == 1 ? "" : "s");
   for (int i = 0; i < std::min(s.watchdog_trips, drive::DriveSimStats::kTripTimes); ++i) {
     const auto k = static_cast<std::size_t>(i);

@@ -78,6 +78,11 @@ void DriveSimServer::Handle(const CommandFrame& f) {
     return;
   }
   armed_ = true;
+  if ((f.control & kControlKeepAlive) != 0) {  // the controller waits for its inputs: no step
+    ++s_.keepalives;
+    Reply(f.seq, enable);
+    return;
+  }
   ++s_.cycles;
   applied_.axle.machine_moment_nm = {0.0, 0.0};
   for (int side = 0; side < 2; ++side) {

@@ -83,6 +83,7 @@ bool UdpDriveBench::Configure() {
   }
   cycles_ = 0;
   ring_ = {};
+  last_commands_ = {};
   s_.consecutive_missed = 0;
   if (!Exchange(kControlConnect | kControlFaultReset)) {
     return Fail("no drive answered at " + o_.peer + " within " + io::FormatShortest(o_.connect_timeout_s) + " s");
@@ -129,6 +130,7 @@ std::uint32_t UdpDriveBench::Send(std::uint16_t control, const bench::BenchComma
   const std::size_t slot = f.seq % sent_us_.size();
   sent_us_[slot] = f.t_us;
   sent_seq_[slot] = f.seq;
+  sent_keepalive_[slot] = (control & kControlKeepAlive) != 0;
   if (link_->Send(buffer, size)) {
     ++s_.frames_sent;
   } else {
@@ -182,6 +184,10 @@ void UdpDriveBench::Accept(const std::uint8_t* data, long size, bool from_peer) 
   if (sent_seq_[slot] == cs && sent_us_[slot] >= 0) {
     rtt_.Record(MonotonicMicros() - sent_us_[slot]);
     sent_us_[slot] = -1;  // a duplicate is not timed twice
+  }
+  if (sent_seq_[slot] == cs && sent_keepalive_[slot]) {  // the watchdog's answer: no period's reply
+    ++s_.keepalive_replies;
+    return;
   }
   // Older than the reply in use, or answering no frame of ours (sent later than our last).
   if (!SeqAfter(cs, used_seq_) || SeqAfter(cs, next_seq_ - 1)) {
@@ -274,11 +280,20 @@ void UdpDriveBench::Read(bench::BenchMeasurements& out) {
   }
 }
 
+std::uint16_t UdpDriveBench::EnableBit() const { return state_ == bench::HardwareState::kActive ? kControlEnable : 0; }
+
 void UdpDriveBench::Write(const bench::BenchCommands& commands) {
   if (link_ == nullptr || state_ == bench::HardwareState::kUnconfigured) return;
-  const std::uint16_t control = state_ == bench::HardwareState::kActive ? kControlEnable : 0;
-  cycle_seq_[static_cast<std::size_t>(cycles_) % cycle_seq_.size()] = Send(control, commands);
+  last_commands_ = commands;
+  cycle_seq_[static_cast<std::size_t>(cycles_) % cycle_seq_.size()] = Send(EnableBit(), commands);
   ++cycles_;
+}
+
+void UdpDriveBench::KeepAlive() {
+  if (link_ == nullptr || state_ == bench::HardwareState::kUnconfigured) return;
+  ReceiveAll();  // a long wait must not fill the socket's queue
+  Send(kControlKeepAlive | EnableBit(), last_commands_);
+  ++s_.keepalives_sent;
 }
 
 UdpDriveStats UdpDriveBench::stats() const {

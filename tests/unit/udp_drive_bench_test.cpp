@@ -4,7 +4,8 @@
 // the in-process bench, with delay 1 it is that loop with a one-period-old measurement; missed
 // cycles and a drive's fault trip the loop; the simulator's watchdog goes torque-free and latches;
 // a drive that does not answer fails Configure with its address; malformed datagrams are counted;
-// the URL factory. The measured round trip is printed (a figure for docs/drive-protocol.md).
+// KeepAlive between periods feeds the watchdog without stepping the drives and changes no bit of
+// the run; the URL factory. The measured round trip is printed (a figure for docs/drive-protocol.md).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -188,6 +189,10 @@ void PrintRoundTrip(const char* what, const UdpDriveStats& s) {
 
 constexpr long long kPeriods = 2000;
 
+// The KeepAlives a waiting loop sends before period k (0 to 3; none before the last two periods,
+// so that every keepalive reply is in before the last Read).
+int KeepAlivesBefore(long long k) { return k < kPeriods - 2 && k % 97 == 0 ? static_cast<int>(k / 97 % 4) : 0; }
+
 TEST(UdpDriveBench, LockstepDelay0IsBitForBitTheInProcessBench) {
   const Link link(true, 0);
   ServerThread drives(link.drives);
@@ -199,22 +204,31 @@ TEST(UdpDriveBench, LockstepDelay0IsBitForBitTheInProcessBench) {
   sim.Activate();
   loop::BenchLoop over_udp(TestSetup(), udp, {});
   loop::BenchLoop in_process(TestSetup(), sim, {});
+  long long keepalives = 0;
   for (long long k = 0; k < kPeriods; ++k) {
     const LoopReferences r = Refs(k);
+    for (int i = 0; i < KeepAlivesBefore(k); ++i, ++keepalives) udp.KeepAlive();  // the car is behind
     const BenchSnapshot& a = in_process.Step(r);
     const BenchSnapshot& b = over_udp.Step(r);
     ASSERT_EQ(Diff(a, b), "") << "period " << k;
   }
+  ASSERT_GT(keepalives, 20);
   EXPECT_FALSE(over_udp.snapshot().tripped);
   EXPECT_GT(std::abs(over_udp.snapshot().measured.side[0].hub_moment_nm), 1.0);  // the loop did something
   const UdpDriveStats s = udp.stats();
   EXPECT_EQ(s.missed_cycles, 0);
+  EXPECT_EQ(s.stale_cycles, 0);
+  EXPECT_EQ(s.late_replies, 0);
   EXPECT_EQ(s.malformed, 0);
-  EXPECT_EQ(s.frames_sent, kPeriods + 2);       // + the connect frames of Configure and Activate
-  EXPECT_EQ(s.replies_received, kPeriods + 1);  // the last command's reply comes after the last Read
+  // + the connect frames of Configure and Activate; the last command's reply comes after the last Read.
+  EXPECT_EQ(s.frames_sent, kPeriods + 2 + keepalives);
+  EXPECT_EQ(s.keepalives_sent, keepalives);
+  EXPECT_EQ(s.replies_received, kPeriods + 1 + keepalives);
+  EXPECT_EQ(s.keepalive_replies, keepalives);
   PrintRoundTrip("loopback lockstep", s);
   drives.Stop();
   EXPECT_EQ(drives.server().stats().cycles, kPeriods);
+  EXPECT_EQ(drives.server().stats().keepalives, keepalives);
   EXPECT_EQ(drives.server().stats().seq_gaps, 0);
   EXPECT_EQ(drives.server().stats().watchdog_trips, 0);
 }
@@ -238,6 +252,7 @@ TEST(UdpDriveBench, LockstepDelay1IsTheInProcessLoopWithAOnePeriodOldMeasurement
   for (long long k = 0; k < kPeriods; ++k) {
     const LoopReferences r = Refs(k);
     const long long before = testing::ThreadAllocations();
+    for (int i = 0; i < KeepAlivesBefore(k); ++i) udp.KeepAlive();
     const BenchSnapshot& b = over_udp.Step(r);
     if (k >= 10) allocations += testing::ThreadAllocations() - before;
     ASSERT_EQ(Diff(one_late.Step(r), b), "") << "period " << k;
@@ -245,7 +260,8 @@ TEST(UdpDriveBench, LockstepDelay1IsTheInProcessLoopWithAOnePeriodOldMeasurement
   }
   EXPECT_GT(differ, kPeriods / 2) << "one period of extra dead time changes the run";
   EXPECT_EQ(udp.stats().missed_cycles, 0);
-  EXPECT_EQ(allocations, 0) << "BenchLoop::Step over UdpDriveBench (Read, Write)";
+  EXPECT_EQ(allocations, 0) << "BenchLoop::Step over UdpDriveBench (Read, Write) and KeepAlive";
+  EXPECT_GT(udp.stats().keepalive_replies, 20);
   drives.Stop();
   EXPECT_EQ(drives.serve_allocations(), 0) << "DriveSimServer::Serve";
 }
@@ -333,6 +349,52 @@ TEST(UdpDriveBench, LiveModeTakesTheNewestReplyAndFaultsWhenTheDrivesGoSilent) {
   EXPECT_LE(s.rtt_p50_us, s.rtt_p99_us);
   EXPECT_LE(s.rtt_p99_us, s.rtt_max_us);
   PrintRoundTrip("loopback live (reply seen at the next Read)", s);
+}
+
+// A controller alive but waiting (KeepAlive every 10 ms, five watchdog times long) keeps the
+// simulator's watchdog fed without stepping it; silence then trips it, and the next cyclic reply
+// says so.
+TEST(UdpDriveBench, KeepAlivesFeedTheWatchdogWithoutSteppingAndSilenceTripsIt) {
+  constexpr double kWatchdogS = 0.06;
+  const Link link(true, 0, kWatchdogS);
+  const double t0 = MonotonicSeconds();  // the server's start is later
+  ServerThread drives(link.drives);
+  UdpDriveBench udp(link.bench);
+  ASSERT_TRUE(udp.Configure()) << udp.error();
+  ASSERT_TRUE(udp.Activate()) << udp.error();
+  loop::BenchLoop loop(TestSetup(), udp, {});
+  constexpr long long kSteps = 20;
+  for (long long k = 0; k < kSteps; ++k) loop.Step(Refs(k));
+  const BenchSnapshot before = loop.snapshot();
+
+  long long keepalives = 0;
+  double last_keepalive = MonotonicSeconds();
+  for (const double end = last_keepalive + 5.0 * kWatchdogS; MonotonicSeconds() < end; ++keepalives) {
+    udp.KeepAlive();
+    last_keepalive = MonotonicSeconds();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(3.0 * kWatchdogS));  // silence
+
+  loop.Step(Refs(kSteps));  // the measurement of command kSteps - 1, then command kSteps
+  EXPECT_EQ(loop.snapshot().step, before.step + 1);
+  EXPECT_FALSE(loop.snapshot().tripped) << "the watchdog did not trip while the controller was alive";
+  loop.Step(Refs(kSteps + 1));  // the reply to command kSteps: the watchdog's fault
+  EXPECT_EQ(loop.snapshot().trip_reason, bench::TripReason::kDriveFault);
+  EXPECT_EQ(udp.last_status().side[0].status, kStatusFault | kStatusWatchdog);
+  const UdpDriveStats s = udp.stats();
+  EXPECT_EQ(s.keepalives_sent, keepalives);
+  EXPECT_EQ(s.keepalive_replies, keepalives);
+  EXPECT_EQ(s.missed_cycles, 0);
+  EXPECT_EQ(s.stale_cycles, 0);
+  drives.Stop();
+  const DriveSimStats& d = drives.server().stats();
+  EXPECT_EQ(d.cycles, kSteps + 2) << "keepalives do not step the drives";
+  EXPECT_EQ(d.keepalives, keepalives);
+  EXPECT_EQ(d.seq_gaps, 0);
+  ASSERT_EQ(d.watchdog_trips, 1);
+  EXPECT_GT(t0 + d.trip_time_s[0], last_keepalive) << "tripped only in the silence";
+  EXPECT_GE(d.trip_silence_s[0], kWatchdogS);
 }
 
 TEST(UdpDriveBench, NoDriveFailsConfigureNamingTheAddress) {
@@ -459,6 +521,32 @@ TEST_F(DriveSimWatchdog, SilenceGoesTorqueFreeAndLatchesUntilAFaultReset) {
   EXPECT_EQ(st.side[0].status, kStatusReady | kStatusEnabled);
   EXPECT_EQ(drives_.applied().axle.machine_moment_nm[1], 100.0);
   EXPECT_EQ(drives_.stats().seq_gaps, 0);
+}
+
+TEST_F(DriveSimWatchdog, AKeepAliveAnswersThePresentStatusWithoutAStep) {
+  Exchange(kControlConnect | kControlFaultReset, 0.0);
+  Exchange(kControlConnect | kControlEnable, 0.0);
+  StatusFrame cyclic;
+  for (int i = 0; i < 5; ++i) cyclic = Exchange(kControlEnable, 100.0);
+  const StatusFrame kept = Exchange(kControlKeepAlive | kControlEnable, 55.0);
+  EXPECT_EQ(kept.side[0].status, kStatusReady | kStatusEnabled) << "the enable state is kept";
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_EQ(kept.side[s].encoder_speed_rad_s, cyclic.side[s].encoder_speed_rad_s);
+    EXPECT_EQ(kept.side[s].machine_speed_rad_s, cyclic.side[s].machine_speed_rad_s);
+    EXPECT_EQ(kept.side[s].hub_speed_rad_s, cyclic.side[s].hub_speed_rad_s);
+    EXPECT_EQ(kept.side[s].side_shaft_speed_rad_s, cyclic.side[s].side_shaft_speed_rad_s);
+    EXPECT_EQ(kept.side[s].hub_moment_nm, cyclic.side[s].hub_moment_nm);
+    EXPECT_EQ(kept.side[s].machine_moment_nm, cyclic.side[s].machine_moment_nm);
+  }
+  EXPECT_EQ(drives_.stats().cycles, 5);
+  EXPECT_EQ(drives_.stats().keepalives, 1);
+  EXPECT_EQ(drives_.applied().axle.machine_moment_nm[0], 100.0) << "the last cyclic frame's, held";
+  // Without enable the drives go torque-free as with a cyclic frame.
+  EXPECT_EQ(Exchange(kControlKeepAlive, 0.0).side[1].status, kStatusReady);
+  EXPECT_FALSE(drives_.stats().enabled);
+  Exchange(kControlEnable, 100.0);
+  EXPECT_EQ(drives_.stats().seq_gaps, 0) << "a keepalive continues the sequence";
+  EXPECT_EQ(drives_.stats().cycles, 6);
 }
 
 TEST_F(DriveSimWatchdog, AConnectWithoutEnableDoesNotArmIt) {

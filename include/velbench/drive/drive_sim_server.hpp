@@ -19,9 +19,12 @@
 // sensors after the step. So the reply to command n carries the sensors at t_{n+1}: what the
 // in-process bench's Read shows in period n+1, and a controller with delay_cycles = 0 in
 // lockstep sees exactly the in-process bench. A connect frame (kControlConnect, sent by the
-// controller's Configure and Activate) is answered with the present sensors without a step.
+// controller's Configure and Activate) is answered with the present sensors without a step, and
+// so is a keepalive frame (kControlKeepAlive, the controller's KeepAlive in a period in which it
+// waits for its inputs): it latches the status word like a cyclic frame and feeds the watchdog,
+// the simulation's time stands still and the applied commands stay the last cyclic frame's.
 //
-// Watchdog: armed by the first cyclic frame (or a connect frame with enable); when no command
+// Watchdog: armed by the first cyclic or keepalive frame (or a connect frame with enable); when no command
 // frame comes for `watchdog_s` of wall time, the machines go torque-free and the status words
 // say fault + watchdog, latched until a frame with fault reset. A connect frame without enable
 // disarms it (a controller connecting, not yet cycling). The simulation only steps on frames:
@@ -49,11 +52,12 @@ struct DriveSimServerOptions {
 };
 
 struct DriveSimStats {
-  long long frames = 0;     ///< command frames accepted
-  long long cycles = 0;     ///< of those, cyclic (a simulation step each)
-  long long connects = 0;   ///< connect frames
-  long long seq_gaps = 0;   ///< command frames missing between two received (by seq)
-  long long malformed = 0;  ///< datagrams rejected (by reason in `decode`)
+  long long frames = 0;      ///< command frames accepted
+  long long cycles = 0;      ///< of those, cyclic (a simulation step each)
+  long long connects = 0;    ///< connect frames
+  long long keepalives = 0;  ///< keepalive frames (no step; the watchdog fed)
+  long long seq_gaps = 0;    ///< command frames missing between two received (by seq)
+  long long malformed = 0;   ///< datagrams rejected (by reason in `decode`)
   long long send_failures = 0;
   DecodeCounters decode;
   int watchdog_trips = 0;

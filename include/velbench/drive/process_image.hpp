@@ -40,6 +40,11 @@ inline constexpr std::uint16_t kControlFaultReset = 1u << 1;  ///< clears a latc
 /// A connect (handshake) frame: the drive answers with its present status and starts no cycle (a
 /// simulation does not step); Configure and Activate send it, the cyclic frames do not.
 inline constexpr std::uint16_t kControlConnect = 1u << 2;
+/// A keepalive frame (UdpDriveBench::KeepAlive, a period in which the controller waits for its
+/// inputs): feeds the drive's watchdog and latches the enable bit like a cyclic frame, but runs no
+/// cycle (a simulation does not step; a drive holds the previous references) and is answered
+/// with the present status. Its seq continues the cyclic sequence (no gap, no new session).
+inline constexpr std::uint16_t kControlKeepAlive = 1u << 3;
 
 // Status word (status frame), one per drive.
 inline constexpr std::uint16_t kStatusReady = 1u << 0;     ///< powered, no fault: can be enabled

@@ -21,6 +21,15 @@
 // the frames flowing between maneuvers so that the drives' watchdog stays fed): the drives are
 // then disabled, torque-free. In kError Write still sends, with the enable bit off.
 //
+// KeepAlive. A period in which the loop waits for its inputs (velbenchd in lockstep while the
+// car's CAN clock is behind) calls KeepAlive() instead of Read/Write: one keepalive frame
+// (control word: keepalive, the enable bit as Write would send it, the last written references)
+// that feeds the drives' watchdog without stepping them. Its reply (the present status) is
+// counted (keepalive_replies) and otherwise ignored: it is never the reply a Read uses, so a
+// lockstep run with KeepAlives between its periods is the same run, bit for bit; it is no cycle
+// (not missed, not stale, not in delay_cycles' count). The caller sends one at least every half
+// of the drives' watchdog (drive-sim's default 20 ms: every 10 ms or faster) while it waits.
+//
 // Which reply a period uses. Write at period n sends command frame n; Read at period n uses the
 // drive's reply to command n-1-delay_cycles (the reply to the last connect frame while there is
 // no such command yet). delay_cycles = 0 reads the state the drive reached with the previous
@@ -32,7 +41,8 @@
 // since (counted stale as well) or reuses the last measurement.
 //
 // Real-time: Read/Write do not allocate or lock; their only system calls are this backend's own
-// sendto (Write), recvfrom and, in lockstep, ppoll (Read), plus clock_gettime. Configure and
+// sendto (Write, KeepAlive), recvfrom (Read, KeepAlive) and, in lockstep, ppoll (Read), plus
+// clock_gettime. Configure and
 // Activate block up to `connect_timeout_s`. stats() is for the loop thread (or after the run).
 
 #include <array>
@@ -57,14 +67,16 @@ struct UdpDriveOptions {
 };
 
 struct UdpDriveStats {
-  long long frames_sent = 0;       ///< command frames (cyclic and connect)
-  long long send_failures = 0;     ///< frames the kernel did not take
-  long long replies_received = 0;  ///< well-formed status frames
-  long long missed_cycles = 0;     ///< periods without their expected reply
-  long long stale_cycles = 0;      ///< of those, periods that used an older reply received since
-  long long late_replies = 0;      ///< replies older than one already used: dropped
-  long long malformed = 0;         ///< datagrams rejected (by reason in `decode`)
-  int consecutive_missed = 0;      ///< now
+  long long frames_sent = 0;        ///< command frames (cyclic, connect and keepalive)
+  long long keepalives_sent = 0;    ///< of those, keepalive frames (KeepAlive)
+  long long send_failures = 0;      ///< frames the kernel did not take
+  long long replies_received = 0;   ///< well-formed status frames
+  long long keepalive_replies = 0;  ///< of those, answers to keepalive frames (never used by Read)
+  long long missed_cycles = 0;      ///< periods without their expected reply
+  long long stale_cycles = 0;       ///< of those, periods that used an older reply received since
+  long long late_replies = 0;       ///< replies older than one already used: dropped
+  long long malformed = 0;          ///< datagrams rejected (by reason in `decode`)
+  int consecutive_missed = 0;       ///< now
   int max_consecutive_missed = 0;
   DecodeCounters decode;
   long long round_trips = 0;  ///< replies timed (their command's send time still known)
@@ -102,6 +114,8 @@ class UdpDriveBench final : public bench::BenchHardware {
   const std::string& error() const override { return error_; }
   void Read(bench::BenchMeasurements& out) override;
   void Write(const bench::BenchCommands& commands) override;
+  /// A period without Read/Write: one keepalive frame (see above). No allocation.
+  void KeepAlive() override;
 
   UdpDriveStats stats() const;
   const UdpDriveOptions& options() const { return o_; }
@@ -128,6 +142,8 @@ class UdpDriveBench final : public bench::BenchHardware {
   const Reply* Find(std::uint32_t command_seq) const;
   void Use(const Reply& r);
   void CountCycle(bool on_time, bool stale);
+  /// The enable bit of a cyclic or keepalive frame in the present state.
+  std::uint16_t EnableBit() const;
 
   UdpDriveOptions o_;
   std::unique_ptr<UdpLink> link_;
@@ -141,8 +157,10 @@ class UdpDriveBench final : public bench::BenchHardware {
   std::array<std::uint32_t, 8> cycle_seq_{};
   std::array<std::int64_t, 64> sent_us_{};  // by seq % 64
   std::array<std::uint32_t, 64> sent_seq_{};
-  std::array<Reply, kRing> ring_{};  // by command_seq % kRing
-  StatusFrame held_;                 // the reply in use
+  std::array<bool, 64> sent_keepalive_{};  // the frame of that slot was a keepalive
+  bench::BenchCommands last_commands_;     // the last Write's, repeated by KeepAlive
+  std::array<Reply, kRing> ring_{};        // by command_seq % kRing
+  StatusFrame held_;                       // the reply in use
   std::array<std::uint8_t, kMaxFrameBytes> rx_{};
 
   UdpDriveStats s_;
