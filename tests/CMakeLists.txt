@@ -72,6 +72,13 @@ set_tests_properties(replay_report_py PROPERTIES LABELS integration)
 add_test(NAME golden_summaries
          COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/golden_summaries_test.py --cli $<TARGET_FILE:velbench>)
 set_tests_properties(golden_summaries PROPERTIES LABELS integration)
+# Issue 16, the drives in another process: velbenchd, drive-sim and ecu-sim over the UDP drive
+# backend (a WLTC class-1 minute with delay_cycles 0 = the golden and 1; drive-sim killed: FAULT
+# after max_missed + 1 periods; velbenchd killed: drive-sim's watchdog). About 75 s of wall time.
+add_test(NAME drive_hil
+         COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/drive_hil_test.py --cli $<TARGET_FILE:velbench>
+                 --daemon $<TARGET_FILE:velbenchd>)
+set_tests_properties(drive_hil PROPERTIES LABELS integration TIMEOUT 400)
 # The layering of src/ folders (docs/design-notes.md "Layers"): no include outside the table, no cycle.
 add_test(NAME layering COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/layering_test.py
          --root ${PROJECT_SOURCE_DIR})

@@ -87,15 +87,17 @@ def run(cli, args):
     return json.loads(proc.stdout)
 
 
-def hil_config(tmp, name, can_url):
-    """The HIL test's daemon configuration (hil_test.cpp, WriteConfig(.., 100.0)) on our ports."""
+def hil_config(tmp, name, can_url, port=HIL_PORT, bench=None):
+    """The HIL test's daemon configuration (hil_test.cpp, WriteConfig(.., 100.0)) on our ports (LCM on
+    port + 4; drive_hil_test.py passes its own ports and bench files)."""
     path = os.path.join(tmp, name + ".yaml")
     with open(path, "w") as f:
-        f.write(f"bench: {os.path.join(ROOT, 'config', 'bench', 'default.yaml')}\nvehicle: a_class_research_ev\n"
+        bench = bench or os.path.join(ROOT, "config", "bench", "default.yaml")
+        f.write(f"bench: {bench}\nvehicle: a_class_research_ev\n"
                 "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
                 f"can: {{url: '{can_url}', dbc: '{os.path.join(ROOT, 'config', 'can', 'vehicle.dbc')}', "
                 "input_timeout_s: 0.05}\n"
-                f"lcm: {{url: 'udpm://239.255.76.67:{HIL_PORT + 4}?ttl=0', state_rate_hz: 100, stats_rate_hz: 10}}\n")
+                f"lcm: {{url: 'udpm://239.255.76.67:{port + 4}?ttl=0', state_rate_hz: 100, stats_rate_hz: 10}}\n")
     return path
 
 
@@ -117,14 +119,15 @@ def udp_bound(port):
         return True  # no procfs: the caller has waited a moment already
 
 
-def hil_udp_once(cli, daemon, tmp, speed):
-    """One UDP lockstep run; returns (summary, why it cannot count or "")."""
-    port = HIL_PORT
-    cfg = hil_config(tmp, "udp", f"udp:listen=127.0.0.1:{port},peer=127.0.0.1:{port + 1}")
+def hil_udp_once(cli, daemon, tmp, speed, port=HIL_PORT, daemon_args=(), bench=None):
+    """One UDP lockstep run (CAN on port, port + 1; LCM on port + 4; `daemon_args` added to velbenchd's,
+    e.g. --hardware, and `bench` its bench file: drive_hil_test.py); returns (summary, why it cannot
+    count or "")."""
+    cfg = hil_config(tmp, "udp", f"udp:listen=127.0.0.1:{port},peer=127.0.0.1:{port + 1}", port, bench)
     out_path = os.path.join(tmp, "daemon_udp.out")
     with open(out_path, "w") as out:
-        d = subprocess.Popen([daemon, "--config", cfg, "--clock", "sim", "--auto-start", "--json"], cwd=ROOT, stdout=out,
-                             stderr=subprocess.STDOUT)
+        d = subprocess.Popen([daemon, "--config", cfg, "--clock", "sim", "--auto-start", "--json", *daemon_args],
+                             cwd=ROOT, stdout=out, stderr=subprocess.STDOUT)
     try:
         end = time.monotonic() + 20.0
         time.sleep(0.05)
