@@ -4,8 +4,9 @@
 #   core -> io, ode -> bench -> control -> vehicle -> loop -> telemetry, scenario, replay, can, rt, daemon,
 #   narx, fit, roller; drive (bench, io: the drives over UDP).
 
-# --- core: dead times, ZOH, small numerics shared by everything; the version header.
-add_library(velbench_core core/dead_time.cpp core/zoh.cpp)
+# --- core: dead times, ZOH, small numerics shared by everything, the monotonic clock, the duration
+# histogram (rt loop, drive round trip); the version header.
+add_library(velbench_core core/dead_time.cpp core/zoh.cpp core/latency_histogram.cpp)
 target_include_directories(velbench_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # The version, from project(velbench VERSION ...) only: velbench/version.hpp (velbench::kVersion).
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/velbench/version.hpp @ONLY)
@@ -83,9 +84,10 @@ else()
 endif()
 
 # --- io: file formats and the configuration reader (YAML with file:line:key errors), drive
-# cycles, DBC databases, candump logs, maneuver files, the LCM log writer. No domain model.
+# cycles, DBC databases, candump logs, maneuver files, the LCM log writer, the UDP endpoints'
+# shared pieces (HOST:PORT, readable wait: can/ and drive/). No domain model.
 add_library(velbench_io io/config_reader.cpp io/config_path.cpp io/csv_writer.cpp io/text_fields.cpp io/drive_cycle.cpp
-            io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp io/lcm_log_writer.cpp)
+            io/dbc.cpp io/candump_log.cpp io/maneuver_file.cpp io/lcm_log_writer.cpp io/udp_socket.cpp)
 target_link_libraries(velbench_io PUBLIC velbench_core yaml-cpp velbench_lcmtypes PkgConfig::LCM PRIVATE velbench_warnings)
 target_compile_definitions(velbench_io PRIVATE VELBENCH_CONFIG_DIR="${VELBENCH_CONFIG_DIR}")
 
@@ -136,7 +138,7 @@ target_link_libraries(velbench_can PUBLIC velbench_io Threads::Threads PRIVATE v
 
 # --- rt: RtLoop (SCHED_FIFO, absolute deadlines, latency histograms) and the LCM publisher fed
 # through a lock-free queue.
-add_library(velbench_rt rt/latency_histogram.cpp rt/rt_loop.cpp rt/lcm_publisher.cpp)
+add_library(velbench_rt rt/rt_loop.cpp rt/lcm_publisher.cpp)
 target_link_libraries(velbench_rt PUBLIC velbench_telemetry Threads::Threads PRIVATE velbench_warnings)
 
 # --- daemon: what the bench daemon computes every period (virtual vehicle + closed loop), its

@@ -16,6 +16,7 @@
 
 #include "velbench/app/summary_json.hpp"
 #include "velbench/core/exit_codes.hpp"
+#include "velbench/core/monotonic_clock.hpp"
 #include "velbench/drive/drive_sim_server.hpp"
 #include "velbench/drive/process_image.hpp"
 #include "velbench/loop/bench_config.hpp"
@@ -33,7 +34,7 @@ bool Stopped(const DriveSimOptions& o) { return o.stop != nullptr && o.stop->req
 
 // Serves until a stop request or the duration; says on stderr when the watchdog trips or clears.
 Served Serve(const DriveSimOptions& o, drive::DriveSimServer& drives) {
-  const double start = drive::MonotonicSeconds();
+  const double start = core::MonotonicSeconds();
   Served r;
   bool latched = false;
   for (;;) {
@@ -41,7 +42,7 @@ Served Serve(const DriveSimOptions& o, drive::DriveSimServer& drives) {
       r.interrupted = true;
       break;
     }
-    const double elapsed = drive::MonotonicSeconds() - start;
+    const double elapsed = core::MonotonicSeconds() - start;
     if (o.duration_s > 0.0 && elapsed >= o.duration_s) break;
     const double wait = o.duration_s > 0.0 ? std::min(0.05, o.duration_s - elapsed) : 0.05;
     const drive::DriveSimEvent e = drives.Serve(wait);
@@ -52,7 +53,7 @@ Served Serve(const DriveSimOptions& o, drive::DriveSimServer& drives) {
     if (latched && !drives.stats().watchdog_latched) std::fprintf(stderr, "drive-sim: fault reset: watchdog cleared\n");
     latched = drives.stats().watchdog_latched;
   }
-  r.wall_s = drive::MonotonicSeconds() - start;
+  r.wall_s = core::MonotonicSeconds() - start;
   return r;
 }
 

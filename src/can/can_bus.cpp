@@ -3,7 +3,6 @@
 #include "velbench/can/can_bus.hpp"
 
 #include <algorithm>
-#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -36,12 +35,6 @@ std::unique_ptr<CanBus> OpenCanBus(const std::string& url) {
   }
   if (url.empty()) throw CanBusError(url, std::string("empty URL (") + kKnownTransports + ")");
   throw CanBusError(url, "unknown CAN transport '" + std::string(transport) + "' (" + kKnownTransports + ")");
-}
-
-double MonotonicSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 can_frame ToLinuxFrame(const io::CanFrame& frame) {

@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
 // The UDP transport: cannelloni version 2 datagrams between two fixed endpoints (docs/can.md).
-#include <arpa/inet.h>
-#include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -9,12 +7,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <charconv>
 #include <cstring>
 #include <vector>
 
 #include "bus_impl.hpp"
 #include "velbench/core/errno_text.hpp"
+#include "velbench/io/udp_socket.hpp"
 
 namespace velbench::can::detail {
 namespace {
@@ -30,35 +28,11 @@ uint32_t LoadBe32(const uint8_t* p) {
 
 // One endpoint of the URL ("127.0.0.1:5001"), resolved to an IPv4 address.
 sockaddr_in ParseEndpoint(const std::string& url, std::string_view key, std::string_view value) {
-  const auto colon = value.rfind(':');
-  const std::string field = std::string(key) + "=" + std::string(value);
-  if (colon == std::string_view::npos || colon == 0) {
-    throw CanBusError(url, "'" + field + "': expected HOST:PORT" + kUdpSyntax);
+  try {
+    return io::ParseUdpEndpoint(value, key);
+  } catch (const io::UdpEndpointError& e) {
+    throw CanBusError(url, e.what() + std::string(e.syntax() ? kUdpSyntax : ""));
   }
-  const std::string host(value.substr(0, colon));
-  const std::string_view port_text = value.substr(colon + 1);
-  unsigned port = 0;
-  const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
-  if (port_text.empty() || ec != std::errc() || end != port_text.data() + port_text.size() || port < 1 ||
-      port > 65535) {
-    throw CanBusError(url, "'" + field + "': port '" + std::string(port_text) + "' is not a number in 1..65535");
-  }
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  if (::inet_pton(AF_INET, host.c_str(), &addr.sin_addr) == 1) return addr;
-  // A name ("localhost", a bench PC's hostname): resolved once, here, not in the loop.
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* found = nullptr;
-  const int rc = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
-  if (rc != 0 || found == nullptr) {
-    throw CanBusError(url, "'" + field + "': cannot resolve host '" + host + "' (" + ::gai_strerror(rc) + ")");
-  }
-  addr.sin_addr = reinterpret_cast<const sockaddr_in*>(found->ai_addr)->sin_addr;
-  ::freeaddrinfo(found);
-  return addr;
 }
 
 class UdpBus final : public CanBus {

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "velbench/core/monotonic_clock.hpp"
+
 namespace velbench::drive {
 namespace {
 
@@ -15,14 +17,14 @@ DriveSimServer::DriveSimServer(const bench::TwoWheelParams& params, const DriveS
     : o_(options), bench_(params), link_(std::make_unique<UdpLink>(options.listen, options.peer)) {
   bench_.Configure();
   bench_.Activate();  // the simulation always runs; enable and faults are this server's
-  start_s_ = last_frame_s_ = MonotonicSeconds();
+  start_s_ = last_frame_s_ = core::MonotonicSeconds();
 }
 
 DriveSimServer::~DriveSimServer() = default;
 
 DriveSimEvent DriveSimServer::Serve(double timeout_s) {
   DriveSimEvent e;
-  double deadline = MonotonicSeconds() + std::max(timeout_s, 0.0);
+  double deadline = core::MonotonicSeconds() + std::max(timeout_s, 0.0);
   if (armed_ && !s_.watchdog_latched) deadline = std::min(deadline, last_frame_s_ + o_.watchdog_s);
   link_->WaitReadable(deadline);
   bool from_peer = false;
@@ -46,7 +48,7 @@ DriveSimEvent DriveSimServer::Serve(double timeout_s) {
 
 void DriveSimServer::CheckWatchdog(DriveSimEvent& e) {
   if (!armed_ || s_.watchdog_latched) return;
-  const double now = MonotonicSeconds();
+  const double now = core::MonotonicSeconds();
   const double silence = now - last_frame_s_;
   if (silence < o_.watchdog_s) return;
   s_.watchdog_latched = true;
@@ -62,7 +64,7 @@ void DriveSimServer::CheckWatchdog(DriveSimEvent& e) {
 
 void DriveSimServer::Handle(const CommandFrame& f) {
   ++s_.frames;
-  last_frame_s_ = MonotonicSeconds();
+  last_frame_s_ = core::MonotonicSeconds();
   // A connect frame may start a new session (another seq range): no gap counted across it.
   if (have_seq_ && (f.control & kControlConnect) == 0 && SeqAfter(f.seq, last_seq_ + 1))
     s_.seq_gaps += f.seq - last_seq_ - 1;
@@ -102,7 +104,7 @@ void DriveSimServer::Reply(std::uint32_t command_seq, bool enabled) {
   StatusFrame st;
   st.seq = seq_++;
   st.command_seq = command_seq;
-  st.t_us = MonotonicMicros();
+  st.t_us = core::MonotonicMicros();
   for (int side = 0; side < 2; ++side) {
     const auto i = static_cast<std::size_t>(side);
     const bench::SideMeasurement& x = m.side[i];

@@ -3,10 +3,10 @@
 #include "velbench/drive/udp_drive_bench.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 #include <utility>
 
+#include "velbench/core/monotonic_clock.hpp"
 #include "velbench/io/text_fields.hpp"
 
 namespace velbench::drive {
@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kConnectResendS = 0.1;   // a lost connect frame is sent again
 constexpr int kMaxDatagramsPerRead = 64;  // a flooded socket must not hold up the period
+constexpr std::int64_t kNanosPerMicro = 1000;
 
 std::string StatusText(std::uint16_t w) {
   std::string s;
@@ -31,27 +32,8 @@ std::string SidesText(const StatusFrame& f) {
 
 }  // namespace
 
-void RoundTripHistogram::Record(std::int64_t us) {
-  us = std::max<std::int64_t>(us, 0);
-  ++bins_[static_cast<std::size_t>(std::min<std::int64_t>(us, kBins - 1))];
-  ++count_;
-  max_ = std::max(max_, us);
-}
-
-std::int64_t RoundTripHistogram::Percentile(double q) const {
-  if (count_ == 0) return 0;
-  const auto rank = std::clamp<long long>(
-      static_cast<long long>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_))), 1, count_);
-  long long seen = 0;
-  for (int b = 0; b < kBins; ++b) {
-    seen += bins_[static_cast<std::size_t>(b)];
-    if (seen >= rank) return std::min<std::int64_t>(b + 1, max_);
-  }
-  return max_;
-}
-
 UdpDriveBench::UdpDriveBench(const UdpDriveOptions& options)
-    : o_(options), next_seq_(static_cast<std::uint32_t>(MonotonicMicros())) {
+    : o_(options), next_seq_(static_cast<std::uint32_t>(core::MonotonicMicros())) {
   if (o_.delay_cycles != 0 && o_.delay_cycles != 1)
     throw std::invalid_argument("drive link: delay_cycles must be 0 or 1, not " + std::to_string(o_.delay_cycles));
   if (o_.max_missed_cycles < 0)
@@ -120,7 +102,7 @@ void UdpDriveBench::Deactivate() {
 std::uint32_t UdpDriveBench::Send(std::uint16_t control, const bench::BenchCommands& c) {
   CommandFrame f;
   f.seq = next_seq_++;
-  f.t_us = MonotonicMicros();
+  f.t_us = core::MonotonicMicros();
   f.control = control;
   if ((control & kControlEnable) != 0) f.machine_moment_ref_nm = c.axle.machine_moment_nm;
   f.drive_moment_nm = c.axle.drive_moment_nm;
@@ -140,11 +122,11 @@ std::uint32_t UdpDriveBench::Send(std::uint16_t control, const bench::BenchComma
 }
 
 bool UdpDriveBench::Exchange(std::uint16_t control) {
-  const double deadline = MonotonicSeconds() + o_.connect_timeout_s;
+  const double deadline = core::MonotonicSeconds() + o_.connect_timeout_s;
   const std::uint32_t first = next_seq_;
   double resend = 0.0;
   for (;;) {
-    const double now = MonotonicSeconds();
+    const double now = core::MonotonicSeconds();
     if (now >= deadline) return false;
     if (now >= resend) {
       Send(control, {});
@@ -182,7 +164,7 @@ void UdpDriveBench::Accept(const std::uint8_t* data, long size, bool from_peer) 
   const std::uint32_t cs = f.command_seq;
   const std::size_t slot = cs % sent_us_.size();
   if (sent_seq_[slot] == cs && sent_us_[slot] >= 0) {
-    rtt_.Record(MonotonicMicros() - sent_us_[slot]);
+    rtt_.Record((core::MonotonicMicros() - sent_us_[slot]) * kNanosPerMicro);
     sent_us_[slot] = -1;  // a duplicate is not timed twice
   }
   if (sent_seq_[slot] == cs && sent_keepalive_[slot]) {  // the watchdog's answer: no period's reply
@@ -247,7 +229,7 @@ void UdpDriveBench::Read(bench::BenchMeasurements& out) {
     const std::uint32_t target = TargetSeq();
     bool on_time = !SeqAfter(target, used_seq_);  // the reply in use is the expected one (or newer)
     if (!on_time && o_.lockstep && state_ != bench::HardwareState::kError) {  // a dead link: no waiting
-      const double deadline = MonotonicSeconds() + o_.lockstep_timeout_s;
+      const double deadline = core::MonotonicSeconds() + o_.lockstep_timeout_s;
       const Reply* r = nullptr;
       while ((r = Find(target)) == nullptr && link_->WaitReadable(deadline)) ReceiveAll();
       if (r != nullptr) {
@@ -299,9 +281,9 @@ void UdpDriveBench::KeepAlive() {
 UdpDriveStats UdpDriveBench::stats() const {
   UdpDriveStats s = s_;
   s.round_trips = rtt_.count();
-  s.rtt_p50_us = rtt_.Percentile(0.5);
-  s.rtt_p99_us = rtt_.Percentile(0.99);
-  s.rtt_max_us = rtt_.max();
+  s.rtt_p50_us = rtt_.Percentile(0.5) / kNanosPerMicro;  // whole microseconds: exact
+  s.rtt_p99_us = rtt_.Percentile(0.99) / kNanosPerMicro;
+  s.rtt_max_us = rtt_.max() / kNanosPerMicro;
   return s;
 }
 

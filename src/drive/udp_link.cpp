@@ -2,47 +2,22 @@
 // The drive link's UDP socket (udp_link.hpp).
 #include "velbench/drive/udp_link.hpp"
 
-#include <arpa/inet.h>
-#include <netdb.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <charconv>
-#include <ctime>
 
 #include "velbench/core/errno_text.hpp"
+#include "velbench/io/udp_socket.hpp"
 
 namespace velbench::drive {
 
 sockaddr_in ParseEndpoint(const std::string& text, const std::string& what) {
-  const std::string field = "'" + what + "=" + text + "'";
-  const auto colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0) throw DriveLinkError(field + ": expected HOST:PORT");
-  const std::string host = text.substr(0, colon);
-  const std::string port_text = text.substr(colon + 1);
-  unsigned port = 0;
-  const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
-  if (port_text.empty() || ec != std::errc() || end != port_text.data() + port_text.size() || port < 1 ||
-      port > 65535) {
-    throw DriveLinkError(field + ": port '" + port_text + "' is not a number in 1..65535");
+  try {
+    return io::ParseUdpEndpoint(text, what);
+  } catch (const io::UdpEndpointError& e) {
+    throw DriveLinkError(e.what());
   }
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (::inet_pton(AF_INET, host.c_str(), &addr.sin_addr) == 1) return addr;
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* found = nullptr;
-  const int rc = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
-  if (rc != 0 || found == nullptr) {
-    throw DriveLinkError(field + ": cannot resolve host '" + host + "' (" + ::gai_strerror(rc) + ")");
-  }
-  addr.sin_addr = reinterpret_cast<const sockaddr_in*>(found->ai_addr)->sin_addr;
-  ::freeaddrinfo(found);
-  return addr;
 }
 
 UdpLink::UdpLink(const std::string& listen, const std::string& peer) : listen_text_(listen), peer_text_(peer) {
@@ -85,29 +60,8 @@ long UdpLink::Receive(std::uint8_t* buffer, std::size_t capacity, bool& from_pee
 }
 
 bool UdpLink::WaitReadable(double deadline_s) {
-  for (;;) {
-    const double left = deadline_s - MonotonicSeconds();
-    if (left <= 0.0) return false;
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(left);
-    ts.tv_nsec = static_cast<long>((left - static_cast<double>(ts.tv_sec)) * 1e9);
-    pollfd p{fd_, POLLIN, 0};
-    const int r = ::ppoll(&p, 1, &ts, nullptr);
-    if (r > 0) return true;
-    if (r < 0 && errno != EINTR) return false;  // a broken socket: the caller sees no reply (missed cycles)
-  }
-}
-
-double MonotonicSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-std::int64_t MonotonicMicros() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+  // A broken socket (kFailed): the caller sees no reply (missed cycles), never an exception.
+  return io::WaitReadable(fd_, deadline_s) == io::Readable::kYes;
 }
 
 }  // namespace velbench::drive

@@ -6,7 +6,6 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <fcntl.h>
-#include <ctime>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,27 +17,12 @@
 
 #include "velbench/core/flush_denormals.hpp"
 #include "velbench/core/errno_text.hpp"
+#include "velbench/core/monotonic_clock.hpp"
 
 namespace velbench::rt {
 namespace {
 
-constexpr std::int64_t kNsPerS = 1'000'000'000;
 constexpr std::size_t kPrefaultStackBytes = 256 * 1024;
-
-std::int64_t NowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t{ts.tv_sec} * kNsPerS + ts.tv_nsec;
-}
-
-void SleepUntilNs(std::int64_t deadline_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns / kNsPerS);
-  ts.tv_nsec = static_cast<long>(deadline_ns % kNsPerS);
-  // Absolute deadline: a signal interrupting the sleep just sleeps again to the same instant.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 // "EPERM: Operation not permitted" (strerrorname_np is glibc >= 2.32).
 // Touches a stack region once, so the loop's deepest calls do not take page faults later (with
@@ -213,9 +197,9 @@ ExitReason RtLoop::RunSimulated() {
     StepInfo info;
     info.step = k;
     info.t_s = static_cast<double>(k) * options_.period_s;
-    const std::int64_t start = NowNs();
+    const std::int64_t start = core::MonotonicNanos();
     const bool go_on = step_(info);
-    compute_.Record(NowNs() - start);
+    compute_.Record(core::MonotonicNanos() - start);
     wakeup_.Record(0);
     ++counters_.steps;
     counters_.last_step = k;
@@ -230,7 +214,7 @@ ExitReason RtLoop::RunSimulated() {
 ExitReason RtLoop::RunRealTime() {
   const std::int64_t period = period_ns_;
   // First deadline one period after set-up: step 0 is an ordinary timed step.
-  const std::int64_t t0 = NowNs() + period;
+  const std::int64_t t0 = core::MonotonicNanos() + period;
   std::int64_t k = 0;
   bool late = false;  // entering step k without sleeping (catch-up)
   bool overrun = false;
@@ -240,8 +224,8 @@ ExitReason RtLoop::RunRealTime() {
     if (stop_.load(std::memory_order_relaxed)) return ExitReason::kStopRequested;
     if (options_.max_steps > 0 && k >= options_.max_steps) return ExitReason::kMaxSteps;
     const std::int64_t deadline = t0 + k * period;
-    if (!late) SleepUntilNs(deadline);
-    const std::int64_t start = NowNs();
+    if (!late) core::SleepUntilNanos(deadline);
+    const std::int64_t start = core::MonotonicNanos();
     if (!late) wakeup_.Record(start - deadline);
 
     StepInfo info;
@@ -252,7 +236,7 @@ ExitReason RtLoop::RunRealTime() {
     info.overrun = overrun;
     info.skipped = skipped;
     const bool go_on = step_(info);
-    const std::int64_t end = NowNs();
+    const std::int64_t end = core::MonotonicNanos();
     compute_.Record(end - start);
     ++counters_.steps;
     counters_.last_step = k;

@@ -24,6 +24,7 @@
 
 // Counting operator new (tests/unit/counting_new.hpp): Read/Write and Serve must not allocate.
 #include "counting_new.hpp"
+#include "velbench/core/monotonic_clock.hpp"
 #include "velbench/bench/simulated_bench.hpp"
 #include "velbench/drive/drive_sim_server.hpp"
 #include "velbench/drive/hardware_url.hpp"
@@ -357,7 +358,7 @@ TEST(UdpDriveBench, LiveModeTakesTheNewestReplyAndFaultsWhenTheDrivesGoSilent) {
 TEST(UdpDriveBench, KeepAlivesFeedTheWatchdogWithoutSteppingAndSilenceTripsIt) {
   constexpr double kWatchdogS = 0.06;
   const Link link(true, 0, kWatchdogS);
-  const double t0 = MonotonicSeconds();  // the server's start is later
+  const double t0 = core::MonotonicSeconds();  // the server's start is later
   ServerThread drives(link.drives);
   UdpDriveBench udp(link.bench);
   ASSERT_TRUE(udp.Configure()) << udp.error();
@@ -368,10 +369,10 @@ TEST(UdpDriveBench, KeepAlivesFeedTheWatchdogWithoutSteppingAndSilenceTripsIt) {
   const BenchSnapshot before = loop.snapshot();
 
   long long keepalives = 0;
-  double last_keepalive = MonotonicSeconds();
-  for (const double end = last_keepalive + 5.0 * kWatchdogS; MonotonicSeconds() < end; ++keepalives) {
+  double last_keepalive = core::MonotonicSeconds();
+  for (const double end = last_keepalive + 5.0 * kWatchdogS; core::MonotonicSeconds() < end; ++keepalives) {
     udp.KeepAlive();
-    last_keepalive = MonotonicSeconds();
+    last_keepalive = core::MonotonicSeconds();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::this_thread::sleep_for(std::chrono::duration<double>(3.0 * kWatchdogS));  // silence
@@ -477,7 +478,7 @@ class DriveSimWatchdog : public ::testing::Test {
     EXPECT_EQ(drives_.Serve(0.5).frames, 1);
     std::uint8_t rx[kMaxFrameBytes];
     StatusFrame st;
-    EXPECT_TRUE(controller_.WaitReadable(MonotonicSeconds() + 0.5));
+    EXPECT_TRUE(controller_.WaitReadable(core::MonotonicSeconds() + 0.5));
     bool from_peer = false;
     const long n = controller_.Receive(rx, sizeof rx, from_peer);
     EXPECT_TRUE(from_peer);
@@ -502,8 +503,8 @@ TEST_F(DriveSimWatchdog, SilenceGoesTorqueFreeAndLatchesUntilAFaultReset) {
   EXPECT_EQ(drives_.stats().cycles, 5);
 
   DriveSimEvent e;
-  const double t0 = MonotonicSeconds();
-  while (!e.watchdog_tripped && MonotonicSeconds() - t0 < 2.0) e = drives_.Serve(0.5);
+  const double t0 = core::MonotonicSeconds();
+  while (!e.watchdog_tripped && core::MonotonicSeconds() - t0 < 2.0) e = drives_.Serve(0.5);
   ASSERT_TRUE(e.watchdog_tripped);
   EXPECT_GE(e.silence_s, 0.02);
   EXPECT_LT(e.silence_s, 0.2);  // woken at its deadline, not at the 0.5 s timeout

@@ -37,6 +37,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "velbench/core/monotonic_clock.hpp"
 #include "velbench/io/can_frame.hpp"
 
 namespace velbench::can {
@@ -89,12 +90,13 @@ std::unique_ptr<CanBus> OpenCanBus(const std::string& url);
 /// reason, as OpenCanBus("socketcan:...") would report it. Says nothing about a given interface.
 bool SocketCanAvailable(std::string* why = nullptr);
 
-/// CLOCK_MONOTONIC in seconds: the clock of TimedFrame::time_s on live buses.
-double MonotonicSeconds();
-/// Sleeps until CLOCK_MONOTONIC reaches `until_s` (absolute, as MonotonicSeconds() counts; a
-/// time already past returns at once; a signal does not cut it short). The pacing of every
-/// sender on the wall clock: the log bus, `velbench ecu-sim`.
-void SleepUntil(double until_s);
+/// CLOCK_MONOTONIC in seconds (core/monotonic_clock.hpp): the clock of TimedFrame::time_s on
+/// live buses.
+using core::MonotonicSeconds;
+/// Sleeps until CLOCK_MONOTONIC reaches `until_s` (core/monotonic_clock.hpp: absolute, as
+/// MonotonicSeconds() counts; a time already past returns at once; a signal does not cut it
+/// short). The pacing of every sender on the wall clock: the log bus, `velbench ecu-sim`.
+using core::SleepUntil;
 
 /// io::CanFrame -> can_frame. Throws std::invalid_argument for a frame that classic CAN cannot
 /// carry (len > 8, id beyond 11/29 bits).

@@ -51,6 +51,7 @@
 #include <string>
 
 #include "velbench/bench/bench_hardware.hpp"
+#include "velbench/core/latency_histogram.hpp"
 #include "velbench/drive/process_image.hpp"
 #include "velbench/drive/udp_link.hpp"
 
@@ -80,25 +81,10 @@ struct UdpDriveStats {
   int max_consecutive_missed = 0;
   DecodeCounters decode;
   long long round_trips = 0;  ///< replies timed (their command's send time still known)
-  /// Command sent -> its reply received by this process, microseconds (1 us bins; live, the reply
-  /// is seen at the next Read). p50/p99 are bin upper edges capped at the exact max.
+  /// Command sent -> its reply received by this process, microseconds (core::LatencyHistogram,
+  /// 1 us bins up to 10 ms; live, the reply is seen at the next Read). p50/p99 are bin upper
+  /// edges capped at the exact max (a rank among the values above 10 ms: the max).
   std::int64_t rtt_p50_us = 0, rtt_p99_us = 0, rtt_max_us = 0;
-};
-
-/// Round-trip times in 1 us bins up to 10 ms (above: the top bin), fixed size: Record does not
-/// allocate. Percentile(q): upper edge of the bin of the ceil(q n)-th value, capped at max().
-class RoundTripHistogram {
- public:
-  static constexpr int kBins = 10000;
-  void Record(std::int64_t us);
-  std::int64_t Percentile(double q) const;
-  std::int64_t max() const { return max_; }
-  long long count() const { return count_; }
-
- private:
-  std::array<std::uint32_t, kBins> bins_{};
-  long long count_ = 0;
-  std::int64_t max_ = 0;
 };
 
 class UdpDriveBench final : public bench::BenchHardware {
@@ -164,7 +150,7 @@ class UdpDriveBench final : public bench::BenchHardware {
   std::array<std::uint8_t, kMaxFrameBytes> rx_{};
 
   UdpDriveStats s_;
-  RoundTripHistogram rtt_;
+  core::LatencyHistogram rtt_;  // ns, recorded in whole microseconds
 };
 
 }  // namespace velbench::drive

@@ -10,7 +10,7 @@
 //   link.Send(buf, n);                                   // false: the datagram was dropped
 //   bool from_peer;
 //   long size = link.Receive(rx, sizeof rx, from_peer);  // -1: nothing there (never waits)
-//   if (link.WaitReadable(MonotonicSeconds() + 0.001)) ...
+//   if (link.WaitReadable(core::MonotonicSeconds() + 0.001)) ...
 //
 // Like the CAN bus over UDP (docs/can.md), the socket is not connect()ed (a peer that is not up
 // yet must not turn into ECONNREFUSED on receive), not SO_REUSEADDR (a second endpoint on the
@@ -32,8 +32,9 @@ class DriveLinkError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// "HOST:PORT" (an IPv4 address or a name, resolved now; port 1..65535) -> address. `what` names
-/// the field in the error ("listen", "peer"). Throws DriveLinkError.
+/// "HOST:PORT" (an IPv4 address or a name, resolved now; port 1..65535) -> address
+/// (io::ParseUdpEndpoint). `what` names the field in the error ("listen", "peer"). Throws
+/// DriveLinkError.
 sockaddr_in ParseEndpoint(const std::string& text, const std::string& what);
 
 class UdpLink {
@@ -60,9 +61,5 @@ class UdpLink {
   sockaddr_in peer_{};
   std::string listen_text_, peer_text_;
 };
-
-/// CLOCK_MONOTONIC in seconds and in microseconds (the process image's time stamps).
-double MonotonicSeconds();
-std::int64_t MonotonicMicros();
 
 }  // namespace velbench::drive

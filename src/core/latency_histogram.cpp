@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/rt/latency_histogram.hpp"
+// The fixed-size duration histogram (latency_histogram.hpp).
+#include "velbench/core/latency_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace velbench::rt {
+namespace velbench::core {
 namespace {
 
 // 1-based rank of the q-quantile among n values: ceil(q*n), at least 1. The small tolerance keeps
@@ -84,4 +85,4 @@ void LatencyHistogram::Reset() {
   overflow_ = count_ = min_ = max_ = sum_ = 0;
 }
 
-}  // namespace velbench::rt
+}  // namespace velbench::core
