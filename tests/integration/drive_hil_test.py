@@ -131,12 +131,14 @@ def figures(s):
             "distance m": s["distance_m"]}
 
 
-def check_link(name, s, drives_json):
+def check_link(name, s, drives_json, delay_cycles):
     d = s["drives"]
     assert d["missed_cycles"] == 0 and d["stale_cycles"] == 0 and d["malformed"] == 0, (name, d)
-    # Every frame arrived and was answered (the reply to the last one may not have been read yet).
-    assert d["error"] == "" and d["frames_sent"] - d["replies_received"] in (0, 1), (name, d)
-    assert drives_json["frames"] == d["frames_sent"] and drives_json["malformed"] == 0, (name, drives_json)
+    # Every frame arrived and was answered; the replies to the last 1 + delay_cycles frames may not have
+    # been read when the run ended (a period's Read waits for the reply it uses, not for later ones).
+    assert d["error"] == "" and 0 <= d["frames_sent"] - d["replies_received"] <= 1 + delay_cycles, (name, d)
+    assert drives_json["frames"] == d["frames_sent"] and drives_json["send_failures"] == 0, (name, drives_json)
+    assert drives_json["malformed"] == 0, (name, drives_json)
     assert drives_json["commands_lost"] == 0 and drives_json["watchdog_trips"] == 0, (name, drives_json)
     assert drives_json["cycles"] == s["steps"], (name, drives_json["cycles"], s["steps"])
 
@@ -153,13 +155,13 @@ def test_tracking(cli, daemon, tmp):
     for key in figures(want):
         print(f"{key:24}" + "".join(f"{figures(s)[key]:26.12g}" for _, s in runs))
     print(f"{'drives round trip us':24}{'':26}" + "".join(
-        f"{'p50 %d, p99 %d, max %d' % tuple(s['drives']['round_trip_us'][q] for q in ('p50', 'p99', 'max')):>26}"
+        f"{'p50 %d, p99 %d, max %d' % tuple(s['drives']['round_trip_us'][q] for q in ('p50', 'p99', 'max')):>26} "
         for s in (d0, d1)))
     margins = analyze_one_period(cli)
     diffs = differing(want, d0)
     assert not diffs, f"delay_cycles=0 differs from the in-process golden: {diffs[:10]}"
-    check_link("delay_cycles=0", d0, sim0)
-    check_link("delay_cycles=1", d1, sim1)
+    check_link("delay_cycles=0", d0, sim0, 0)
+    check_link("delay_cycles=1", d1, sim1, 1)
     # One cycle of transport changes neither the car nor its references: the same steps, CAN traffic,
     # torque commands, distance and end; only the bench's loop (tracking, energy) differs.
     changed = {k for k, _, _ in differing(want, d1)}
