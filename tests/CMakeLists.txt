@@ -109,6 +109,17 @@ target_compile_definitions(hil_test PRIVATE
 add_dependencies(hil_test velbench velbenchd)
 gtest_discover_tests(hil_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
+# velbenchd as a server (issue 16): maneuvers back to back, E-stop/RESET, rejected and malformed
+# commands, the status heartbeat around a trip; the daemon and ecu-sim as processes in lockstep.
+add_executable(daemon_lifecycle_test integration/daemon_lifecycle_test.cpp)
+target_link_libraries(daemon_lifecycle_test PRIVATE velbench_daemon velbench_lcmtypes GTest::gtest_main velbench_warnings Threads::Threads)
+target_compile_definitions(daemon_lifecycle_test PRIVATE
+  VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCHD="$<TARGET_FILE:velbenchd>")
+add_dependencies(daemon_lifecycle_test velbench velbenchd)
+gtest_discover_tests(daemon_lifecycle_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
 
 # CAN transports (issue 6): UDP/cannelloni, log replay, SocketCAN (skipped without kernel
 # support), the receiver thread and the signal mailbox; Python peers check config/can/vehicle.dbc

@@ -4,176 +4,36 @@
 // test-unique ports; the test subscribes over LCM like the automation system would. Lockstep
 // simulated time wherever timing is asserted; every test is bounded in time and kills what it
 // started.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <csignal>
 #include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <atomic>
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
-#include <mutex>
-#include <sstream>
-#include <string>
-#include <thread>
-#include <vector>
 
-#include "velbench/bench_state_t.hpp"
-#include "velbench/bench_status_t.hpp"
-#include "velbench/can_inputs_t.hpp"
+#include "hil_support.hpp"
 #include "velbench/controller_status_t.hpp"
 #include "velbench/energy_state_t.hpp"
-#include "velbench/run_summary_t.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using velbench::testing::Child;
+using velbench::testing::HilPorts;
+using velbench::testing::Source;
+using velbench::testing::Telemetry;
+using velbench::testing::Temp;
 
-std::string Temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("velbench_hil_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-std::string Source(const std::string& relative) { return std::string(VELBENCH_SOURCE_DIR) + "/" + relative; }
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Ports unique to this test process (ctest runs tests in parallel): CAN pair and LCM.
+// Ports unique to this test process (ctest runs tests in parallel): 20000-40004.
 int PortBase() { return 20000 + static_cast<int>(::getpid() % 4000) * 5; }
-std::string LcmUrl() { return "udpm://239.255.76.67:" + std::to_string(PortBase() + 4) + "?ttl=0"; }
-std::string DaemonBus() {
-  return "udp:listen=127.0.0.1:" + std::to_string(PortBase()) + ",peer=127.0.0.1:" + std::to_string(PortBase() + 1);
+const HilPorts& Ports() {
+  static const HilPorts ports{PortBase()};
+  return ports;
 }
-std::string EcuBus() {
-  return "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 1) + ",peer=127.0.0.1:" + std::to_string(PortBase());
-}
+std::string LcmUrl() { return Ports().LcmUrl(); }
+std::string EcuBus() { return Ports().EcuBus(); }
 
-// A child process with its output in a file; killed (SIGKILL) and reaped if still running when
-// the test ends, however it ends.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& out) : out_(out) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> args;
-      args.reserve(argv.size() + 1);
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !done_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::filesystem::remove(out_);
-  }
-  /// Exit status, or -1 if it did not end within `timeout_s` (then it is killed).
-  int Wait(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        done_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return -1;
-  }
-  void Signal(int sig) const { kill(pid_, sig); }
-  std::string output() const { return Slurp(out_); }
-
- private:
-  pid_t pid_ = -1;
-  bool done_ = false;
-  std::string out_;
-};
-
-// Subscribes to the daemon's channels on its own thread.
-class Telemetry {
- public:
-  explicit Telemetry(const std::string& url) : lcm_(url) {
-    // LCM queues 30 messages per subscription by default and drops the rest silently.
-    for (lcm::Subscription* sub : {lcm_.subscribe("VELBENCH_STATE", &Telemetry::OnState, this),
-                                   lcm_.subscribe("VELBENCH_CAN_INPUTS", &Telemetry::OnInputs, this),
-                                   lcm_.subscribe("VELBENCH_STATUS", &Telemetry::OnStatus, this),
-                                   lcm_.subscribe("VELBENCH_SUMMARY", &Telemetry::OnSummary, this)}) {
-      if (sub != nullptr) sub->setQueueCapacity(1 << 20);
-    }
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_.handleTimeout(20);
-    });
-  }
-  ~Telemetry() {
-    stop_ = true;
-    thread_.join();
-  }
-  bool good() const { return lcm_.good(); }
-  bool WaitFor(const std::function<bool()>& cond, double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      {
-        std::lock_guard<std::mutex> lock(m_);
-        if (cond()) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
-  std::mutex m_;
-  std::vector<velbench::bench_state_t> states;
-  std::vector<velbench::can_inputs_t> inputs;
-  std::vector<velbench::bench_status_t> statuses;
-  std::vector<velbench::run_summary_t> summaries;
-
- private:
-  void OnState(const lcm::ReceiveBuffer*, const std::string&, const velbench::bench_state_t* m) {
-    std::lock_guard<std::mutex> lock(m_);
-    states.push_back(*m);
-  }
-  void OnInputs(const lcm::ReceiveBuffer*, const std::string&, const velbench::can_inputs_t* m) {
-    std::lock_guard<std::mutex> lock(m_);
-    inputs.push_back(*m);
-  }
-  void OnStatus(const lcm::ReceiveBuffer*, const std::string&, const velbench::bench_status_t* m) {
-    std::lock_guard<std::mutex> lock(m_);
-    statuses.push_back(*m);
-  }
-  void OnSummary(const lcm::ReceiveBuffer*, const std::string&, const velbench::run_summary_t* m) {
-    std::lock_guard<std::mutex> lock(m_);
-    summaries.push_back(*m);
-  }
-  lcm::LCM lcm_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
-// A daemon configuration for the tests: the shipped one with this test's ports and rates.
-std::string WriteConfig(const std::string& name, double state_rate_hz, const std::string& can_url = DaemonBus(),
+std::string WriteConfig(const std::string& name, double state_rate_hz, const std::string& can_url = Ports().DaemonBus(),
                         const std::string& dbc = Source("config/can/vehicle.dbc")) {
-  std::string path = Temp(name + ".yaml");
-  // Paths in a daemon configuration resolve against its own folder (here /tmp): absolute ones.
-  std::ofstream(path) << "bench: " << Source("config/bench/default.yaml") << "\nvehicle: a_class_research_ev\n"
-                      << "realtime: {priority: 0, cpu: -1, lock_memory: false}\n"
-                      << "can: {url: '" << can_url << "', dbc: '" << dbc << "', input_timeout_s: 0.05}\n"
-                      << "lcm: {url: '" << LcmUrl() << "', state_rate_hz: " << state_rate_hz
-                      << ", stats_rate_hz: 10}\n";
-  return path;
+  return velbench::testing::WriteDaemonConfig(name, LcmUrl(), state_rate_hz, can_url, dbc);
 }
 
 // velbenchd in batch use: one maneuver from its start, then exit (--auto-start; without it the
@@ -190,7 +50,7 @@ bool Running(Telemetry& tm) {
 
 // A WLTC class-1 minute played by ecu-sim in lockstep: the bench tracks the car.
 TEST(Hil, TrackingDuringAManeuverInLockstep) {
-  Telemetry tm(LcmUrl());
+  Telemetry tm(Ports().RecorderUrl());
   ASSERT_TRUE(tm.good());
   const std::string cfg = WriteConfig("track", 100.0);
   Child daemon(Daemon(cfg, {"--clock", "sim", "--json"}), Temp("track_daemon.out"));
@@ -227,7 +87,7 @@ TEST(Hil, TrackingDuringAManeuverInLockstep) {
 // CAN silence: ecu-sim stops the pedal/torque frames at 5 s but keeps the clock. The watchdog
 // trips within the 50 ms timeout plus one period after the last frame (lockstep).
 TEST(Hil, WatchdogTripsOnCanSilence) {
-  Telemetry tm(LcmUrl());
+  Telemetry tm(Ports().RecorderUrl());
   const std::string cfg = WriteConfig("watchdog", 1000.0);
   Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("wd_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
@@ -263,7 +123,7 @@ TEST(Hil, WatchdogTripsOnCanSilence) {
 // SIGTERM on the real clock (no car on the bus: the watchdog is not armed): controlled ramp-down,
 // summary, exit 0.
 TEST(Hil, CleanShutdownOnSigterm) {
-  Telemetry tm(LcmUrl());
+  Telemetry tm(Ports().RecorderUrl());
   const std::string cfg = WriteConfig("shutdown", 100.0);
   Child daemon(Daemon(cfg, {}), Temp("stop_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
@@ -296,7 +156,7 @@ TEST(Hil, StartupErrorsAreClear) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(bind(busy, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
   const std::vector<Case> cases = {
-      {"dbc", WriteConfig("e_dbc", 100.0, DaemonBus(), bad_dbc), {}, bad_dbc + ":4:"},
+      {"dbc", WriteConfig("e_dbc", 100.0, Ports().DaemonBus(), bad_dbc), {}, bad_dbc + ":4:"},
       {"transport", WriteConfig("e_url", 100.0, "carrier-pigeon:coop1"), {}, "unknown CAN transport"},
       {"port",
        WriteConfig("e_port", 100.0, "udp:listen=127.0.0.1:" + std::to_string(PortBase() + 2) + ",peer=127.0.0.1:9"),
@@ -319,7 +179,7 @@ TEST(Hil, PythonCanLogReplaysThroughTheDaemon) {
   const int rc = std::system(cmd.c_str());  // NOLINT(concurrency-mt-unsafe): the test thread alone
   if (WIFEXITED(rc) && WEXITSTATUS(rc) == 77) GTEST_SKIP() << "python-can not installed";
   ASSERT_EQ(rc, 0);
-  Telemetry tm(LcmUrl());
+  Telemetry tm(Ports().RecorderUrl());
   const std::string cfg = WriteConfig("log", 100.0, "log:" + log + "?fast");
   Child daemon(Daemon(cfg, {"--clock", "sim", "--json"}), Temp("log_daemon.out"));
   ASSERT_EQ(daemon.Wait(60.0), 0) << daemon.output();
@@ -341,7 +201,7 @@ TEST(Hil, LcmLoggerRecordsTheDaemonChannels) {
   // lcm-logger 1.3.1 takes only the long form of the URL option (its -l is missing from getopt).
   Child logger({"/usr/bin/lcm-logger", "-f", "--lcm-url=" + LcmUrl(), lcm_log}, Temp("logger.out"));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  Telemetry tm(LcmUrl());
+  Telemetry tm(Ports().RecorderUrl());
   const std::string cfg = WriteConfig("logger", 100.0);
   Child daemon(Daemon(cfg, {"--clock", "sim"}), Temp("logger_daemon.out"));
   ASSERT_TRUE(Running(tm)) << daemon.output();
