@@ -158,6 +158,8 @@ nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const bench::BenchHardw
   return {{"url", o.config.hardware_url},
           {"frames_sent", d.frames_sent},
           {"replies_received", d.replies_received},
+          {"keepalives_sent", d.keepalives_sent},
+          {"keepalive_replies", d.keepalive_replies},
           {"missed_cycles", d.missed_cycles},
           {"stale_cycles", d.stale_cycles},
           {"max_consecutive_missed", d.max_consecutive_missed},

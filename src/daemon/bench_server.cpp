@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <thread>
 
 #include "velbench/bench_status_t.hpp"
+#include "velbench/core/friction_brake.hpp"
 #include "velbench/telemetry/snapshot_messages.hpp"
 
 namespace velbench::daemon {
@@ -33,7 +35,8 @@ BenchServer::BenchServer(const BenchServerOptions& o, const DaemonBench& bench, 
       state_{Every(o.state_rate_hz, o.period_s)},
       stats_{Every(o.stats_rate_hz, o.period_s)},
       torque_{Every(o.torque_command_rate_hz, o.period_s)},
-      heartbeat_{Every(o.heartbeat_rate_hz, o.period_s)} {
+      heartbeat_{Every(o.heartbeat_rate_hz, o.period_s)},
+      waits_{Every(o.heartbeat_rate_hz, kLockstepWait_s)} {
   status_.lifecycle = static_cast<std::int8_t>(Lifecycle::kInactive);
   status_.state = velbench::bench_status_t::IDLE;
   status_.heartbeat_period_s = static_cast<double>(heartbeat_.every) * o.period_s;
@@ -79,6 +82,15 @@ void BenchServer::Apply(const CommandItem& item) {
   }
   CommandVerdict v = Admit(lifecycle(), item.command);
   // The hardware must take part: enable the drives for a START, reconnect a faulted backend on RESET.
+  // A maneuver starts from a bench at rest: its virtual vehicle starts at standstill.
+  if (v.accepted && item.command == OperatorCommand::kStart && !AtRest()) {
+    const auto rad_s = [this](int i) {
+      return static_cast<int>(std::lround(std::clamp(idle_measurements_.side[i].hub_speed_rad_s, -9999.0, 9999.0)));
+    };
+    std::snprintf(reason_.data(), reason_.size(), "START while the wheels turn (%d, %d rad/s): wait for standstill",
+                  rad_s(0), rad_s(1));
+    v = {false, reason_.data()};
+  }
   if (v.accepted && item.command == OperatorCommand::kStart && hardware_.state() != bench::HardwareState::kActive &&
       !hardware_.Activate()) {
     v = {false, "START: the hardware cannot be activated (RESET, or see the daemon's output)"};
@@ -146,6 +158,13 @@ void BenchServer::OnSignal() {
 
 // --- Maneuvers --------------------------------------------------------------------------------
 
+bool BenchServer::AtRest() const {
+  for (const bench::SideMeasurement& side : idle_measurements_.side) {
+    if (!(std::abs(side.hub_speed_rad_s) <= kRestSpeed_rad_s)) return false;
+  }
+  return true;
+}
+
 void BenchServer::Begin(Maneuver* m) {
   m->accepted = true;
   m->index = maneuvers_run_.load(std::memory_order_relaxed) + 1;
@@ -157,6 +176,7 @@ void BenchServer::Begin(Maneuver* m) {
   summary_taken_ = stopped_by_operator_ = false;
   end_reason_ = "";
   link_.RestartManeuver();
+  can_at_start_ = {link_.frames(), link_.malformed(), link_.out_of_range(), link_.torque_commands_sent()};
   if (hardware_.state() == bench::HardwareState::kInactive) hardware_.Activate();
   SetLifecycle(Lifecycle::kActive);
   status_.state = velbench::bench_status_t::RUNNING;
@@ -178,7 +198,7 @@ void BenchServer::StepManeuver() {
   const bool operator_ramp = core.emergency_stopped() || stopped_by_operator_;
   const double max_wait_s = !o_.sim_clock   ? std::numeric_limits<double>::infinity()
                             : operator_ramp ? 0.0
-                                            : status_.heartbeat_period_s;
+                                            : kLockstepWait_s;
   const CarCanLink::InputState in = link_.Receive(t_m, max_wait_s);
   stepped_ = false;
   waiting_ = in == CarCanLink::InputState::kWaiting && !operator_ramp;
@@ -227,10 +247,11 @@ void BenchServer::TakeSummary(const char* end_reason) {
   sum.drive_moment_rmse_nm = core.MomentRmse();
   sum.latency = rt::ToLatencies(out.loop);
   sum.lcm_dropped = publisher_.dropped();
-  out.can_frames = link_.frames();
-  out.can_malformed = link_.malformed();
-  out.can_out_of_range = link_.out_of_range();
-  out.torque_commands_sent = link_.torque_commands_sent();
+  // This maneuver's CAN traffic (the link counts since the daemon started).
+  out.can_frames = link_.frames() - can_at_start_[0];
+  out.can_malformed = link_.malformed() - can_at_start_[1];
+  out.can_out_of_range = link_.out_of_range() - can_at_start_[2];
+  out.torque_commands_sent = link_.torque_commands_sent() - can_at_start_[3];
   out.distance_m = core.state().distance_m;
   out.soc = s.soc;
   out.tripped = s.tripped;
@@ -275,7 +296,13 @@ void BenchServer::IdlePeriod() {
   stepped_ = waiting_ = false;
   link_.Idle(now_s_);
   hardware_.Read(idle_measurements_);
-  hardware_.Write({});  // torque-free: no machine moment, no drive or brake moment
+  // Torque-free: no machine moment, no drive moment. The car holds its brakes between maneuvers,
+  // as its driver does (a simulated bench applies them; real drives ignore the field).
+  const bench::SideMeasurement* s = idle_measurements_.side.data();
+  const double w_side = 0.5 * (s[0].side_shaft_speed_rad_s + s[1].side_shaft_speed_rad_s);
+  bench::BenchCommands idle;
+  idle.brake_moment_nm = kHoldingBrake_nm * core::FrictionBrakeDirection(w_side);
+  hardware_.Write(idle);
   if (lifecycle() == Lifecycle::kEstop) {
     SetLifecycle(Lifecycle::kFault);
     status_changed_ = true;
@@ -298,7 +325,7 @@ void BenchServer::Publish(std::int64_t step) {
   }
   // A lockstep wait returns once per heartbeat period of wall time: a heartbeat each time.
   if (heartbeat_.Due(step) || status_changed_ || static_cast<std::int8_t>(lifecycle()) != status_.lifecycle ||
-      waiting_) {
+      (waiting_ && waits_.Due(waits_count_++))) {
     PostStatus();
   }
 }

@@ -17,8 +17,9 @@
 // in the period that decided it. Loop thread only (Step), except TakeEnded (main thread).
 // No allocation, lock or system call in Step beyond the hardware backend's and the CAN link's
 // (with --clock sim and no maneuver, Step sleeps one period: simulated time has no sender then;
-// with a maneuver, a period waits for the sender's time at most one heartbeat period and is
-// repeated, so that commands are taken and the heartbeat goes on while the car is not there).
+// with a maneuver, a period waits for the sender's time at most kLockstepWait_s and is repeated,
+// so that commands are taken, the heartbeat goes on and the drives get KeepAlive while the car is
+// not there).
 //
 // Usage:
 //   BenchServer server(options, bench, hardware, link, publisher, &listener, &stop_flag);
@@ -26,6 +27,7 @@
 //   RtLoop loop(o, [&](const rt::StepInfo& i) { return server.Step(i); });
 //   main thread: while (auto m = server.TakeEnded()) PrintSummary(*m);
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -55,6 +57,13 @@ struct BenchServerOptions {
 class BenchServer {
  public:
   static constexpr std::size_t kEndedCapacity = 64;
+  /// START is refused while a hub turns faster (a maneuver's virtual vehicle starts at rest).
+  static constexpr double kRestSpeed_rad_s = 0.5;
+  /// Between maneuvers the car holds its friction brakes with this moment (axle sum, N*m).
+  static constexpr double kHoldingBrake_nm = 1000.0;
+  /// --clock sim: a maneuver period waits for the car at most this long (wall) before it is
+  /// repeated: half of drive-sim's default 20 ms watchdog, so KeepAlive comes in time.
+  static constexpr double kLockstepWait_s = 0.01;
 
   /// The hardware configured and active (torque-free until a maneuver writes commands).
   BenchServer(const BenchServerOptions& options, const DaemonBench& bench, bench::BenchHardware& hardware,
@@ -90,6 +99,7 @@ class BenchServer {
   void Retire(Maneuver* m);
   void SetLifecycle(Lifecycle s) { lifecycle_.store(s, std::memory_order_relaxed); }
   bool ShuttingDown() const;
+  bool AtRest() const;  // both hubs below kRestSpeed_rad_s at the last idle period
 
   BenchServerOptions o_;
   bench::BenchHardware& hardware_;
@@ -112,7 +122,9 @@ class BenchServer {
 
   double ratio_, machine_limit_nm_;
   Schedule state_, stats_, torque_, heartbeat_;  // state messages, loop stats, torque to the car, status
-  long long length_steps_ = 0;                   // the maneuver's length in periods (0: none)
+  Schedule waits_;                               // a status every so many lockstep waits
+  long long waits_count_ = 0;
+  long long length_steps_ = 0;  // the maneuver's length in periods (0: none)
 
   std::atomic<Lifecycle> lifecycle_{Lifecycle::kInactive};
   std::atomic<int> maneuvers_run_{0};
@@ -126,6 +138,9 @@ class BenchServer {
   bool status_changed_ = true;
   long long accepted_ = 0, rejected_ = 0, malformed_ = 0;
   bench::BenchMeasurements idle_measurements_;
+  std::array<long long, 4> can_at_start_{};
+  std::array<char, 64> reason_{};  // a formatted ack reason (no allocation)  // link frames, malformed, out of range,
+                                   // torque sent at START
   core::SpscQueue<Maneuver*, kEndedCapacity> ended_;
 };
 
