@@ -5,10 +5,18 @@
 # the sequence numbers; then cyclictest with the same period, loop count, priority and CPU in the
 # same session. Prints both latency summaries and the p99 ratio. Run from the source tree after
 # the release build:  bench/daemon_latency.sh [SECONDS=60] [PRIORITY=80] [CPU=1]
+# Issue 16: HARDWARE=udp runs the bench on the loading-machine drives in another process instead
+# of in-process: `velbench drive-sim` (on the other CPUs, as a drive gateway on the bench network)
+# behind velbenchd --hardware udp:...; DELAY_CYCLES (default 1, the fieldbus cycle) and MAX_MISSED
+# (default 5) go into the URL, WATCHDOG_S (default 0.02) to drive-sim. The summary adds the drives'
+# link (frames, missed and stale cycles, round trip) and drive-sim's counts (cycles, lost frames,
+# watchdog trips). On a host that is not isolated, the link's missed cycles can be counted instead
+# of faulting the run:  HARDWARE=udp MAX_MISSED=1000000 WATCHDOG_S=0.5 bench/daemon_latency.sh 30
 set -euo pipefail
 S=${1:-60}; PRIO=${2:-80}; CPU=${3:-1}
+HARDWARE=${HARDWARE:-sim}; DELAY_CYCLES=${DELAY_CYCLES:-1}; MAX_MISSED=${MAX_MISSED:-5}; WATCHDOG_S=${WATCHDOG_S:-0.02}
 B=build/release
-PORT=$((30000 + RANDOM % 20000))
+PORT=$((30000 + RANDOM % 20000))  # CAN PORT+1, PORT+2; drives PORT+3, PORT+4
 URL="udpm://239.255.76.67:$PORT?ttl=0"
 TMP=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$TMP"' EXIT
 cat > "$TMP/daemon.yaml" <<YAML
@@ -19,18 +27,31 @@ lcm: {url: '$URL', state_rate_hz: 1000, stats_rate_hz: 10}
 YAML
 # The car and the subscriber run on the other CPUs, as they would on other hosts.
 OTHER=$(python3 -c "import os; print(','.join(str(c) for c in sorted(os.sched_getaffinity(0)) if c != $CPU) or '0')")
+HW_ARGS=()
+case "$HARDWARE" in
+  sim) ;;
+  udp)
+    taskset -c "$OTHER" $B/velbench drive-sim --listen "127.0.0.1:$((PORT+4))" --peer "127.0.0.1:$((PORT+3))" \
+      --watchdog "$WATCHDOG_S" --json > "$TMP/drives.json" 2> "$TMP/drives.err" &
+    DRIVES=$!
+    HW_ARGS=(--hardware "udp:listen=127.0.0.1:$((PORT+3)),peer=127.0.0.1:$((PORT+4)),delay_cycles=$DELAY_CYCLES,max_missed=$MAX_MISSED")
+    ;;
+  *) echo "HARDWARE=$HARDWARE: sim or udp" >&2; exit 2 ;;
+esac
 PYTHONPATH=$B/lcmtypes/python taskset -c "$OTHER" python3 scripts/lcm_subscriber_example.py --url "$URL" --until-summary \
   --print-hz 0.2 --duration $((S + 30)) > "$TMP/sub.txt" 2>&1 &
 SUB=$!
 sleep 1
-$B/velbenchd --config "$TMP/daemon.yaml" --duration "$S" --json > "$TMP/daemon.json" 2> "$TMP/daemon.err" &
+$B/velbenchd --config "$TMP/daemon.yaml" --duration "$S" --json "${HW_ARGS[@]}" > "$TMP/daemon.json" 2> "$TMP/daemon.err" &
 DAEMON=$!
 sleep 0.5
 taskset -c "$OTHER" $B/velbench ecu-sim --cycle wltc_class3b --duration "$((S + 5))" --quiet \
   --bus "udp:listen=127.0.0.1:$((PORT+2)),peer=127.0.0.1:$((PORT+1))" &
-wait $DAEMON
+ECU=$!
+wait $DAEMON || { echo "velbenchd: exit $?" >&2; cat "$TMP/daemon.err" >&2; }
+if [ "$HARDWARE" = udp ]; then kill -TERM $DRIVES; wait $DRIVES || true; fi  # before its watchdog sees the end
 wait $SUB || true
-kill %3 2>/dev/null || true
+kill $ECU 2>/dev/null || true
 LOOPS=$(python3 -c "print(int($S * 10000))")
 cyclictest -m -q -i 100 -l "$LOOPS" -p "$PRIO" -t 1 -a "$CPU" -h 10000 > "$TMP/cyclictest.txt" 2>&1 || true
 python3 - "$TMP" <<'PY'
@@ -57,4 +78,13 @@ print(f"  CAN frames {d['can']['frames']}, LCM published {d['lcm']['published']}
 print(f"cyclictest {total} samples: p50 {pct(0.5)}  p99 {pct(0.99)}  p99.9 {pct(0.999)}  {mx.strip()}")
 print(f"ratio p99 daemon / cyclictest: {w['p99'] / pct(0.99):.2f}")
 print("subscriber: " + " | ".join(l.strip() for l in open(f"{tmp}/sub.txt") if "gaps" in l or "VELBENCH_STATE" in l))
+if "drives" in d:
+    dr, rt = d["drives"], d["drives"]["round_trip_us"]
+    print(f"drives     {dr['url']}: {dr['frames_sent']} frames, {dr['replies_received']} replies, "
+          f"{dr['missed_cycles']} missed ({dr['stale_cycles']} stale, at most {dr['max_consecutive_missed']} in a row), "
+          f"{dr['malformed']} malformed, state {dr['state']} {dr['error']}")
+    print(f"  round trip us p50 {rt['p50']}  p99 {rt['p99']}  max {rt['max']} (live: seen at the next Read)")
+    s = json.load(open(f"{tmp}/drives.json"))
+    print(f"drive-sim  {s['cycles']} cycles, {s['commands_lost']} command frames lost, {s['malformed']} malformed, "
+          f"{s['watchdog_trips']} watchdog trips ({s['watchdog_s'] * 1e3:g} ms): {s['trips']}")
 PY
