@@ -21,7 +21,7 @@ three processes on loopback through the UDP drive backend (docs/drive-protocol.m
   daemon-kill velbenchd killed (SIGKILL) on the real clock: drive-sim's watchdog line on stderr within
              [watchdog, watchdog + margin] of silence, seen that soon after the kill; its --json counts
              the trip and the machines are torque-free.
-Ports 50100-52999 from the pid (golden: 61000+, hil_test 20000-40004, daemon_latency.sh 30000-50002).
+Ports 50100-52999 from the pid (golden: 61000+, hil_test 20000-40004, daemon_latency.sh 30000-50004).
 
     python3 tests/integration/drive_hil_test.py --cli build/release/velbench [--only tracking]
 """

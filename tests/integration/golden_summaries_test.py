@@ -63,7 +63,7 @@ HIL_ECU = ["ecu-sim", "--cycle", "wltc_class1", "--duration", "60", "--clock", "
 HIL_SPEED = 10.0  # ecu-sim --speed: 6 s of wall time; the figures do not depend on it (lockstep)
 HIL_DROPPED = {"compute_us", "wakeup_us", "lcm", "warnings"}
 HIL_RUNS = ["hil_lockstep_udp_wltc1", "hil_lockstep_log_wltc1"]
-# Ports of our own: hil_test.cpp takes 20000-40004, bench/daemon_latency.sh 30000-50002, and the
+# Ports of our own: hil_test.cpp takes 20000-40004, bench/daemon_latency.sh 30000-50004, and the
 # kernel hands out 32768-60999 as ephemeral ports.
 HIL_PORT = 61000 + (os.getpid() % 900) * 5
 
