@@ -46,9 +46,9 @@ MIN_CAN_FRAMES = 15000  # what ecu-sim sends a minute of WLTC class 1 (the golde
 SPEED_RMSE_MAX_RAD_S, MOMENT_RMSE_MAX_NM = 0.05, 1.25
 # One period of dead time moves a figure by less than this fraction (both the transport's and T_m's).
 ONE_PERIOD_REL_MAX = 1e-3
-# drive-sim's watchdog is on wall time, and a lockstep daemon waiting for ecu-sim on a loaded machine
-# can pause for seconds (the KeepAlive frames of such a wait are another change): the lockstep runs
-# keep it out of the way; daemon-kill tests it.
+# drive-sim's watchdog is on wall time: a lockstep daemon waiting for ecu-sim sends KeepAlives, but on
+# a loaded machine a process can be descheduled for longer than drive-sim's 20 ms (seen: a 1.5 s
+# round trip): the lockstep runs keep the watchdog out of the way; daemon-kill tests it.
 TRACKING_WATCHDOG_S = 5.0
 WATCHDOG_MARGIN_MS = 30.0  # drive-sim's watchdog line: silence within [watchdog, watchdog + this]
 
