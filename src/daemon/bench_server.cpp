@@ -42,11 +42,17 @@ BenchServer::BenchServer(const BenchServerOptions& o, const DaemonBench& bench, 
   status_.heartbeat_period_s = static_cast<double>(heartbeat_.every) * o.period_s;
 }
 
-void BenchServer::StartNow(std::unique_ptr<Maneuver> m) { Begin(m.release()); }
+void BenchServer::StartNow(std::unique_ptr<Maneuver> m) { pending_start_ = m.release(); }
 
 bool BenchServer::Step(const rt::StepInfo& info) {
   step_ = info.step;
   now_s_ = info.t_s;
+  // StartNow's maneuver begins on the loop thread: the drives are enabled right before their first
+  // cyclic period (not before the loop's set-up, e.g. mlockall, which would starve their watchdog).
+  if (pending_start_ != nullptr) {
+    Begin(pending_start_);
+    pending_start_ = nullptr;
+  }
   TakeCommands();
   if (stop_ != nullptr && stop_->requested() && !signal_handled_) OnSignal();
   if (maneuver_ != nullptr) {

@@ -69,7 +69,8 @@ class BenchServer {
   BenchServer(const BenchServerOptions& options, const DaemonBench& bench, bench::BenchHardware& hardware,
               CarCanLink& link, rt::LcmPublisher& publisher, CommandListener* commands, const core::StopFlag* stop);
 
-  /// Before the loop runs: `m` is ACTIVE from the first period (batch runs, --auto-start).
+  /// Before the loop runs: `m` is ACTIVE from the first period (batch runs, --auto-start); it
+  /// begins (and the hardware is activated) in that period, on the loop thread.
   void StartNow(std::unique_ptr<Maneuver> m);
   /// One period; false when the daemon shuts down (SHUTDOWN, a signal, a batch run's end).
   bool Step(const rt::StepInfo& info);
@@ -128,7 +129,8 @@ class BenchServer {
 
   std::atomic<Lifecycle> lifecycle_{Lifecycle::kInactive};
   std::atomic<int> maneuvers_run_{0};
-  Maneuver* maneuver_ = nullptr;  // the running one (ACTIVE, or ramping down into FAULT/INACTIVE)
+  Maneuver* pending_start_ = nullptr;  // StartNow's, until the first period
+  Maneuver* maneuver_ = nullptr;       // the running one (ACTIVE, or ramping down into FAULT/INACTIVE)
   std::int64_t step_ = 0;
   bool stepped_ = false, waiting_ = false;  // this period: the maneuver ran / waits for its sender
   double now_s_ = 0.0;
