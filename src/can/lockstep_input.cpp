@@ -32,6 +32,9 @@ int LockstepInput::Discard() {
 }
 
 bool LockstepInput::ReceiveUntil(double t_s, double max_wait_s) {
+  // Most periods of a tick find the sender ahead: no clock read then (a clock_gettime each period
+  // was a tenth of the daemon's per-period work).
+  if (sender_time_s_ >= t_s || ended_) return true;
   const auto start = std::chrono::steady_clock::now();
   if (!waiting_) last_frame_wall_ = start;  // the idle timeout counts from the first wait
   waiting_ = true;

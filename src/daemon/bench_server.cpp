@@ -75,8 +75,8 @@ bool BenchServer::ShuttingDown() const { return shutdown_ && maneuver_ == nullpt
 
 void BenchServer::TakeCommands() {
   if (commands_ == nullptr) return;
-  CommandItem item;
-  while (commands_->TryTake(item)) Apply(item);
+  // A member, not a local: a CommandItem is 100 bytes of zeroed fields, every period otherwise.
+  while (commands_->TryTake(taken_)) Apply(taken_);
 }
 
 void BenchServer::Apply(const CommandItem& item) {

@@ -140,6 +140,7 @@ class BenchServer {
   bool status_changed_ = true;
   long long accepted_ = 0, rejected_ = 0, malformed_ = 0;
   bench::BenchMeasurements idle_measurements_;
+  CommandItem taken_;  // the command being applied
   std::array<long long, 4> can_at_start_{};
   std::array<char, 64> reason_{};  // a formatted ack reason (no allocation)  // link frames, malformed, out of range,
                                    // torque sent at START
