@@ -227,8 +227,8 @@ int RunDaemon(const DaemonRunOptions& o) {
   loop.Start();
   for (const std::string& w : loop.warnings()) std::fprintf(stderr, "velbenchd: warning: %s\n", w.c_str());
   bool faulted = false;
-  while (loop.running()) {
-    if (!o.auto_start) faulted = PrintEnded(o, server, publisher, loop.warnings(), nullptr) || faulted;
+  while (!o.auto_start && loop.running()) {  // a server: each maneuver's summary as it ends
+    faulted = PrintEnded(o, server, publisher, loop.warnings(), nullptr) || faulted;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   loop.Join();

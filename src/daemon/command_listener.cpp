@@ -48,7 +48,7 @@ void CommandListener::Stop() {
 }
 
 void CommandListener::ThreadMain() {
-  while (!stop_.load(std::memory_order_relaxed)) lcm_->handleTimeout(50);
+  while (!stop_.load(std::memory_order_relaxed)) lcm_->handleTimeout(10);  // Stop() waits at most this
 }
 
 void CommandListener::OnMessage(const lcm::ReceiveBuffer* buffer, const std::string&) {
