@@ -64,8 +64,9 @@ TEST(Version, DaemonSummaryAndLcmRunSummaryCarryIt) {
                         << "can: {url: 'log:" << can_log << "?fast', dbc: '" << VELBENCH_SOURCE_DIR
                         << "/config/can/vehicle.dbc', input_timeout_s: 0.05}\n"
                         << "lcm: {url: 'memq://', state_rate_hz: 100, stats_rate_hz: 10}\n";
-  const velbench::testing::CliResult r = RunShell(std::string(VELBENCHD) + " --config " + config +
-                                                  " --clock sim --auto-start --json --lcm-log " + lcm_log + " 2>/dev/null");
+  const velbench::testing::CliResult r =
+      RunShell(std::string(VELBENCHD) + " --config " + config + " --clock sim --auto-start --json --lcm-log " +
+               lcm_log + " 2>/dev/null");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(nlohmann::json::parse(r.out).at("version"), kProjectVersion);
 
