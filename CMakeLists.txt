@@ -10,7 +10,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
-option(VELBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# Sanitizers: OFF, ON (= address,undefined) or a -fsanitize= list such as "thread" (presets fuzz, tsan).
+set(VELBENCH_SANITIZE "OFF" CACHE STRING "OFF, ON (address,undefined) or a -fsanitize= list, e.g. thread")
+# libFuzzer coverage instrumentation of the project code and the fuzz targets (clang; preset fuzz).
+option(VELBENCH_FUZZ "Instrument for libFuzzer and build the fuzz targets with the fuzzing engine" OFF)
 option(VELBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 # --- Dependencies (Debian bookworm packages, see scripts/setup.sh) ---------
@@ -26,9 +29,20 @@ find_package(Threads REQUIRED)
 add_library(velbench_warnings INTERFACE)
 target_compile_options(velbench_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
-if(VELBENCH_SANITIZE)
-  target_compile_options(velbench_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(velbench_warnings INTERFACE -fsanitize=address,undefined)
+if(VELBENCH_SANITIZE STREQUAL "ON")
+  set(VELBENCH_SANITIZERS address,undefined)
+elseif(VELBENCH_SANITIZE AND NOT VELBENCH_SANITIZE STREQUAL "OFF")
+  set(VELBENCH_SANITIZERS ${VELBENCH_SANITIZE})
+endif()
+if(VELBENCH_SANITIZERS)
+  target_compile_options(velbench_warnings INTERFACE -fsanitize=${VELBENCH_SANITIZERS} -fno-omit-frame-pointer)
+  if(VELBENCH_SANITIZERS MATCHES "undefined")
+    target_compile_options(velbench_warnings INTERFACE -fno-sanitize-recover=undefined)
+  endif()
+  target_link_options(velbench_warnings INTERFACE -fsanitize=${VELBENCH_SANITIZERS})
+endif()
+if(VELBENCH_FUZZ)
+  target_compile_options(velbench_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 set(VELBENCH_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config" CACHE PATH "Default configuration directory")

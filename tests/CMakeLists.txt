@@ -269,3 +269,6 @@ add_test(NAME install_deb COMMAND ${_install_py} deb --build ${PROJECT_BINARY_DI
 set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP velbench_installed)
 set_tests_properties(install_tree install_consumer PROPERTIES FIXTURES_REQUIRED velbench_installed)
 set_tests_properties(install_prefix install_tree install_consumer install_deb PROPERTIES LABELS install TIMEOUT 120)
+
+# Fuzz targets and their corpus replays (issue 17, tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
