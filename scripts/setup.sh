@@ -12,6 +12,7 @@ APT_PACKAGES=(
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   can-utils rt-tests python3 python3-pip
   clang-format-14 clang-tidy-14
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev libomp-14-dev
 )
 PY_MODULES=(control lcm can cantools matplotlib numpy scipy)   # import names
 PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy)
