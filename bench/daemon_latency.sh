@@ -19,22 +19,15 @@ B=build/release
 PORT=$((30000 + RANDOM % 20000))  # CAN PORT+1, PORT+2; drives PORT+3, PORT+4
 URL="udpm://239.255.76.67:$PORT?ttl=0"
 TMP=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$TMP"' EXIT
-cat > "$TMP/daemon.yaml" <<YAML
-bench: $PWD/config/bench/default.yaml
-realtime: {priority: $PRIO, cpu: $CPU, lock_memory: true}
-can: {url: 'udp:listen=127.0.0.1:$((PORT+1)),peer=127.0.0.1:$((PORT+2))'}
-lcm: {url: '$URL', state_rate_hz: 1000, stats_rate_hz: 10}
-YAML
-# The car and the subscriber run on the other CPUs, as they would on other hosts.
-OTHER=$(python3 -c "import os; print(','.join(str(c) for c in sorted(os.sched_getaffinity(0)) if c != $CPU) or '0')")
+source "$(dirname "$0")/daemon_procs.sh"  # daemon_config, other_cpus, the drives, the car's bus
+daemon_config "$TMP/daemon.yaml" "$PORT" "$PRIO" "$CPU" "$URL"
+OTHER=$(other_cpus "$CPU")
 HW_ARGS=()
 case "$HARDWARE" in
   sim) ;;
   udp)
-    taskset -c "$OTHER" $B/velbench drive-sim --listen "127.0.0.1:$((PORT+4))" --peer "127.0.0.1:$((PORT+3))" \
-      --watchdog "$WATCHDOG_S" --json > "$TMP/drives.json" 2> "$TMP/drives.err" &
-    DRIVES=$!
-    HW_ARGS=(--hardware "udp:listen=127.0.0.1:$((PORT+3)),peer=127.0.0.1:$((PORT+4)),delay_cycles=$DELAY_CYCLES,max_missed=$MAX_MISSED")
+    start_drive_sim "$PORT" "$OTHER" "$WATCHDOG_S" "$TMP/drives.json" "$TMP/drives.err"
+    HW_ARGS=(--hardware "$(drive_hardware_url "$PORT" "$DELAY_CYCLES" "$MAX_MISSED")")
     ;;
   *) echo "HARDWARE=$HARDWARE: sim or udp" >&2; exit 2 ;;
 esac
@@ -46,7 +39,7 @@ $B/velbenchd --config "$TMP/daemon.yaml" --duration "$S" --json "${HW_ARGS[@]}" 
 DAEMON=$!
 sleep 0.5
 taskset -c "$OTHER" $B/velbench ecu-sim --cycle wltc_class3b --duration "$((S + 5))" --quiet \
-  --bus "udp:listen=127.0.0.1:$((PORT+2)),peer=127.0.0.1:$((PORT+1))" &
+  --bus "$(car_bus_url "$PORT")" &
 ECU=$!
 wait $DAEMON || { echo "velbenchd: exit $?" >&2; cat "$TMP/daemon.err" >&2; }
 if [ "$HARDWARE" = udp ]; then kill -TERM $DRIVES; wait $DRIVES || true; fi  # before its watchdog sees the end
