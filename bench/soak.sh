@@ -28,11 +28,14 @@ MANEUVER=${MANEUVER:-wltc_class1}; MANEUVER_S=${MANEUVER_S:-80}; STOP_EVERY=${ST
 DELAY_CYCLES=${DELAY_CYCLES:-1}; MAX_MISSED=${MAX_MISSED:-1000}; WATCHDOG_S=${WATCHDOG_S:-0.5}
 WARMUP_S=${WARMUP_S:-60}; RSS_GROWTH_KIB=${RSS_GROWTH_KIB:-1024}
 CONTROLLERS=("LQI*" PI LQ LQI)
-B=build/release
 BASE=$((9000 + RANDOM % 100 * 5))
 URL="udpm://239.255.76.67:$BASE?ttl=0"
 DIR=${SOAK_DIR:-$(mktemp -d /tmp/velbench-soak.XXXXXX)}; mkdir -p "$DIR"
 source "$(dirname "$0")/daemon_procs.sh"
+# The programs as they are now: a build during the soak (other work on the tree) must not change the
+# velbench that each maneuver's ecu-sim and `velbench bench` run. The configuration is the tree's.
+B=$DIR/bin; mkdir -p "$B"; cp build/release/velbenchd build/release/velbench "$B/"
+export VELBENCH_CONFIG_DIR=$PWD/config
 
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; }
@@ -53,11 +56,11 @@ PIDS+=("$DRIVES")
 $B/velbenchd --config "$DIR/daemon.yaml" --json --hardware "$(drive_hardware_url "$BASE" "$DELAY_CYCLES" "$MAX_MISSED")" \
   > "$DIR/daemon.json" 2> "$DIR/daemon.err" &
 DAEMON=$!; PIDS+=("$DAEMON")
-PYTHONPATH=$B/lcmtypes/python taskset -c "$OTHER" python3 "$(dirname "$0")/soak_monitor.py" \
+PYTHONPATH=build/release/lcmtypes/python taskset -c "$OTHER" python3 "$(dirname "$0")/soak_monitor.py" \
   --url "$URL&recv_buf_size=2097152" --pid "$DAEMON" --csv "$DIR/samples.csv" --channels "$DIR/channels.json" \
   > "$DIR/monitor.log" 2>&1 &
 MONITOR=$!; PIDS+=("$MONITOR")
-log "velbenchd $DAEMON, drive-sim $DRIVES, monitor $MONITOR; ports $BASE-$((BASE + 4)); $MINUTES min in $DIR"
+log "velbenchd $DAEMON, drive-sim $DRIVES, monitor $MONITOR; ports $BASE-$((BASE + 4)); $MINUTES min in $DIR; load average $(cut -d' ' -f1-3 /proc/loadavg)"
 T0=$(date +%s); END=$((T0 + $(awk "BEGIN { print int($MINUTES * 60) }")))
 for _ in $(seq 100); do [ "$(latest lifecycle 2>/dev/null)" = "$LIFECYCLE_INACTIVE" ] && break; sleep 0.1; done
 [ "$(latest lifecycle)" = "$LIFECYCLE_INACTIVE" ] || { log "velbenchd not INACTIVE within 10 s"; cat "$DIR/daemon.err" >&2; exit 1; }
@@ -126,7 +129,7 @@ done
 
 [ "$(latest lifecycle)" = "$LIFECYCLE_ACTIVE" ] && { bench stop > /dev/null; sleep 2; }  # interrupted at a START
 [ "$(latest lifecycle)" = "$LIFECYCLE_FAULT" ] && bench reset > /dev/null
-log "shutdown: $(bench shutdown | jq -r .reason)"
+log "load average $(cut -d' ' -f1-3 /proc/loadavg); shutdown: $(bench shutdown | jq -r .reason)"
 for _ in $(seq 150); do kill -0 "$DAEMON" 2>/dev/null || break; sleep 0.1; done
 kill -0 "$DAEMON" 2>/dev/null && { log "velbenchd still running: SIGTERM"; kill -TERM "$DAEMON"; }
 DAEMON_EXIT=0; wait "$DAEMON" || DAEMON_EXIT=$?
