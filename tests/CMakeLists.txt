@@ -272,3 +272,17 @@ set_tests_properties(install_prefix install_tree install_consumer install_deb PR
 
 # Fuzz targets and their corpus replays (issue 17, tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
+
+# Fault injection (issue 17 item 5): 100,000 malformed datagrams at velbenchd's CAN port during a
+# lockstep run (all counted, results those of the clean run), out-of-range CAN signals from a
+# candump log (clamped and counted, no NaN published); velbenchd and ecu-sim as processes.
+add_executable(fault_injection_test integration/fault_injection_test.cpp)
+target_link_libraries(fault_injection_test PRIVATE velbench_can velbench_lcmtypes nlohmann_json::nlohmann_json
+                      GTest::gtest_main velbench_warnings Threads::Threads)
+target_compile_definitions(fault_injection_test PRIVATE
+  VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCHD="$<TARGET_FILE:velbenchd>")
+add_dependencies(fault_injection_test velbench velbenchd)
+gtest_discover_tests(fault_injection_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
