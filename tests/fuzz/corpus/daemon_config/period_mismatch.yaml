@@ -1,0 +1,1 @@
+realtime: {period_s: 2.0e-4}
