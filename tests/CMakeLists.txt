@@ -286,3 +286,16 @@ target_compile_definitions(fault_injection_test PRIVATE
 add_dependencies(fault_injection_test velbench velbenchd)
 gtest_discover_tests(fault_injection_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
+# Issue 17 item 5, faults of the output logs (fault_logs_test.py): a file-size limit hit while
+# writing --lcm-log and --csv (velbench replay, velbenchd: the run goes on, the log ends at its last
+# complete record, the summary names it, exit 7), SIGKILL while logging (the logs decode up to their
+# last complete record, flushed every 0.1 s), a subscriber stalled 2 s (the lockstep run unchanged,
+# its losses seen as sequence gaps). About 60 s of wall time in all.
+foreach(fault_logs_case disk-full-replay-lcm disk-full-replay-csv disk-full-daemon-lcm kill-replay kill-daemon
+        stall-subscriber)
+  add_test(NAME fault_logs_${fault_logs_case}
+           COMMAND ${VELBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/fault_logs_test.py
+                   --cli $<TARGET_FILE:velbench> --daemon $<TARGET_FILE:velbenchd> --only ${fault_logs_case})
+  set_tests_properties(fault_logs_${fault_logs_case} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
+endforeach()

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/io/config_path.hpp"
@@ -205,9 +207,45 @@ ReplayInputs LoadReferences(const ReplayOptions& o, const vehicle::VehicleParams
   return in;
 }
 
-void PrintJson(nlohmann::json j, const ReplayOptions& o, const ReplayInputs& in, const replay::LcmReplayRecorder* lcm) {
+// An output that could not be written to its end (a full disk, a file-size limit): where it
+// stays, how many complete records it keeps and the simulated time of the last (-1: none).
+struct IncompleteLog {
+  std::string log;  // "lcm_log" or "csv"
+  std::string path;
+  long long records = 0;
+  double last_t_s = -1.0;
+  std::string error;
+};
+
+nlohmann::json Json(const std::vector<IncompleteLog>& logs) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const IncompleteLog& l : logs) {
+    j.push_back(
+        {{"log", l.log}, {"path", l.path}, {"records", l.records}, {"last_t_s", l.last_t_s}, {"error", l.error}});
+  }
+  return j;
+}
+
+void PrintIncomplete(const std::vector<IncompleteLog>& logs) {
+  for (const IncompleteLog& l : logs) {
+    std::printf("  INCOMPLETE       %s %s: %lld complete %s, the last at t = %.3f s\n", l.log.c_str(), l.path.c_str(),
+                l.records, l.log == "csv" ? "rows" : "events", l.last_t_s);
+  }
+}
+
+void PrintIncompleteVerdict(const std::vector<IncompleteLog>& logs) {
+  for (const IncompleteLog& l : logs) {
+    std::fprintf(stderr, "velbench: LOG INCOMPLETE: %s (exit %d)\n", l.error.c_str(), core::kExitLogIncomplete);
+  }
+}
+
+void PrintJson(nlohmann::json j, const ReplayOptions& o, const ReplayInputs& in, const replay::LcmReplayRecorder* lcm,
+               const std::vector<IncompleteLog>& incomplete) {
   if (!o.csv.empty()) j["csv"] = o.csv;
-  if (!o.lcm_log.empty()) j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}};
+  if (!o.lcm_log.empty()) {
+    j["lcm_log"] = {{"path", o.lcm_log}, {"events", lcm->events()}, {"complete", !lcm->failed()}};
+  }
+  j["incomplete_logs"] = Json(incomplete);
   if (!o.report.empty()) j["report"] = o.report;
   if (in.pedal_log) {
     j["pedal_log"] = {{"path", o.pedal_log},
@@ -221,17 +259,34 @@ void PrintJson(nlohmann::json j, const ReplayOptions& o, const ReplayInputs& in,
 }
 
 // The CSV (asked for, or a temporary one for the report) and the report; the report's status.
-int WriteOutputs(const ReplayOptions& o, const replay::VelReplayResult& r, const nlohmann::json& summary) {
+// A CSV cut short by an I/O error goes to `incomplete` (no report is made from it).
+int WriteOutputs(const ReplayOptions& o, const replay::VelReplayResult& r, const nlohmann::json& summary,
+                 std::vector<IncompleteLog>& incomplete) {
   std::string csv = o.csv;
   const bool temp_csv = csv.empty() && !o.report.empty();
   if (temp_csv) csv = o.report + ".csv";
-  if (!csv.empty()) io::WriteTimeSeriesCsv(csv, r.series);
+  try {
+    if (!csv.empty()) io::WriteTimeSeriesCsv(csv, r.series);
+  } catch (const io::CsvWriteError& e) {
+    const double t = e.rows() > 0 ? r.series.at(static_cast<std::size_t>(e.rows() - 1), r.series.column("t_s")) : -1.0;
+    incomplete.push_back({"csv", e.partial(), e.rows(), t, e.what()});
+    return o.report.empty() ? 0 : core::kExitError;
+  }
   int report_status = 0;
   if (!o.report.empty()) {
     report_status = WriteReport(o.report, csv, summary);
     if (temp_csv) std::filesystem::remove(csv);
   }
   return report_status;
+}
+
+// A trip or invalid figures say more than a log cut short; a cut log more than an interruption.
+int ExitCode(const RunVerdict& verdict, const std::vector<IncompleteLog>& incomplete, int report_status) {
+  const int code = verdict.exit_code();
+  if (code == core::kExitSafetyTrip || code == core::kExitInvalidResult) return code;
+  if (!incomplete.empty()) return core::kExitLogIncomplete;
+  if (code != core::kExitOk) return code;
+  return report_status == 0 ? core::kExitOk : core::kExitError;
 }
 
 }  // namespace
@@ -267,10 +322,15 @@ int RunBenchReplay(const ReplayOptions& o) {
   summary["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(r.bench_energy);
   const RunVerdict verdict =
       JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
-  const int report_status = WriteOutputs(o, r, summary);
+  std::vector<IncompleteLog> incomplete;
+  if (lcm && lcm->failed()) {
+    incomplete.push_back(
+        {"lcm_log", o.lcm_log, lcm->events(), static_cast<double>(lcm->last_utime_us()) * 1e-6, lcm->error()});
+  }
+  const int report_status = WriteOutputs(o, r, summary, incomplete);
 
   if (o.json) {
-    PrintJson(summary, o, in, lcm ? &*lcm : nullptr);
+    PrintJson(summary, o, in, lcm ? &*lcm : nullptr, incomplete);
   } else {
     PrintSummary(r, controller, in.pedal_log ? &*in.pedal_log : nullptr, in.pedal_stats ? &*in.pedal_stats : nullptr);
     if (!o.csv.empty())
@@ -278,11 +338,12 @@ int RunBenchReplay(const ReplayOptions& o) {
     if (lcm) std::printf("  LCM log          %s (%lld events)\n", o.lcm_log.c_str(), lcm->events());
     if (!o.report.empty())
       std::printf("  report           %s%s\n", o.report.c_str(), report_status == 0 ? "" : " (FAILED, see above)");
+    PrintIncomplete(incomplete);
   }
   std::fflush(stdout);
   PrintVerdict(verdict);
-  if (verdict.exit_code() != core::kExitOk) return verdict.exit_code();
-  return report_status == 0 ? core::kExitOk : core::kExitError;
+  PrintIncompleteVerdict(incomplete);
+  return ExitCode(verdict, incomplete, report_status);
 }
 
 }  // namespace velbench::app

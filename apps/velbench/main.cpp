@@ -19,6 +19,7 @@
 #include "velbench/io/config_reader.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/io/candump_log.hpp"
+#include "velbench/io/csv_writer.hpp"
 #include "velbench/io/dbc.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
@@ -37,6 +38,9 @@ void InstallStopHandlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit (RLIMIT_FSIZE) makes write(2) fail with EFBIG instead of killing the run:
+  // the writers end their output at its last complete record and the run reports it (exit 7).
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 int Main(int argc, char** argv) {
@@ -103,6 +107,9 @@ int Main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // a flag or a value rejected before the run
     std::fprintf(stderr, "velbench: error: %s\n", e.what());
     return velbench::core::kExitBadInput;
+  } catch (const velbench::io::CsvWriteError& e) {  // a CSV cut short by a full disk
+    std::fprintf(stderr, "velbench: LOG INCOMPLETE: %s\n", e.what());
+    return velbench::core::kExitLogIncomplete;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "velbench: error: %s\n", e.what());
     return velbench::core::kExitError;

@@ -64,6 +64,19 @@ rt::LcmPublisherOptions PublisherOptions(const DaemonRunOptions& o) {
   return po;
 }
 
+// The logs an I/O error ended early (a full disk, a file-size limit), as JSON.
+nlohmann::json IncompleteLogsJson(const rt::LcmPublisherStats& lcm) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const rt::LogFailure& f : lcm.failed_logs) {
+    j.push_back({{"log", "lcm_log"},
+                 {"path", f.path},
+                 {"records", f.events},
+                 {"last_t_s", static_cast<double>(f.last_utime_us) * 1e-6},
+                 {"error", f.error}});
+  }
+  return j;
+}
+
 // One maneuver's summary as JSON (the same fields for a batch run as before the lifecycle).
 void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, const rt::LcmPublisherStats& lcm,
                       const std::vector<std::string>& warnings, const nlohmann::json& drives) {
@@ -96,7 +109,8 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
       {"tripped", out.tripped},
       {"loop_allocations", LoopAllocations()},
       {"trip_reason", out.trip_reason},
-      {"warnings", warnings}};
+      {"warnings", warnings},
+      {"incomplete_logs", IncompleteLogsJson(lcm)}};
   if (!drives.is_null()) j["drives"] = drives;  // the UDP backend's link (batch: the whole run)
   std::printf("%s\n", SummaryJsonText(j).c_str());
   std::fflush(stdout);
@@ -129,6 +143,10 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
               out.soc);
   if (out.faulted) std::printf("  safe state          %s\n", out.trip_reason);
   if (!m.log_path.empty()) std::printf("  log                 %s\n", m.log_path.c_str());
+  for (const rt::LogFailure& f : lcm.failed_logs) {
+    std::printf("  LOG INCOMPLETE      %s: %lld complete events, the last at t = %.3f s (%s)\n", f.path.c_str(),
+                static_cast<long long>(f.events), static_cast<double>(f.last_utime_us) * 1e-6, f.error.c_str());
+  }
   std::fflush(stdout);
 }
 
@@ -238,8 +256,12 @@ int RunDaemon(const DaemonRunOptions& o) {
   const nlohmann::json drives = DriveStatsJson(o, *hardware);
   faulted = PrintEnded(o, server, publisher, loop.warnings(), drives) || faulted;
   if (!o.json && !drives.is_null()) PrintDriveStats(drives);
-  // A batch run that ended in the safe state exits 4; a server that was shut down exits 0.
-  return o.auto_start && faulted ? core::kExitSafetyTrip : core::kExitOk;
+  // A batch run that ended in the safe state exits 4; a log an I/O error ended early 7 (after the
+  // loop ran on to its end); a server that was shut down 0.
+  if (o.auto_start && faulted) return core::kExitSafetyTrip;
+  const std::vector<rt::LogFailure> failed = publisher.Stats().failed_logs;
+  for (const rt::LogFailure& f : failed) std::fprintf(stderr, "velbenchd: LOG INCOMPLETE: %s\n", f.error.c_str());
+  return failed.empty() ? core::kExitOk : core::kExitLogIncomplete;
 }
 
 }  // namespace velbench::app

@@ -32,6 +32,9 @@ int Main(int argc, char** argv) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit on --lcm-log must not kill the bench mid-maneuver (SIGXFSZ's default): write(2)
+  // fails with EFBIG instead, the log ends at its last complete record and the loop goes on.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   CLI::App app{"velbenchd: the VEL bench daemon (CAN in, 10 kHz bench + LQI*, LCM out)"};
   app.set_version_flag("--version", std::string("velbenchd ") + velbench::kVersion);

@@ -258,17 +258,20 @@ void LcmPublisher::OnLog(std::unique_ptr<io::LcmLogWriter>& log, Op&& op) {
   try {
     op(*log);
   } catch (const std::exception& e) {
-    {
-      std::lock_guard lock(error_mutex_);
-      log_error_ = e.what();
-    }
-    // Logging ends here (a torn record may follow, see LcmLogWriter); publishing goes on.
+    RecordFailure(*log, e.what());
+    // Logging ends here, at the log's last complete event (LcmLogWriter); publishing goes on.
     try {
       log->Close();
     } catch (...) {
     }
     log.reset();
   }
+}
+
+void LcmPublisher::RecordFailure(const io::LcmLogWriter& log, const std::string& error) {
+  std::lock_guard lock(error_mutex_);
+  log_error_ = error;
+  failed_logs_.push_back({log.path(), log.events(), log.last_utime_us(), error});
 }
 
 void LcmPublisher::MaybeFlushLog(bool force) {
@@ -285,8 +288,7 @@ void LcmPublisher::CloseLog(std::unique_ptr<io::LcmLogWriter>& log) {
   try {
     log->Close();
   } catch (const std::exception& e) {
-    std::lock_guard lock(error_mutex_);
-    log_error_ = e.what();
+    RecordFailure(*log, e.what());
   }
   log.reset();
 }
@@ -308,9 +310,10 @@ void LcmPublisher::OpenManeuverLog(std::int64_t token) {
   if (path.empty()) return;
   try {
     maneuver_log_ = std::make_unique<io::LcmLogWriter>(path);
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a maneuver log that cannot be opened is one with no event
     std::lock_guard lock(error_mutex_);
     log_error_ = e.what();
+    failed_logs_.push_back({path, 0, -1, e.what()});
   }
 }
 
@@ -330,6 +333,7 @@ LcmPublisherStats LcmPublisher::Stats() const {
   std::lock_guard lock(error_mutex_);
   s.last_error = last_error_;
   s.log_error = log_error_;
+  s.failed_logs = failed_logs_;
   return s;
 }
 

@@ -14,6 +14,9 @@
 //   5    command rejected: `velbench bench`: velbenchd answered and refused the command (the
 //        reason is printed, e.g. "START while ACTIVE")
 //   6    no answer: `velbench bench`: no velbenchd answered within the timeout
+//   7    log incomplete: the run completed (or was stopped) but an output log (--lcm-log, --csv)
+//        could not be written to its end (a full disk, a file-size limit); the log keeps its
+//        complete records and the summary names the log and its last record
 //   130  interrupted (SIGINT/SIGTERM): outputs are complete for the part that ran
 //
 // Usage:
@@ -28,6 +31,7 @@ inline constexpr int kExitInvalidResult = 3;
 inline constexpr int kExitSafetyTrip = 4;
 inline constexpr int kExitRejected = 5;
 inline constexpr int kExitNoAnswer = 6;
+inline constexpr int kExitLogIncomplete = 7;
 inline constexpr int kExitInterrupted = 130;
 
 }  // namespace velbench::core

@@ -16,18 +16,23 @@
 // differences between events, so such a log plays back at simulated real time (?speed= scales).
 // Event numbers are assigned by LCM: 0, 1, 2, ... in write order.
 //
-// Durability (what LCM 1.3.1 actually gives, lcm_eventlog_t over a buffered stdio FILE*):
-//   - After Close() every record is complete: flushed, fsync'ed and closed. Close() throws if
-//     flushing failed (e.g. disk full); the destructor closes too but swallows errors.
+// Durability. The writer encodes records (lcm eventlog format: magic, event number, timestamp,
+// channel and data lengths, big-endian, then channel and data) into its own buffer and hands whole
+// buffers to the kernel with write(2), at most kBufferBytes at a time:
 //   - After Flush() every record written so far is in the kernel (survives a crash of this
 //     process, not a power loss) and the file ends on a record boundary.
-//   - A crash between flushes can lose the unflushed tail AND can leave the last record torn:
-//     stdio writes out its buffer when it is full, at any byte, not at record boundaries. This is
-//     harmless for the LCM readers (lcm_eventlog_read_next_event, hence lcm-logplayer,
-//     lcm::LogFile and Python lcm.EventLog): a short read is treated as end of log, so every
-//     complete record before the torn one is read and the torn bytes are ignored.
-//   - A failed Write (I/O error) can also leave a torn record; it throws, and the writer should
-//     not be used further except to Close().
+//   - Between flushes the buffer is written out whenever it holds kBufferBytes (64 KiB); a crash
+//     then loses at most the unwritten buffer and the time since the last Flush() (callers flush
+//     on a wall-clock interval: LcmPublisher and LcmReplayRecorder every 0.1 s). A kill during a
+//     write(2) can leave the last record torn; the LCM readers (lcm_eventlog_read_next_event,
+//     hence lcm-logplayer, lcm::LogFile and Python lcm.EventLog) treat a short read as the end
+//     of the log, so every complete record before it is read.
+//   - After Close() every record is complete: written, fsync'ed and closed.
+//   - An I/O failure (EFBIG at a file-size limit, ENOSPC, EIO) ends the log at its last complete
+//     record: the file is truncated back to it, the writer closes, failed() is true, error()
+//     says why and where, events() and last_utime_us() describe the log as it stays on disk.
+//     The failing call throws std::runtime_error once (the same text as error()); later calls
+//     are no-ops (Flush, Close) or std::logic_error (Write).
 //
 // Not thread-safe: one writer per thread (or lock around it).
 
@@ -38,8 +43,6 @@
 #include <vector>
 
 #include "velbench/io/lcm_channels.hpp"
-
-struct _lcm_eventlog_t;  // lcm/eventlog.h, kept out of this header
 
 namespace velbench::io {
 
@@ -78,21 +81,41 @@ class LcmLogWriter {
   /// Appends an already encoded message (fingerprint included) as one event.
   void WriteEncoded(const std::string& channel, std::int64_t utime_us, const void* data, int size);
 
-  /// Hands all written events to the kernel (fflush). Throws std::runtime_error on I/O errors.
+  /// Hands all written events to the kernel. Throws std::runtime_error on I/O errors (above).
   void Flush();
   /// Flushes, fsyncs and closes. Idempotent; throws std::runtime_error (once) on I/O errors.
   void Close();
 
-  bool is_open() const { return log_ != nullptr; }
-  /// Events written successfully (kept after Close()).
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 16;
+
+  bool is_open() const { return fd_ >= 0; }
+  /// An I/O error ended the log (it keeps its complete records up to events()).
+  bool failed() const { return !error_.empty(); }
+  /// Why and where the log ended early; empty unless failed().
+  const std::string& error() const { return error_; }
+  /// Events written successfully (kept after Close()); after a failure, the events in the file.
   long long events() const { return events_; }
+  /// The timestamp of the last of those events; -1 before the first.
+  std::int64_t last_utime_us() const { return last_utime_us_; }
   const std::string& path() const { return path_; }
 
  private:
+  struct RecordEnd {
+    std::size_t end;  // offset in pending_ just after the record
+    std::int64_t utime_us;
+  };
+  void WriteOut();  // pending_ to the file; Fail() on an error
+  [[noreturn]] void Fail(const std::string& what, int err, std::size_t written);
+
   std::string path_;
-  _lcm_eventlog_t* log_ = nullptr;
-  std::vector<std::uint8_t> buffer_;
-  long long events_ = 0;
+  int fd_ = -1;
+  std::vector<std::uint8_t> buffer_;   // the message being encoded
+  std::vector<std::uint8_t> pending_;  // encoded records not yet written to the file
+  std::vector<RecordEnd> pending_ends_;
+  long long events_ = 0, file_events_ = 0;  // all written / those in the file
+  std::int64_t last_utime_us_ = -1, file_last_utime_us_ = -1;
+  std::int64_t file_bytes_ = 0;
+  std::string error_;
 };
 
 }  // namespace velbench::io

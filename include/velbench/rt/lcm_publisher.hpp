@@ -19,6 +19,11 @@
 // (status message, trip reason, exit reason) are FixedText, 63 characters at most. Each struct
 // goes on its own channel: the io/lcm_channels.hpp name, after `channel_prefix`.
 //
+// Logs: written on the publisher thread (never the RT thread) through io::LcmLogWriter, flushed
+// every log_flush_interval_s (0.1 s) of wall time and whenever 64 KiB are buffered, so a crash
+// loses at most the last 0.1 s. An I/O error ends that log at its last complete event
+// (Stats().failed_logs says where) and nothing else: publishing and the loop go on.
+//
 // Delivery: the publisher thread polls the queue (sleeping poll_interval_s when it is empty)
 // rather than being woken, because waking it would cost the RT thread a futex system call per
 // message. Messages are therefore published up to poll_interval_s (1 ms) late; order is kept.
@@ -90,7 +95,16 @@ struct LcmPublisherOptions {
   std::string channel_prefix;         ///< e.g. "BENCH2_" -> "BENCH2_VELBENCH_STATE"
   std::string log_path;               ///< non-empty: also write every message to this LCM log
   double poll_interval_s = 1e-3;      ///< publisher thread sleep when the queue is empty
-  double log_flush_interval_s = 1.0;  ///< wall time between log flushes (a crash loses at most this)
+  double log_flush_interval_s = 0.1;  ///< wall time between log flushes (a crash loses at most this)
+};
+
+/// A log that an I/O error (a full disk, a file-size limit) ended early: it keeps its complete
+/// events, the last at last_utime_us; publishing and the loop went on without it.
+struct LogFailure {
+  std::string path;
+  std::int64_t events = 0;          ///< complete events the file keeps
+  std::int64_t last_utime_us = -1;  ///< the time of the last of them (-1: none)
+  std::string error;
 };
 
 struct ChannelStats {
@@ -104,8 +118,9 @@ struct LcmPublisherStats {
   std::array<ChannelStats, kChannelCount> channels;
   std::int64_t published = 0, dropped = 0, errors = 0;  ///< sums over the channels
   std::int64_t log_events = 0;
-  std::string last_error;  ///< last lcm_publish failure; empty if none
-  std::string log_error;   ///< the log write/close failure that ended logging; empty if none
+  std::string last_error;               ///< last lcm_publish failure; empty if none
+  std::string log_error;                ///< the log write/close failure that ended logging; empty if none
+  std::vector<LogFailure> failed_logs;  ///< the run's log and maneuver logs that ended early
 };
 
 class LcmPublisher {
@@ -157,6 +172,7 @@ class LcmPublisher {
   template <class Op>
   void OnLog(std::unique_ptr<io::LcmLogWriter>& log, Op&& op);  // op(*log); a failure ends that log
   void CloseLog(std::unique_ptr<io::LcmLogWriter>& log);
+  void RecordFailure(const io::LcmLogWriter& log, const std::string& error);
   void OpenManeuverLog(std::int64_t token);
 
   LcmPublisherOptions options_;
@@ -182,6 +198,7 @@ class LcmPublisher {
   std::atomic<std::int64_t> log_events_{0};
   mutable std::mutex error_mutex_;  // last_error_, log_error_: never taken by the producer
   std::string last_error_, log_error_;
+  std::vector<LogFailure> failed_logs_;
 };
 
 }  // namespace velbench::rt
