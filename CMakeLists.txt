@@ -41,13 +41,24 @@ if(VELBENCH_SANITIZERS)
   endif()
   target_link_options(velbench_warnings INTERFACE -fsanitize=${VELBENCH_SANITIZERS})
 endif()
-if(VELBENCH_FUZZ)
-  target_compile_options(velbench_warnings INTERFACE -fsanitize=fuzzer-no-link)
-endif()
 
 set(VELBENCH_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config" CACHE PATH "Default configuration directory")
 
 add_subdirectory(src)
+if(VELBENCH_FUZZ)
+  # libFuzzer's coverage (edges) on the libraries that parse input and on what they hand it to,
+  # not on the solvers no input reaches (the Ceres fits, the NARX training, the models and the
+  # controller design): instrumenting those doubled the unit tests' time for no coverage.
+  set(VELBENCH_UNFUZZED_SOURCES fit/plant_fit.cpp fit/battery_fit.cpp fit/coastdown_fit.cpp fit/synthetic_logs.cpp
+                                 narx/narx_training.cpp)
+  foreach(lib velbench_core velbench_io velbench_can velbench_drive velbench_daemon velbench_loop velbench_narx
+              velbench_fit velbench_vehicle velbench_telemetry velbench_rt)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+  list(TRANSFORM VELBENCH_UNFUZZED_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/src/)
+  set_source_files_properties(${VELBENCH_UNFUZZED_SOURCES} DIRECTORY src
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
+endif()
 add_subdirectory(apps)
 # cmake --install, the exported CMake package and the Debian package (docs/deployment.md).
 include(cmake/VelbenchInstall.cmake)
