@@ -178,6 +178,16 @@ def disk_full_replay(cli, tmp, kind):
     assert text.returncode == EXIT_LOG_INCOMPLETE, (text.returncode, text.stderr)
     assert re.search(rf"INCOMPLETE +{kind} {re.escape(entry['path'])}: {entry['records']} complete", text.stdout), \
         text.stdout
+    if kind == "csv":  # the street model's CSV (and every other command's) through the same writer
+        street = os.path.join(tmp, "street.csv")
+        proc = run([cli, "replay", "--model", "street", "--cycle", "config/cycles/wltc_class3b.csv", "--quiet", "--csv",
+                    street], LIMIT_BYTES)
+        assert proc.returncode == EXIT_LOG_INCOMPLETE and "LOG INCOMPLETE" in proc.stderr, (proc.returncode, proc.stderr)
+        kept = open(street + ".partial").read()
+        assert kept.endswith("\n") and not os.path.exists(street), "the street CSV is torn or was committed"
+        m = re.search(r"it keeps (\d+) complete rows", proc.stderr)
+        assert m and int(m.group(1)) == kept.count("\n") - 1, (proc.stderr, kept.count("\n"))
+        print(f"replay --model street, CSV limited: exit 7, {m.group(1)} complete rows kept")
 
 
 def candump_log(tmp):
