@@ -299,3 +299,9 @@ foreach(fault_logs_case disk-full-replay-lcm disk-full-replay-csv disk-full-daem
   set_tests_properties(fault_logs_${fault_logs_case} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77
                        ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
 endforeach()
+
+# ThreadSanitizer (issue 17 item 3): the threaded code's tests under the label tsan, in the tsan
+# build only (tests/tsan_tests.cmake, scripts/tsan.sh).
+if(VELBENCH_SANITIZERS MATCHES "thread")
+  include(${CMAKE_CURRENT_SOURCE_DIR}/tsan_tests.cmake)
+endif()
