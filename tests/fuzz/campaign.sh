@@ -6,23 +6,27 @@
 # entries (seeds + new), crashes.
 #   cmake --preset fuzz && cmake --build --preset fuzz --target velbench_fuzz_targets
 #   tests/fuzz/campaign.sh 10 2 [TARGET...]     # work dir build/fuzz-campaign, table campaign.md
+#   tests/fuzz/campaign.sh 0                    # only the table, from the last runs' logs
 # A crash stops only its target; its input is in build/fuzz-campaign/TARGET/crash-*.
+# VELBENCH_CAMPAIGN_NICE (default 19) is the fuzzers' nice level.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 minutes=${1:?usage: campaign.sh MINUTES [JOBS] [TARGET...]}
 jobs=${2:-2}
 shift $(($# >= 2 ? 2 : 1))
 work=${VELBENCH_CAMPAIGN_DIR:-build/fuzz-campaign}
-bin=build/fuzz/tests/fuzz
+bin=${VELBENCH_CAMPAIGN_BIN:-build/fuzz/tests/fuzz}  # a copy keeps a rebuild from replacing them mid-run
 if (($#)); then targets=("$@"); else
   mapfile -t targets < <(find "$bin" -maxdepth 1 -name 'fuzz_*' -type f -executable -printf '%f\n' | sed 's/^fuzz_//' | sort)
 fi
 ((${#targets[@]})) || { echo "campaign: no fuzz targets in $bin (build the fuzz preset)" >&2; exit 1; }
 mkdir -p "$work"
-echo "campaign: ${#targets[@]} targets x $minutes min, $jobs at a time: about $(((${#targets[@]} + jobs - 1) / jobs * minutes)) min"
-printf '%s\n' "${targets[@]}" | xargs -P "$jobs" -I{} sh -c \
-  'nice -n 19 tests/fuzz/run_fuzz.sh "$0/fuzz_{}" {} "$1" "$2" >/dev/null 2>&1; echo "campaign: {} done (exit $?)"' \
-  "$bin" "$work" $((minutes * 60))
+if ((minutes > 0)); then
+  echo "campaign: ${#targets[@]} targets x $minutes min, $jobs at a time: about $(((${#targets[@]} + jobs - 1) / jobs * minutes)) min"
+  printf '%s\n' "${targets[@]}" | xargs -P "$jobs" -I{} sh -c \
+    'nice -n "$3" tests/fuzz/run_fuzz.sh "$0/fuzz_{}" {} "$1" "$2" >/dev/null 2>&1; echo "campaign: {} done (exit $?)"' \
+    "$bin" "$work" $((minutes * 60)) "${VELBENCH_CAMPAIGN_NICE:-19}"
+fi
 
 stat() { grep -m1 "$1" "$2" 2>/dev/null | awk '{print $2}'; }
 {
