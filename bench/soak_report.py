@@ -53,9 +53,10 @@ def span(rows, key):
 
 
 def maneuver_lines(maneuvers, summaries):
-    """One line per maneuver. velbenchd's summary counts the loop's overruns since the daemon
-    started: "+N" is the difference to the summary before (the maneuver and the idle time before it)."""
-    lines, before = [], 0
+    """One line per maneuver. velbenchd's summary counts the loop's overruns and its allocations
+    since the daemon started: "+N" is the difference to the summary before (the maneuver and the
+    idle time, FAULT and RESET before it)."""
+    lines, before, allocations_before = [], 0, 0
     for i, m in enumerate(maneuvers):
         s = summaries[i] if i < len(summaries) else None
         if s is None:
@@ -65,8 +66,8 @@ def maneuver_lines(maneuvers, summaries):
         rmse = s["tracking"]["speed_rmse_rad_s"]
         lines.append(f"  {m['index']:>3} {m['controller']:<5} ended by {m['ended_by']:<4} {s['duration_s']:6.1f} s  "
                      f"{verdict:<20} overruns +{s['overruns'] - before:<5}  speed RMSE {rmse[0]:.4f}/{rmse[1]:.4f} "
-                     f"rad/s  CAN {s['can']['frames']} frames  loop allocations {s['loop_allocations']}")
-        before = s["overruns"]
+                     f"rad/s  CAN {s['can']['frames']} frames  loop allocations +{s['loop_allocations'] - allocations_before}")
+        before, allocations_before = s["overruns"], s["loop_allocations"]
     return lines
 
 
@@ -132,7 +133,7 @@ def main():
           f"summaries, {faults} ended in FAULT, {a.resets} RESETs")
     for line in maneuver_lines(maneuvers, summaries):
         print(line)
-    allocations = sum(s["loop_allocations"] for s in summaries)
+    allocations = max((s["loop_allocations"] for s in summaries), default=0)  # since the daemon started
     drives_path = os.path.join(d, "drives.json")
     if os.path.exists(drives_path) and os.path.getsize(drives_path) > 0:
         s = json.load(open(drives_path))
