@@ -6,6 +6,7 @@
 #include "daemon_runner.hpp"
 #include "loop_allocations.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -77,6 +78,30 @@ nlohmann::json IncompleteLogsJson(const rt::LcmPublisherStats& lcm) {
   return j;
 }
 
+// The drives' link as each maneuver's summary was taken (on the loop thread: UdpDriveBench::stats()
+// is the loop thread's), by maneuver index; the main thread reads a maneuver's slot after
+// TakeEnded handed it over (at most kEndedCapacity ended and one running: no slot is reused early).
+struct DriveSnapshots {
+  struct Slot {
+    drive::UdpDriveStats stats;
+    bench::HardwareState state = bench::HardwareState::kUnconfigured;
+    std::array<char, 512> error{};
+  };
+  const drive::UdpDriveBench* udp = nullptr;  // null: not the UDP backend, no snapshots
+  std::array<Slot, daemon::BenchServer::kEndedCapacity + 2> slots{};
+
+  static void Take(void* context, const daemon::Maneuver& m) {  // BenchServer::SummaryHook
+    auto& self = *static_cast<DriveSnapshots*>(context);
+    Slot& slot = self.slots[static_cast<std::size_t>(m.index) % self.slots.size()];
+    slot.stats = self.udp->stats();
+    slot.state = self.udp->state();
+    std::snprintf(slot.error.data(), slot.error.size(), "%s", self.udp->error().c_str());
+  }
+  const Slot* Of(const daemon::Maneuver& m) const {
+    return udp == nullptr ? nullptr : &slots[static_cast<std::size_t>(m.index) % slots.size()];
+  }
+};
+
 // One maneuver's summary as JSON (the same fields for a batch run as before the lifecycle).
 void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, const rt::LcmPublisherStats& lcm,
                       const std::vector<std::string>& warnings, const nlohmann::json& drives) {
@@ -88,8 +113,9 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
       {"clock", o.sim_clock ? "sim" : "real"},
       {"duration_s", sum.duration_s},
       {"steps", sum.steps},
-      {"overruns", out.loop.overruns},
+      {"overruns", out.loop.overruns},  // this maneuver's (and skipped, steps: BenchServer)
       {"skipped", out.loop.skipped},
+      {"latency_since", "daemon start"},  // wakeup_us, compute_us: the loop's since it started
       {"wakeup_us",
        {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
       {"compute_us",
@@ -111,7 +137,7 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
       {"trip_reason", out.trip_reason},
       {"warnings", warnings},
       {"incomplete_logs", IncompleteLogsJson(lcm)}};
-  if (!drives.is_null()) j["drives"] = drives;  // the UDP backend's link (batch: the whole run)
+  if (!drives.is_null()) j["drives"] = drives;  // the UDP backend's link, counts since the daemon started
   std::printf("%s\n", SummaryJsonText(j).c_str());
   std::fflush(stdout);
 }
@@ -125,10 +151,12 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
               sum.duration_s, o.sim_clock ? "simulated" : "real", static_cast<long long>(sum.steps),
               static_cast<long long>(out.loop.overruns));
   if (!o.sim_clock) {
-    std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n", L.wakeup_p50_us,
-                L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
+    std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us (since the daemon started)\n",
+                L.wakeup_p50_us, L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
   }
-  std::printf("  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us; %lld heap allocations in the loop\n",
+  std::printf(
+      "  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us (since the daemon started); %lld heap allocations "
+      "in the loop\n",
               L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
   std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n",
               out.can_frames, out.can_malformed, out.can_out_of_range, out.torque_commands_sent,
@@ -150,29 +178,9 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
   std::fflush(stdout);
 }
 
-// Prints the summaries of the maneuvers that have ended; true if one of them faulted.
-// `drives`: the drives' link (DriveStatsJson) for the JSON summaries, null for none.
-bool PrintEnded(const DaemonRunOptions& o, daemon::BenchServer& server, const rt::LcmPublisher& publisher,
-                const std::vector<std::string>& warnings, const nlohmann::json& drives) {
-  bool faulted = false;
-  for (auto m = server.TakeEnded(); m != nullptr; m = server.TakeEnded()) {
-    if (!m->accepted) continue;  // a START the loop rejected: destroyed here, off the loop thread
-    faulted = faulted || m->outcome.faulted;
-    const rt::LcmPublisherStats lcm = publisher.Stats();
-    if (o.json) {
-      PrintJsonSummary(o, *m, lcm, warnings, drives);
-    } else {
-      PrintHumanSummary(o, *m, lcm);
-    }
-  }
-  return faulted;
-}
-
-// The drives' link over the run, as JSON (null unless the UDP backend; after the loop has ended).
-nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const bench::BenchHardware& hw) {
-  const auto* udp = dynamic_cast<const drive::UdpDriveBench*>(&hw);
-  if (udp == nullptr) return nullptr;
-  const drive::UdpDriveStats d = udp->stats();
+// The drives' link's counts (since the daemon started) as JSON.
+nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const drive::UdpDriveStats& d, bench::HardwareState state,
+                              const char* error) {
   return {{"url", o.config.hardware_url},
           {"frames_sent", d.frames_sent},
           {"replies_received", d.replies_received},
@@ -183,8 +191,39 @@ nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const bench::BenchHardw
           {"max_consecutive_missed", d.max_consecutive_missed},
           {"malformed", d.malformed},
           {"round_trip_us", {{"p50", d.rtt_p50_us}, {"p99", d.rtt_p99_us}, {"max", d.rtt_max_us}}},
-          {"state", bench::ToString(hw.state())},
-          {"error", hw.error()}};
+          {"state", bench::ToString(state)},
+          {"error", error},
+          {"counts_since", "daemon start"}};
+}
+
+// The drives' link over the run, as JSON (null unless the UDP backend; after the loop has ended).
+nlohmann::json DriveStatsJson(const DaemonRunOptions& o, const bench::BenchHardware& hw) {
+  const auto* udp = dynamic_cast<const drive::UdpDriveBench*>(&hw);
+  if (udp == nullptr) return nullptr;
+  return DriveStatsJson(o, udp->stats(), hw.state(), hw.error().c_str());
+}
+
+// Prints the summaries of the maneuvers that have ended; true if one of them faulted.
+// `drives`: the drives' link (DriveStatsJson) for the JSON summaries of a batch run (after its
+// loop), null for none; a server's JSON summaries take the link's counts at each summary from
+// `snapshots`.
+bool PrintEnded(const DaemonRunOptions& o, daemon::BenchServer& server, const rt::LcmPublisher& publisher,
+                const std::vector<std::string>& warnings, const nlohmann::json& drives,
+                const DriveSnapshots& snapshots) {
+  bool faulted = false;
+  for (auto m = server.TakeEnded(); m != nullptr; m = server.TakeEnded()) {
+    if (!m->accepted) continue;  // a START the loop rejected: destroyed here, off the loop thread
+    faulted = faulted || m->outcome.faulted;
+    const rt::LcmPublisherStats lcm = publisher.Stats();
+    if (!o.json) {
+      PrintHumanSummary(o, *m, lcm);
+    } else if (const DriveSnapshots::Slot* d = snapshots.Of(*m); d != nullptr && !o.auto_start) {
+      PrintJsonSummary(o, *m, lcm, warnings, DriveStatsJson(o, d->stats, d->state, d->error.data()));
+    } else {
+      PrintJsonSummary(o, *m, lcm, warnings, drives);
+    }
+  }
+  return faulted;
 }
 
 void PrintDriveStats(const nlohmann::json& d) {
@@ -242,11 +281,14 @@ int RunDaemon(const DaemonRunOptions& o) {
     return server.Step(info);
   });
   server.set_loop(loop);
+  DriveSnapshots snapshots;
+  snapshots.udp = dynamic_cast<const drive::UdpDriveBench*>(hardware.get());
+  if (snapshots.udp != nullptr) server.set_summary_hook(&DriveSnapshots::Take, &snapshots);
   loop.Start();
   for (const std::string& w : loop.warnings()) std::fprintf(stderr, "velbenchd: warning: %s\n", w.c_str());
   bool faulted = false;
   while (!o.auto_start && loop.running()) {  // a server: each maneuver's summary as it ends
-    faulted = PrintEnded(o, server, publisher, loop.warnings(), nullptr) || faulted;
+    faulted = PrintEnded(o, server, publisher, loop.warnings(), nullptr, snapshots) || faulted;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   loop.Join();
@@ -254,13 +296,15 @@ int RunDaemon(const DaemonRunOptions& o) {
   link.Stop();
   publisher.Stop();
   const nlohmann::json drives = DriveStatsJson(o, *hardware);
-  faulted = PrintEnded(o, server, publisher, loop.warnings(), drives) || faulted;
+  faulted = PrintEnded(o, server, publisher, loop.warnings(), drives, snapshots) || faulted;
   if (!o.json && !drives.is_null()) PrintDriveStats(drives);
-  // A batch run that ended in the safe state exits 4; a log an I/O error ended early 7 (after the
-  // loop ran on to its end); a server that was shut down 0.
-  if (o.auto_start && faulted) return core::kExitSafetyTrip;
+  // A batch run that ended in the safe state exits 4, one whose log an I/O error ended early 7
+  // (after the loop ran on to its end). A server that was shut down exits 0 (its maneuvers'
+  // summaries named such logs; 7 would make systemd's Restart=on-failure restart it).
   const std::vector<rt::LogFailure> failed = publisher.Stats().failed_logs;
   for (const rt::LogFailure& f : failed) std::fprintf(stderr, "velbenchd: LOG INCOMPLETE: %s\n", f.error.c_str());
+  if (!o.auto_start) return core::kExitOk;
+  if (faulted) return core::kExitSafetyTrip;
   return failed.empty() ? core::kExitOk : core::kExitLogIncomplete;
 }
 

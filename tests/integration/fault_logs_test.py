@@ -359,7 +359,11 @@ def stall_subscriber(daemon, tmp):
     assert stalled.returncode == 0, (stalled.returncode, stalled.stderr)
     b, s = json_out(base), json_out(stalled)
     assert sub.stalled_at is not None, "the subscriber never stalled"
-    assert figures(s, DAEMON_DROP) == figures(b, DAEMON_DROP), "a stalled subscriber changed the run"
+    # lcm.published is not compared: a lockstep wait (the paced log ahead of the loop's wall time)
+    # sends a status heartbeat every fifth 10 ms wait, so its count follows the wall clock.
+    drop = DAEMON_DROP | {"lcm"}
+    diff = {k: (b.get(k), s.get(k)) for k in set(b) | set(s) if k not in drop and b.get(k) != s.get(k)}
+    assert not diff, f"a stalled subscriber changed the run: {diff}"
     assert s["overruns"] == 0 and s["skipped"] == 0 and s["lcm"]["dropped"] == 0 and s["lcm"]["errors"] == 0, s
     gaps = sub.gaps()
     received = sum(n for n, _, _ in gaps.values())
@@ -371,7 +375,8 @@ def stall_subscriber(daemon, tmp):
     tail = s["lcm"]["published"] - received - missed
     assert 0 <= tail <= 10 * len(TYPES), tail
     print(f"a subscriber stalled 2 s in a {s['duration_s']:g} s lockstep run: the daemon's figures, {s['steps']} "
-          f"steps, 0 overruns and {s['lcm']['published']} messages published, 0 dropped, as without it; the "
+          f"steps and 0 overruns as without it; {s['lcm']['published']} messages published (without it "
+          f"{b['lcm']['published']}), 0 dropped; the "
           f"subscriber received {received} and counted {missed} as sequence gaps ({tail} after its last)")
 
 
