@@ -6,6 +6,7 @@
 
 #include "velbench/bench_command_t.hpp"
 #include "velbench/io/lcm_channels.hpp"
+#include "velbench/io/lcm_wire.hpp"
 
 namespace velbench::daemon {
 namespace {
@@ -22,6 +23,46 @@ StartRequest ToStartRequest(const velbench::bench_command_t& m) {
 }
 
 }  // namespace
+
+ParsedCommand ParseCommandMessage(const void* data, int size) {
+  ParsedCommand parsed;
+  // The encoding checked first (io/lcm_wire.hpp): lcm-gen's decode trusts the string lengths.
+  // Fields: hash, utime, request_id, command; maneuver, controller, log_path; duration_s, sender.
+  io::LcmWire wire(data, size);
+  wire.Fixed(8).Fixed(8).Fixed(8).Fixed(1).String().String().String().Fixed(8).String();
+  const bool well_formed = wire.ok();
+  velbench::bench_command_t m;
+  if (!well_formed || m.decode(data, 0, size) != size) {
+    parsed.item = Malformed("not a bench_command_t (" + std::to_string(size) + " bytes)");
+    return parsed;
+  }
+  const std::optional<OperatorCommand> command = OperatorCommandFromCode(m.command);
+  CommandItem& item = parsed.item;
+  if (command) {
+    item.command = *command;
+  } else {
+    item = Malformed("unknown command code " + std::to_string(m.command));
+  }
+  item.request_id = m.request_id;
+  item.code = m.command;
+  if (!command) return parsed;
+  parsed.start = ToStartRequest(m);
+  parsed.sender = m.sender;
+  return parsed;
+}
+
+std::string PrepareStart(const ManeuverFactory& factory, const StartRequest& start, CommandItem& item) {
+  try {
+    std::unique_ptr<Maneuver> prepared = factory.Prepare(start);
+    prepared->request_id = item.request_id;
+    item.maneuver = prepared.release();
+    return {};
+  } catch (const std::exception& e) {
+    item.invalid = true;
+    item.reason.Set(e.what());  // the ack's 63 characters; the whole reason returned
+    return e.what();
+  }
+}
 
 CommandListener::CommandListener(const CommandListenerOptions& options, const ManeuverFactory* factory,
                                  rt::LcmPublisher* publisher)
@@ -52,42 +93,24 @@ void CommandListener::ThreadMain() {
 }
 
 void CommandListener::OnMessage(const lcm::ReceiveBuffer* buffer, const std::string&) {
-  velbench::bench_command_t m;
-  const int size = static_cast<int>(buffer->data_size);
-  if (m.decode(buffer->data, 0, size) != size) {
-    Push(Malformed("not a bench_command_t (" + std::to_string(size) + " bytes)"));
-    return;
-  }
-  const std::optional<OperatorCommand> command = OperatorCommandFromCode(m.command);
-  if (!command) {
-    CommandItem item = Malformed("unknown command code " + std::to_string(m.command));
-    item.request_id = m.request_id;
-    item.code = m.command;
+  ParsedCommand parsed = ParseCommandMessage(buffer->data, static_cast<int>(buffer->data_size));
+  CommandItem& item = parsed.item;
+  if (item.malformed) {
     Push(item);
     return;
   }
-  CommandItem item;
-  item.request_id = m.request_id;
-  item.code = m.command;
-  item.command = *command;
   if (o_.echo) {
-    std::fprintf(stderr, "velbenchd: command %s%s%s (request %lld%s%s)\n", ToString(*command),
-                 m.maneuver.empty() ? "" : " ", m.maneuver.c_str(), static_cast<long long>(m.request_id),
-                 m.sender.empty() ? "" : ", from ", m.sender.c_str());
+    const std::string& maneuver = parsed.start.maneuver;
+    std::fprintf(stderr, "velbenchd: command %s%s%s (request %lld%s%s)\n", ToString(item.command),
+                 maneuver.empty() ? "" : " ", maneuver.c_str(), static_cast<long long>(item.request_id),
+                 parsed.sender.empty() ? "" : ", from ", parsed.sender.c_str());
   }
-  if (*command == OperatorCommand::kStart) {
-    try {
-      std::unique_ptr<Maneuver> prepared = factory_->Prepare(ToStartRequest(m));
-      prepared->request_id = m.request_id;
-      if (!prepared->log_path.empty() && publisher_ != nullptr) {
-        prepared->log_token = ++log_tokens_;
-        publisher_->PrepareManeuverLog(prepared->log_token, prepared->log_path);
-      }
-      item.maneuver = prepared.release();
-    } catch (const std::exception& e) {
-      item.invalid = true;
-      item.reason.Set(e.what());  // the ack's 63 characters; the whole reason here:
-      if (o_.echo) std::fprintf(stderr, "velbenchd: START rejected: %s\n", e.what());
+  if (item.command == OperatorCommand::kStart) {
+    const std::string why = PrepareStart(*factory_, parsed.start, item);
+    if (!why.empty() && o_.echo) std::fprintf(stderr, "velbenchd: START rejected: %s\n", why.c_str());
+    if (item.maneuver != nullptr && !item.maneuver->log_path.empty() && publisher_ != nullptr) {
+      item.maneuver->log_token = ++log_tokens_;
+      publisher_->PrepareManeuverLog(item.maneuver->log_token, item.maneuver->log_path);
     }
   }
   Push(item);

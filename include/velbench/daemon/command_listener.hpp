@@ -47,6 +47,21 @@ struct CommandItem {
   Maneuver* maneuver = nullptr;  ///< START: prepared; the taker owns it
 };
 
+/// One bench_command_t payload decoded and classified (OnMessage's first half, without LCM; the
+/// fuzz target tests/fuzz/lcm_command_fuzz.cpp): `item` is malformed (not a bench_command_t, an
+/// unknown code) or carries the request id, code and command; a START's fields are in `start`.
+struct ParsedCommand {
+  CommandItem item;
+  StartRequest start;  ///< START: what to prepare (PrepareStart)
+  std::string sender;  ///< bench_command_t.sender, for the echo
+};
+ParsedCommand ParseCommandMessage(const void* data, int size);
+
+/// A START's second half: `factory` prepares `start` into item.maneuver (request id set), or the
+/// item becomes invalid with the reason, which is also returned whole (empty: prepared). Reads
+/// the maneuver's file; a non-empty log_path is created if missing (ManeuverFactory::Prepare).
+std::string PrepareStart(const ManeuverFactory& factory, const StartRequest& start, CommandItem& item);
+
 struct CommandListenerOptions {
   std::string url;             ///< the LCM URL (the daemon's lcm.url)
   std::string channel_prefix;  ///< as the publisher's
