@@ -54,7 +54,8 @@ struct CannelloniParse {
 };
 
 /// Parses one datagram into `out` (room for kMaxFramesPerDatagram frames). The datagram is
-/// checked whole before any frame counts, so a malformed one gives no frames at all.
+/// checked whole before any frame counts, so a malformed one gives no frames at all; one of more
+/// than kMaxDatagram bytes is malformed.
 CannelloniParse ParseCannelloni(const uint8_t* data, std::size_t size, can_frame* out);
 
 }  // namespace velbench::can::detail

@@ -166,6 +166,8 @@ CannelloniParse ParseCannelloni(const uint8_t* data, std::size_t size, can_frame
     return result;
   };
   if (size < kCannelloniHeaderSize) return fail("shorter than the 5-byte header");
+  // Longer could announce more than kMaxFramesPerDatagram frames, beyond the room in `out`.
+  if (size > kMaxDatagram) return fail("longer than the largest UDP datagram");
   if (data[0] != kCannelloniVersion) return fail("not version 2");
   if (data[1] != kCannelloniOpData) return fail("op code is not DATA (0)");
   const std::size_t count = (std::size_t{data[3]} << 8) | data[4];

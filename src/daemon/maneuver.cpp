@@ -62,7 +62,11 @@ std::unique_ptr<Maneuver> ManeuverFactory::Prepare(const StartRequest& r) const 
     }
     o.controller = e->kind;
   }
-  if (!(r.duration_s >= 0.0)) throw ManeuverError("duration_s must be >= 0");
+  // Also finite and bounded: the loop counts the maneuver's periods (llround) and the status
+  // publishes the duration.
+  if (!(r.duration_s >= 0.0 && r.duration_s <= kMaxManeuverDurationS)) {
+    throw ManeuverError("duration_s must be in [0, 1e6] s");
+  }
   m->name = "manual";
   if (!r.maneuver.empty()) m->duration_s = ManeuverLength(r.maneuver, m->name);
   if (r.duration_s > 0.0) m->duration_s = r.duration_s;

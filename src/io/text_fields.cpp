@@ -114,6 +114,11 @@ std::ifstream OpenCsvFile(const std::string& path, std::string& why) {
     why = "is a directory, not a CSV file";
     return {};
   }
+  // A device or FIFO would never end (/dev/zero) or block the open until a writer comes.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    why = "not a regular file (a device, FIFO or socket), not a CSV file";
+    return {};
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) why = "cannot open for reading";
   return in;

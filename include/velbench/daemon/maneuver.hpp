@@ -26,12 +26,15 @@
 
 namespace velbench::daemon {
 
+/// The longest START duration_s accepted (11.6 days); NaN, infinite and longer are rejected.
+inline constexpr double kMaxManeuverDurationS = 1.0e6;
+
 /// What START asks for (bench_command_t's fields).
 struct StartRequest {
   std::string maneuver;     ///< a shipped cycle, a cycle or maneuver file; empty: none (until STOP or duration)
   std::string controller;   ///< a registry name; empty: the configuration's
   std::string log_path;     ///< empty: no log of its own
-  double duration_s = 0.0;  ///< > 0: ends after this long; 0: the maneuver's length
+  double duration_s = 0.0;  ///< > 0: ends after this long (<= kMaxManeuverDurationS); 0: the maneuver's length
 };
 
 /// The request cannot be run (unknown controller, unreadable cycle, log not writable).

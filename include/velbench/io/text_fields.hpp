@@ -80,7 +80,9 @@ class SignificantLines {
 
 /// Opens a CSV file for reading. On failure the stream is not open and `why` says why, in the
 /// words the CSV loaders put after "file:0:": "no such file", "is a directory, not a CSV file",
-/// "cannot open for reading"; empty on success.
+/// "not a regular file (a device, FIFO or socket), not a CSV file", "cannot open for reading";
+/// empty on success. Only regular files (or links to them) are opened: /dev/zero would be read
+/// for ever, a FIFO would block.
 std::ifstream OpenCsvFile(const std::string& path, std::string& why);
 
 /// Feeds the significant lines of `in` to a CSV reader: `reader.line_no` is set to each line's
