@@ -305,3 +305,11 @@ endforeach()
 if(VELBENCH_SANITIZERS MATCHES "thread")
   include(${CMAKE_CURRENT_SOURCE_DIR}/tsan_tests.cmake)
 endif()
+# Fault injection at the signals (issue 17 item 5), unit level: every CAN signal the daemon reads at
+# its extremes, NaN and +-inf; every drive measurement at NaN, +-inf and beyond its range.
+add_executable(fault_signals_test unit/fault_signals_test.cpp)
+target_link_libraries(fault_signals_test PRIVATE velbench_daemon velbench_drive velbench_loop velbench_telemetry GTest::gtest_main
+                      velbench_warnings)
+target_compile_definitions(fault_signals_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fault_signals_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests fault_signals_test)

@@ -22,6 +22,8 @@ const char* ToString(TripReason reason) {
       return "external";
     case TripReason::kDriveFault:
       return "drive fault";
+    case TripReason::kImplausibleMeasurement:
+      return "implausible measurement";
   }
   return "?";
 }

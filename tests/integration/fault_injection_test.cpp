@@ -18,6 +18,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -31,6 +32,7 @@
 #include "hil_support.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/can/frame_encoder.hpp"
+#include "velbench/io/candump_log.hpp"
 #include "velbench/io/dbc.hpp"
 
 namespace {
@@ -192,10 +194,18 @@ class HostileSender {
 
 // --- the runs --------------------------------------------------------------------------------
 
+// The figures of run_summary_t (VELBENCH_SUMMARY) that do not depend on the wall clock.
+struct LcmSummary {
+  long long steps = 0;
+  double duration_s = 0.0, energy_j = 0.0, speed_rmse_rad_s[2] = {0.0, 0.0}, drive_moment_rmse_nm = 0.0;
+  std::string exit_reason;
+  bool operator==(const LcmSummary&) const = default;
+};
+
 struct RunResult {
-  nlohmann::json summary;                 ///< the daemon's --json summary
-  velbench::run_summary_t lcm_summary{};  ///< VELBENCH_SUMMARY
-  long long status_malformed = -1;        ///< the last bench_status_t.malformed_frames
+  std::string summary;  ///< the daemon's --json summary (its text: nlohmann::json may throw on a move)
+  LcmSummary lcm_summary;
+  long long status_malformed = -1;  ///< the last bench_status_t.malformed_frames
   std::map<std::string, long long> counted_by_kind;
 };
 
@@ -240,8 +250,8 @@ RunResult RunManeuver(const std::string& name, bool hostile) {
     ADD_FAILURE() << "velbenchd did not start: " << daemon.output();
     return r;
   }
-  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "20", "--bus", Ports().EcuBus(),
-             "--clock", "sim", "--speed", "4"},
+  Child ecu({VELBENCH_CLI, "ecu-sim", "--cycle", "wltc_class1", "--duration", "30", "--bus", Ports().EcuBus(),
+             "--clock", "sim", "--speed", "3"},
             Temp(name + "_ecu.out"));
   if (hostile) {
     EXPECT_TRUE(tm.WaitFor([&] { return !tm.inputs.empty() && tm.inputs.back().frames > 0; }, 10.0));
@@ -250,7 +260,7 @@ RunResult RunManeuver(const std::string& name, bool hostile) {
   EXPECT_EQ(ecu.Wait(60.0), 0) << ecu.output();
   EXPECT_EQ(daemon.Wait(30.0), 0) << daemon.output();
   const std::string out = daemon.output();
-  r.summary = nlohmann::json::parse(out.substr(out.find('{')));
+  r.summary = out.substr(std::min(out.find('{'), out.size()));
   // The summary comes first, then the maneuver's last status (FINISHED).
   EXPECT_TRUE(tm.WaitFor(
       [&] {
@@ -259,7 +269,12 @@ RunResult RunManeuver(const std::string& name, bool hostile) {
       },
       5.0));
   std::lock_guard<std::mutex> lock(tm.m_);
-  if (!tm.summaries.empty()) r.lcm_summary = tm.summaries.back();
+  if (!tm.summaries.empty()) {
+    const velbench::run_summary_t& s = tm.summaries.back();
+    r.lcm_summary = {
+        s.steps,      s.duration_s, s.energy_j, {s.speed_rmse_rad_s[0], s.speed_rmse_rad_s[1]}, s.drive_moment_rmse_nm,
+        s.exit_reason};
+  }
   if (!tm.statuses.empty()) r.status_malformed = tm.statuses.back().malformed_frames;
   return r;
 }
@@ -282,27 +297,117 @@ TEST(FaultInjection, HostileDatagramsAreCountedAndChangeNoResult) {
         << kind.name;
   }
   ASSERT_EQ(expected_total, 100000);
-  ASSERT_EQ(clean.summary["can"]["malformed"], 0) << clean.summary.dump(1);
-  EXPECT_EQ(hostile.summary["can"]["malformed"], expected_total) << hostile.summary.dump(1);
+  const nlohmann::json clean_summary = nlohmann::json::parse(clean.summary),
+                       hostile_summary = nlohmann::json::parse(hostile.summary);
+  ASSERT_EQ(clean_summary["can"]["malformed"], 0) << clean.summary;
+  EXPECT_EQ(hostile_summary["can"]["malformed"], expected_total) << hostile.summary;
   EXPECT_EQ(hostile.status_malformed, expected_total);
   // Everything else is the clean run's, bit for bit (the car's frames all arrived and were
   // applied at the same periods; no hostile frame reached a signal).
-  nlohmann::json want = Deterministic(clean.summary), got = Deterministic(hostile.summary);
+  nlohmann::json want = Deterministic(clean_summary), got = Deterministic(hostile_summary);
   got["can"]["malformed"] = want["can"]["malformed"];
   EXPECT_EQ(got, want) << "hostile: " << got.dump(1) << "\nclean: " << want.dump(1);
   EXPECT_GT(want["can"]["frames"].get<long long>(), 4000);
-  const velbench::run_summary_t &a = clean.lcm_summary, &b = hostile.lcm_summary;
-  EXPECT_EQ(b.steps, a.steps);
-  EXPECT_EQ(b.duration_s, a.duration_s);
-  EXPECT_EQ(b.exit_reason, a.exit_reason);
-  EXPECT_EQ(b.energy_j, a.energy_j);
-  EXPECT_EQ(b.speed_rmse_rad_s[0], a.speed_rmse_rad_s[0]);
-  EXPECT_EQ(b.speed_rmse_rad_s[1], a.speed_rmse_rad_s[1]);
-  EXPECT_EQ(b.drive_moment_rmse_nm, a.drive_moment_rmse_nm);
-  EXPECT_EQ(a.exit_reason, "end of maneuver (SIM_Clock)");
+  EXPECT_TRUE(hostile.lcm_summary == clean.lcm_summary) << "run_summary_t differs";
+  EXPECT_EQ(clean.lcm_summary.exit_reason, "end of maneuver (SIM_Clock)");
+  EXPECT_GT(clean.lcm_summary.steps, 0);
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_LT(wall_s, 45.0);
   std::printf("[fault-injection] 100000 hostile datagrams, two runs: %.1f s of wall time\n", wall_s);
+}
+
+// --- out-of-range CAN signals through the daemon ---------------------------------------------
+
+// No NaN, infinity or null (nlohmann writes NaN as null) anywhere in a JSON value.
+bool AllFinite(const nlohmann::json& j) {
+  if (j.is_null()) return false;
+  if (j.is_number_float()) return std::isfinite(j.get<double>());
+  if (j.is_structured()) {
+    for (const auto& item : j) {
+      if (!AllFinite(item)) return false;
+    }
+  }
+  return true;
+}
+
+// A candump log of the car (100 Hz, 5 s: pedal 20 %, brake 0, motor 50 N*m at 300 rpm, 10 km/h)
+// in which every signal the daemon reads sits at an extreme raw value from 2 s to 3 s (the
+// encoder clamps to the raw range: +-1e9 writes 0xFFFF, 32767 or -32768). Returns the number
+// of out-of-range values in it.
+long long WriteExtremeCarLog(const std::string& path) {
+  const velbench::io::DbcDatabase dbc = velbench::io::LoadDbc(Source("config/can/vehicle.dbc"));
+  velbench::can::FrameEncoder pedal(dbc, "VCU_Pedal"), motor(dbc, "VCU_Motor"), car(dbc, "VCU_Vehicle");
+  std::ofstream out(path);
+  long long bad_values = 0;
+  for (int k = 0; k <= 500; ++k) {
+    const double t = k * 0.01;
+    const bool bad = t >= 2.0 - 1e-9 && t < 3.0 - 1e-9;
+    const double hi = bad ? 1e9 : 0.0, lo = bad ? -1e9 : 0.0;
+    const can_frame frames[] = {pedal.Set("AccelPedalPos", bad ? hi : 20.0).Set("BrakePressure", bad ? hi : 0.0).Take(),
+                                motor.Set("MotorTorqueReq", bad ? lo : 50.0)
+                                    .Set("MotorTorqueAct", bad ? hi : 50.0)
+                                    .Set("MotorSpeed", bad ? lo : 300.0)
+                                    .Take(),
+                                car.Set("VehicleSpeed", bad ? hi : 10.0).Take()};
+    for (const can_frame& f : frames) {
+      out << velbench::io::FormatCandumpLine(velbench::can::FromLinuxFrame(f, t), "can0") << '\n';
+    }
+    bad_values += bad ? 6 : 0;
+  }
+  return bad_values;
+}
+
+// Every CAN signal the daemon reads at its extreme for a second of a lockstep replay: clamped
+// into the DBC's range and counted in the summary, and no NaN in any published state, input
+// message or summary.
+TEST(FaultInjection, ExtremeCanSignalsAreClampedCountedAndPublishNoNaN) {
+  const std::string log = Temp("extreme.log");
+  const long long bad_values = WriteExtremeCarLog(log);
+  ASSERT_EQ(bad_values, 600);
+  Telemetry tm(Ports().RecorderUrl());
+  const std::string cfg =
+      velbench::testing::WriteDaemonConfig("extreme", Ports().LcmUrl(), 1000.0, "log:" + log + "?fast");
+  Child daemon({VELBENCHD, "--config", cfg, "--auto-start", "--clock", "sim", "--json"}, Temp("extreme_daemon.out"));
+  const int exit_code = daemon.Wait(60.0);
+  const std::string out = daemon.output();
+  ASSERT_TRUE(exit_code == 0 || exit_code == 4) << out;
+  const auto summary = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(summary["can"]["out_of_range"], bad_values) << summary.dump(1);
+  EXPECT_EQ(summary["can"]["malformed"], 0);
+  EXPECT_FALSE(summary["can"]["watchdog_tripped"].get<bool>());
+  EXPECT_TRUE(AllFinite(summary)) << summary.dump(1);
+  ASSERT_TRUE(tm.WaitFor([&] { return !tm.summaries.empty(); }, 5.0));
+  std::lock_guard<std::mutex> lock(tm.m_);
+  const velbench::run_summary_t& s = tm.summaries.back();
+  for (double v : {s.duration_s, s.energy_j, s.speed_rmse_rad_s[0], s.speed_rmse_rad_s[1], s.drive_moment_rmse_nm}) {
+    EXPECT_TRUE(std::isfinite(v)) << v;
+  }
+  ASSERT_GT(tm.states.size(), 4000u);
+  for (const auto& st : tm.states) {
+    for (double v : {st.omega_ref_rad_s[0], st.omega_ref_rad_s[1], st.omega_hub_rad_s[0], st.omega_hub_rad_s[1],
+                     st.omega_machine_rad_s[0], st.omega_machine_rad_s[1], st.machine_moment_nm[0],
+                     st.machine_moment_nm[1], st.hub_moment_nm[0], st.hub_moment_nm[1], st.drive_moment_ref_nm,
+                     st.drive_moment_nm, st.brake_moment_nm, st.vehicle_speed_m_s, st.pedal}) {
+      ASSERT_TRUE(std::isfinite(v)) << "state " << st.seq;
+    }
+  }
+  double max_pedal = 0.0, min_torque = 0.0, max_brake = 0.0;
+  for (const auto& in : tm.inputs) {
+    for (double v : {in.accel_pedal_pct, in.brake_pressure_bar, in.motor_torque_req_nm, in.motor_torque_act_nm,
+                     in.motor_speed_rpm, in.vehicle_speed_kmh}) {
+      ASSERT_TRUE(std::isfinite(v)) << "can_inputs " << in.seq;
+    }
+    max_pedal = std::max(max_pedal, in.accel_pedal_pct);
+    max_brake = std::max(max_brake, in.brake_pressure_bar);
+    min_torque = std::min(min_torque, in.motor_torque_req_nm);
+  }
+  // The extremes as the daemon read them: the DBC's bounds.
+  EXPECT_EQ(max_pedal, 100.0);
+  EXPECT_EQ(max_brake, 200.0);
+  EXPECT_EQ(min_torque, -1000.0);
+  std::printf("[fault-injection] extreme CAN signals: exit %d, %s, trip_reason '%s'\n", exit_code,
+              summary["exit_reason"].get<std::string>().c_str(), summary["trip_reason"].get<std::string>().c_str());
+  std::filesystem::remove(log);
 }
 
 }  // namespace

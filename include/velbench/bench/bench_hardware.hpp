@@ -30,6 +30,7 @@
 //   hw.Write({{{u_left, u_right}, m_drive}, m_brake});   // commands held over [t_k, t_k+1)
 
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "velbench/bench/safety_monitor.hpp"
@@ -53,6 +54,49 @@ struct SideMeasurement {
 
 struct BenchMeasurements {
   std::array<SideMeasurement, 2> side{};
+};
+
+/// The measurements a bench can believe: a speed or moment that is NaN, infinite or beyond this
+/// range is a fault of the sensor or of its link (a broken encoder, a drive's bad value), not the
+/// bench's state. The loop (loop/bench_loop.hpp) checks every period, trips the safe state with
+/// TripReason::kImplausibleMeasurement and passes the value on clamped (NaN as 0), so that no NaN
+/// reaches the controllers, the energy meter or a published state. The range is a hundred times
+/// the safety limits (overspeed, machine moment): only a broken sensor or link reports such a
+/// value. A diverging loop shows more than four times them in its hub moments before the safety
+/// monitor's divergence trip (the mismatch scenario), and that trip stays the monitor's.
+///
+/// Usage:
+///   const MeasurementRange range = MeasurementRange::For(setup.safety);
+///   if (!range.Holds(m)) [[unlikely]] { const MeasurementRange::Bad bad = range.Clamp(m); ... trip ... }
+struct MeasurementRange {
+  static constexpr double kSafetyLimitFactor = 100.0;
+  double max_abs_speed_rad_s = kSafetyLimitFactor * 230.0;
+  double max_abs_moment_nm = kSafetyLimitFactor * 2500.0;
+
+  static MeasurementRange For(const SafetyParams& safety) {
+    return {kSafetyLimitFactor * safety.max_speed_rad_s, kSafetyLimitFactor * safety.machine_moment_limit_nm};
+  }
+  /// Every speed and moment finite and within the range. Inline, branch-free: every period.
+  bool Holds(const BenchMeasurements& m) const {
+    bool ok = true;
+    for (const SideMeasurement& s : m.side) {
+      ok &= std::abs(s.encoder_speed_rad_s) <= max_abs_speed_rad_s;
+      ok &= std::abs(s.machine_speed_rad_s) <= max_abs_speed_rad_s;
+      ok &= std::abs(s.hub_speed_rad_s) <= max_abs_speed_rad_s;
+      ok &= std::abs(s.side_shaft_speed_rad_s) <= max_abs_speed_rad_s;
+      ok &= std::abs(s.hub_moment_nm) <= max_abs_moment_nm;
+      ok &= std::abs(s.machine_moment_nm) <= max_abs_moment_nm;
+    }
+    return ok;
+  }
+  /// Clamps every value outside the range into it (NaN becomes 0, +-inf the bound); returns the
+  /// first one that was outside, in the order of SideMeasurement's fields, left side first.
+  struct Bad {
+    int side = -1;                ///< -1: none
+    const char* field = nullptr;  ///< "hub_moment_nm", ... (SideMeasurement's member name)
+    double value = 0.0;           ///< as measured
+  };
+  Bad Clamp(BenchMeasurements& m) const;
 };
 
 struct BenchCommands {

@@ -6,8 +6,9 @@
 //
 // Trips: overspeed (|w_meas| above the limit), divergence (|w_meas - w_ref| above the limit: the
 // loop has lost the reference, as an unstable loop does), sustained saturation (a machine command
-// at its limit for longer than allowed), non-finite values, external trips (watchdogs) and drive faults (the
-// hardware reports one: BenchHardware).
+// at its limit for longer than allowed), non-finite values, external trips (watchdogs), drive faults (the
+// hardware reports one: BenchHardware) and implausible measurements (the loop checks them:
+// bench::MeasurementRange).
 //
 // Usage:
 //   SafetyMonitor monitor(params, step_s);
@@ -28,7 +29,16 @@ struct SafetyParams {
   double ramp_nm_per_s = 25000.0;           ///< safe-state ramp rate: 2500 N·m -> 0 in 0.1 s
 };
 
-enum class TripReason { kNone, kOverspeed, kDivergence, kSaturation, kNonFinite, kExternal, kDriveFault };
+enum class TripReason {
+  kNone,
+  kOverspeed,
+  kDivergence,
+  kSaturation,
+  kNonFinite,
+  kExternal,
+  kDriveFault,
+  kImplausibleMeasurement,  ///< a speed or moment measured NaN, infinite or beyond bench::MeasurementRange
+};
 const char* ToString(TripReason reason);
 
 struct AxleCommands {

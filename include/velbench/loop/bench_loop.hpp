@@ -12,7 +12,10 @@
 // car's friction-brake moment, which is known on the bench (its pressure is measured): the brake
 // acts on the side shafts, signed against their rotation (core::FrictionBrakeDirection of their
 // mean speed), and goes to the hardware with the commands (a simulated bench applies it).
-// A drive fault reported by the hardware trips the safety monitor in the same period.
+// A drive fault reported by the hardware trips the safety monitor in the same period; so does a
+// measurement that is NaN, infinite or beyond bench::MeasurementRange (TripReason::
+// kImplausibleMeasurement), which goes on clamped (NaN as 0): no NaN reaches the controllers,
+// the energy meter or the snapshot (bad_measurement() names the first).
 //
 // With a vehicle (options.vehicle), the energy chain of ch. 2.3 books the bench's powertrain
 // power, M*_drive x side-shaft speed (the friction brakes took their share physically); without
@@ -61,7 +64,8 @@ class BenchLoop {
       : hardware_(hardware),
         h_(setup.step_s),
         controller_(o.controller, setup.gains, setup.limits, setup.moment, setup.step_s),
-        monitor_(setup.safety, setup.step_s) {
+        monitor_(setup.safety, setup.step_s),
+        range_(bench::MeasurementRange::For(setup.safety)) {
     if (o.vehicle != nullptr) {
       const vehicle::VehicleParams& v = *o.vehicle;
       ratio_ = v.driveline.total_ratio();
@@ -77,6 +81,8 @@ class BenchLoop {
     const long long k = step_;
     bench::BenchMeasurements& m = s_.measured;
     hardware_.Read(m);
+    if (!range_.Holds(m)) [[unlikely]]
+      TripOnImplausible(m, k);
     const std::array<double, 2> y{m.side[0].encoder_speed_rad_s, m.side[1].encoder_speed_rad_s};
     const double w_side = 0.5 * (m.side[0].side_shaft_speed_rad_s + m.side[1].side_shaft_speed_rad_s);
     // The brakes oppose the side shafts' rotation: from those shafts, not from the hubs, since
@@ -127,6 +133,8 @@ class BenchLoop {
   const BenchSnapshot& snapshot() const { return s_; }
   const control::AxleController& controller() const { return controller_; }
   const bench::SafetyMonitor& monitor() const { return monitor_; }
+  /// The first implausible measurement of the run (side -1: none), as measured before clamping.
+  const bench::MeasurementRange::Bad& bad_measurement() const { return bad_; }
   /// The energy booking; only with a vehicle.
   const vehicle::EnergyMeter& meter() const { return *meter_; }
   bool has_meter() const { return meter_.has_value(); }
@@ -136,6 +144,11 @@ class BenchLoop {
  private:
   void TripOnDriveFault(long long k) {
     if (!monitor_.tripped()) monitor_.Trip(bench::TripReason::kDriveFault, k);
+  }
+  void TripOnImplausible(bench::BenchMeasurements& m, long long k) {
+    const bench::MeasurementRange::Bad bad = range_.Clamp(m);
+    if (bad_.side < 0) bad_ = bad;
+    if (!monitor_.tripped()) monitor_.Trip(bench::TripReason::kImplausibleMeasurement, k);
   }
   void BookEnergy() {
     const vehicle::BatteryStep& b = meter_->battery();
@@ -151,6 +164,8 @@ class BenchLoop {
   double h_, ratio_ = 0.0, j_behind_hubs_kgm2_ = 0.0;  ///< i_total; J_behind (0 without a vehicle)
   control::AxleController controller_;
   bench::SafetyMonitor monitor_;
+  bench::MeasurementRange range_;
+  bench::MeasurementRange::Bad bad_;
   std::optional<vehicle::EnergyMeter> meter_;
   long long step_ = 0;
   BenchSnapshot s_;
