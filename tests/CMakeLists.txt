@@ -89,7 +89,7 @@ set_tests_properties(moment_loop_bound_py PROPERTIES LABELS integration)
 
 # The bench daemon's core: tracking, watchdog, no allocation per step (counting operator new); the
 # lifecycle rules (issue 16).
-add_executable(daemon_core_test unit/bench_core_test.cpp unit/bench_lifecycle_test.cpp)
+add_executable(daemon_core_test unit/bench_core_test.cpp unit/bench_lifecycle_test.cpp unit/command_listener_test.cpp)
 target_link_libraries(daemon_core_test PRIVATE velbench_daemon GTest::gtest_main velbench_warnings)
 target_compile_definitions(daemon_core_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(daemon_core_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -126,6 +126,7 @@ gtest_discover_tests(daemon_lifecycle_test PROPERTIES LABELS integration DISCOVE
 # against cantools and the log: transport against python-can's candump writer, via canbus_tool.
 add_executable(canbus_test unit/can_bus_test.cpp unit/can_receiver_test.cpp unit/lockstep_input_test.cpp unit/frame_encoder_test.cpp)
 target_link_libraries(canbus_test PRIVATE velbench_can GTest::gtest_main velbench_warnings)
+target_include_directories(canbus_test PRIVATE ${PROJECT_SOURCE_DIR}/src/can)  # bus_impl.hpp: the cannelloni codec
 target_compile_definitions(canbus_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(canbus_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(canbus_tool integration/canbus_tool.cpp)

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "bus_impl.hpp"  // the cannelloni codec (tests/CMakeLists.txt: src/can)
+
 namespace velbench::can {
 namespace {
 
@@ -231,6 +233,30 @@ TEST(UdpCanBus, ReceivesADatagramOfSeveralFramesAcrossCalls) {
   EXPECT_EQ(rx[1].time_s, first_time);  // one datagram, one reception time
   EXPECT_EQ(bus->Receive(rx, 8, 0.01), 0);
   EXPECT_EQ(bus->malformed(), 0);
+}
+
+// The codec (bus_impl.hpp) on a buffer no IPv4 datagram fills: longer than kMaxDatagram, its
+// count announcing one frame more than kMaxFramesPerDatagram (fuzz finding, cannelloni: the
+// frames were written past `out`; tests/fuzz/corpus/cannelloni/regress-frames-beyond-max.bin).
+TEST(Cannelloni, ABufferLongerThanTheLargestDatagramIsMalformed) {
+  std::vector<can_frame> out(detail::kMaxFramesPerDatagram);
+  const auto datagram = [](std::size_t count) {
+    std::vector<uint8_t> d = Header(static_cast<uint16_t>(count));
+    for (std::size_t i = 0; i < count; ++i) Append(d, 0x001, 0);
+    return d;
+  };
+  const std::vector<uint8_t> largest = datagram(detail::kMaxFramesPerDatagram);
+  ASSERT_LE(largest.size(), detail::kMaxDatagram);
+  const detail::CannelloniParse ok = detail::ParseCannelloni(largest.data(), largest.size(), out.data());
+  EXPECT_EQ(ok.error, nullptr);
+  EXPECT_EQ(ok.frames, static_cast<int>(detail::kMaxFramesPerDatagram));
+
+  const std::vector<uint8_t> longer = datagram(detail::kMaxFramesPerDatagram + 1);
+  ASSERT_GT(longer.size(), detail::kMaxDatagram);
+  const detail::CannelloniParse bad = detail::ParseCannelloni(longer.data(), longer.size(), out.data());
+  ASSERT_NE(bad.error, nullptr);
+  EXPECT_STREQ(bad.error, "longer than the largest UDP datagram");
+  EXPECT_EQ(bad.frames, 0);
 }
 
 TEST(UdpCanBus, CountsMalformedDatagramsAndKeepsReceiving) {

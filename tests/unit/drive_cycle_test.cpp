@@ -4,6 +4,7 @@
 #include "velbench/io/drive_cycle.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -278,6 +279,24 @@ TEST_F(DriveCycleTest, MissingFile) {
 TEST_F(DriveCycleTest, DirectoryIsNotACycle) {
   const std::string dir = testing::SourcePath("config/cycles");
   EXPECT_THROW((void)LoadDriveCycleCsv(dir), DriveCycleError);
+}
+
+// A device or a FIFO is refused before it is opened (fuzz finding, lcm_command: a START naming
+// /dev/zero read until memory ran out, a FIFO blocked the open for ever).
+TEST_F(DriveCycleTest, DeviceAndFifoAreRefusedAtOnce) {
+  for (const std::string path : {"/dev/zero", "/dev/null"}) {
+    try {
+      (void)LoadDriveCycle(path);
+      ADD_FAILURE() << "expected DriveCycleError for " << path;
+    } catch (const DriveCycleError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": not a regular file (a device, FIFO or socket), not a CSV file");
+    }
+  }
+  const std::string fifo =
+      (std::filesystem::temp_directory_path() / ("velbench_fifo_" + std::to_string(::getpid()) + ".csv")).string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW((void)LoadDriveCycleCsv(fifo), DriveCycleError);  // no writer: would block in open
+  std::filesystem::remove(fifo);
 }
 
 TEST_F(DriveCycleTest, EmptyFiles) {

@@ -127,6 +127,17 @@ TEST_F(ManeuverFileTest, ColumnsByNameInAnyOrderWithUnits) {
   EXPECT_DOUBLE_EQ(m.duration_s(), 1.0);
 }
 
+// Not a regular file: refused before it is opened (fuzz finding, lcm_command: /dev/zero was read
+// until memory ran out).
+TEST_F(ManeuverFileTest, DeviceIsRefusedAtOnce) {
+  try {
+    (void)LoadManeuverCsv("/dev/zero");
+    ADD_FAILURE() << "expected ManeuverFileError";
+  } catch (const ManeuverFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ManeuverFileTest, OptionalColumnsDefault) {
   const Maneuver m = LoadManeuverCsv(Write(kHeader + "0,0,0,10\n0.01,1,1,20\n"));
   EXPECT_EQ(m.brake_moment_nm, (std::vector<double>{0, 0}));
