@@ -3,6 +3,7 @@
 #include "velbench/io/config_path.hpp"
 
 #include <filesystem>
+#include <system_error>
 
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/control/controller_registry.hpp"
@@ -23,8 +24,10 @@ fs::path Resolve(const io::ConfigNode& n, const fs::path& given) {
 std::string ExistingFile(const io::ConfigNode& n, const std::string& key, const fs::path& given,
                          const std::string& what) {
   const fs::path path = Resolve(n, given);
-  if (!fs::is_regular_file(path)) {
-    n.Fail(key, "no such " + what + " '" + path.string() + "'" +
+  std::error_code error;  // a name too long, a symlink loop: said, not thrown as filesystem_error
+  if (!fs::is_regular_file(path, error)) {
+    const bool odd = error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory;
+    n.Fail(key, "no such " + what + " '" + path.string() + "'" + (odd ? " (" + error.message() + ")" : "") +
                     (given.is_absolute() ? "" : " ('" + given.string() + "' relative to this file's folder)"));
   }
   return path.string();
@@ -42,7 +45,9 @@ std::string FilePath(const io::ConfigNode& n, const std::string& key, const std:
 // `vehicle`: a shipped vehicle's name (vehicle::LoadVehicle), else a vehicle file.
 std::string VehiclePath(const io::ConfigNode& n) {
   const std::string name = n.TextOr("vehicle", "a_class_research_ev", {});
-  const bool shipped = name.find('/') == std::string::npos && fs::exists(io::ConfigPath("vehicles/" + name + ".yaml"));
+  std::error_code error;  // a name too long for a file: not shipped
+  const bool shipped =
+      name.find('/') == std::string::npos && fs::exists(io::ConfigPath("vehicles/" + name + ".yaml"), error);
   return shipped ? name : ExistingFile(n, "vehicle", name, "shipped vehicle and no file");
 }
 

@@ -3,6 +3,8 @@
 
 #include "velbench/io/text_fields.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -74,6 +76,70 @@ struct KeyChecker {
       Check(kv.second, key_path, depth + 1);
     }
   }
+};
+
+// The documents of a file after the first: yaml-cpp's event parser instead of YAML::LoadAll,
+// which loops forever, allocating, on a token no document consumes (a lone ',' at the top level:
+// yaml-cpp issue #1040, in Debian's 0.7.0; fixed upstream by PR #1319). A document that starts
+// where the one before it did is such a token: a syntax error here.
+class DocumentScan final : public YAML::EventHandler {
+ public:
+  /// Throws ConfigError at the first document after the first that is not empty, or at a token
+  /// outside every document.
+  static void RejectSecondDocument(const std::string& text, const std::string& path) {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentScan scan;
+    for (int document = 0; parser.HandleNextDocument(scan); ++document) {
+      if (document > 0 && scan.start_.pos == scan.previous_start_) {
+        const std::size_t pos = static_cast<std::size_t>(std::max(0, scan.start_.pos));
+        throw ConfigError(
+            path, scan.start_.line + 1, "",
+            "YAML syntax error: unexpected " + Quote(text.substr(pos, 1)) + " outside any mapping or list");
+      }
+      if (document > 0 && scan.content_) {
+        throw ConfigError(path, scan.top_.line + 1, "", "a second YAML document ('---'): one per file");
+      }
+      scan.previous_start_ = scan.start_.pos;
+    }
+  }
+
+ private:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start_ = mark;
+    depth_ = 0;
+    seen_top_ = content_ = false;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { Node(mark, false); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override { Node(mark, true); }
+  void OnScalar(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {
+    Node(mark, true);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                       YAML::EmitterStyle::value /*style*/) override {
+    Node(mark, true);
+    ++depth_;
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {
+    Node(mark, true);
+    ++depth_;
+  }
+  void OnMapEnd() override { --depth_; }
+  void Node(const YAML::Mark& mark, bool content) {
+    if (depth_ != 0 || seen_top_) return;
+    seen_top_ = true;
+    content_ = content;
+    top_ = mark;
+  }
+
+  YAML::Mark start_, top_;
+  int previous_start_ = -1;
+  int depth_ = 0;
+  bool seen_top_ = false, content_ = false;
 };
 
 }  // namespace
@@ -273,13 +339,9 @@ ConfigFile::ConfigFile(const std::string& path)
   if (!in) throw ConfigError(path, 0, "", "cannot open file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(NormaliseLineEndings(text));
-    for (std::size_t i = 1; i < documents.size(); ++i) {
-      if (!documents[i].IsNull()) {
-        throw ConfigError(path, documents[i].Mark().line + 1, "", "a second YAML document ('---'): one per file");
-      }
-    }
-    const YAML::Node node = documents.empty() ? YAML::Node() : documents.front();
+    const std::string yaml = NormaliseLineEndings(text);
+    DocumentScan::RejectSecondDocument(yaml, path);
+    const YAML::Node node = YAML::Load(yaml);  // the first document
     if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
     KeyChecker{path}.Check(node, "", 0);
     root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));

@@ -2,6 +2,7 @@
 #include "velbench/vehicle/vehicle_config.hpp"
 
 #include <filesystem>
+#include <system_error>
 
 #include "velbench/io/config_path.hpp"
 #include "velbench/io/config_reader.hpp"
@@ -142,7 +143,8 @@ std::string DefaultVehiclePath() { return io::ConfigPath("vehicles/a_class_resea
 
 vehicle::VehicleParams LoadVehicle(const std::string& name_or_path) {
   const std::string shipped = io::ConfigPath("vehicles/" + name_or_path + ".yaml");
-  if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped))
+  std::error_code error;  // a name too long for a file: not shipped, read as a path (a ConfigError)
+  if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped, error))
     return LoadVehicleConfig(shipped);
   return LoadVehicleConfig(name_or_path);
 }

@@ -37,7 +37,8 @@ const fs::path& ConfigDir() {
 // The scratch tree (once per process, removed at exit); TMPDIR points InputFile into it.
 void MakeScratchTree() {
   static const bool made = [] {
-    const char* tmp = std::getenv("TMPDIR");
+    // Once, before InputFile's first call; the fuzzer runs one input at a time on one thread.
+    const char* tmp = std::getenv("TMPDIR");  // NOLINT(concurrency-mt-unsafe)
     static const fs::path root = fs::path(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") /
                                  ("velbench-fuzz-" + std::to_string(::getpid()) + "-daemon");
     fs::create_directories(root / "daemon");
@@ -45,7 +46,7 @@ void MakeScratchTree() {
       std::error_code ec;
       fs::create_directory_symlink(ConfigDir() / sub, root / sub, ec);
     }
-    ::setenv("TMPDIR", (root / "daemon").c_str(), 1);
+    ::setenv("TMPDIR", (root / "daemon").c_str(), 1);  // NOLINT(concurrency-mt-unsafe)
     std::atexit([] {
       std::error_code ec;
       fs::remove_all(root, ec);  // the links, not what they point to

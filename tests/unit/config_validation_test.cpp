@@ -186,6 +186,28 @@ TEST_F(ConfigValidationTest, MissingDbcAndVehicleNameTheirKeys) {
   ExpectError([&] { daemon::LoadDaemonConfig(vehicle); }, vehicle, 1, "vehicle", "no_such_car");
 }
 
+// Fuzzing (issue 17): a name longer than a file name may be (ENAMETOOLONG) escaped as an
+// unlocated std::filesystem::filesystem_error; it is a ConfigError at its key.
+TEST_F(ConfigValidationTest, FileNameTooLongIsAConfigErrorAtItsKey) {
+  const std::string name(300, 'a');
+  const std::string bench = Write("bench.yaml", "controller: PI\nbench: " + name + "\n");
+  ExpectError([&] { daemon::LoadDaemonConfig(bench); }, bench, 2, "bench", "(File name too long)");
+  const std::string vehicle = Write("vehicle.yaml", "vehicle: " + name + "\n");
+  ExpectError([&] { daemon::LoadDaemonConfig(vehicle); }, vehicle, 1, "vehicle", "(File name too long)");
+  ExpectError([&] { LoadVehicle(name); }, name, 0, "", "cannot open file");
+}
+
+// Fuzzing (issue 17): a lone ',' outside any mapping made yaml-cpp 0.7's LoadAll loop forever,
+// allocating (yaml-cpp #1040); it is a syntax error at its line, in any document.
+TEST_F(ConfigValidationTest, LoneCommaIsASyntaxErrorNotAHang) {
+  const std::string comma = Write("comma.yaml", ",");
+  ExpectError([&] { LoadVehicleConfig(comma); }, comma, 1, "", "YAML syntax error: unexpected ','");
+  const std::string second = Write("second.yaml", "name: x\n---\n,\n");
+  ExpectError([&] { LoadBenchConfig(second); }, second, 3, "", "YAML syntax error: unexpected ','");
+  const std::string empty_second = Write("empty_second.yaml", "controller: PI\n---\n");
+  EXPECT_NO_THROW(daemon::LoadDaemonConfig(empty_second));
+}
+
 TEST_F(ConfigValidationTest, ShippedDaemonConfigNamesTheShippedFiles) {
   const daemon::DaemonConfig c = daemon::LoadDaemonConfig(testing::SourcePath("config/daemon/default.yaml"));
   EXPECT_TRUE(fs::equivalent(c.bench_config, testing::SourcePath("config/bench/default.yaml"))) << c.bench_config;
