@@ -36,9 +36,9 @@ inline std::string_view AsText(const std::uint8_t* data, std::size_t size) {
 /// Writes the input to this process's scratch file `<tmp>/velbench-fuzz-<pid>-<name>` (name with
 /// the extension the parser expects, e.g. "cycle.csv") and returns its path.
 inline std::string InputFile(const std::uint8_t* data, std::size_t size, const std::string& name) {
-  const char* tmp = std::getenv("TMPDIR");
-  const std::string path = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/velbench-fuzz-" +
-                           std::to_string(::getpid()) + "-" + name;
+  const char* tmp = std::getenv("TMPDIR");  // NOLINT(concurrency-mt-unsafe): libFuzzer runs one thread
+  std::string path = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/velbench-fuzz-" +
+                     std::to_string(::getpid()) + "-" + name;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   out.close();
