@@ -113,6 +113,7 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
       {"clock", o.sim_clock ? "sim" : "real"},
       {"duration_s", sum.duration_s},
       {"steps", sum.steps},
+      {"loop_steps", out.loop.steps},   // the loop's periods in this maneuver (a lockstep wait repeats one)
       {"overruns", out.loop.overruns},  // this maneuver's (and skipped, steps: BenchServer)
       {"skipped", out.loop.skipped},
       {"latency_since", "daemon start"},  // wakeup_us, compute_us: the loop's since it started
@@ -151,13 +152,14 @@ void PrintHumanSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, con
               sum.duration_s, o.sim_clock ? "simulated" : "real", static_cast<long long>(sum.steps),
               static_cast<long long>(out.loop.overruns));
   if (!o.sim_clock) {
-    std::printf("  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us (since the daemon started)\n",
-                L.wakeup_p50_us, L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
+    std::printf(
+        "  wake-up latency     p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us (since the daemon started)\n",
+        L.wakeup_p50_us, L.wakeup_p99_us, L.wakeup_p999_us, L.wakeup_max_us);
   }
   std::printf(
       "  compute per step    p50 %.2f us, p99 %.2f us, max %.1f us (since the daemon started); %lld heap allocations "
       "in the loop\n",
-              L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
+      L.compute_p50_us, L.compute_p99_us, L.compute_max_us, LoopAllocations());
   std::printf("  CAN                 %lld frames in, %lld malformed, %lld out of range; %lld torque commands out%s\n",
               out.can_frames, out.can_malformed, out.can_out_of_range, out.torque_commands_sent,
               out.watchdog_tripped ? "; WATCHDOG TRIPPED" : "");

@@ -100,10 +100,12 @@ void BenchServer::Apply(const CommandItem& item) {
   if (v.accepted && item.command == OperatorCommand::kStart && hardware_.state() != bench::HardwareState::kActive &&
       !hardware_.Activate()) {
     v = {false, "START: the hardware cannot be activated (RESET, or see the daemon's output)"};
+    LatchHardwareError();  // an enable that failed (kError): FAULT with its reason, RESET recovers
   }
   if (v.accepted && item.command == OperatorCommand::kReset && hardware_.state() == bench::HardwareState::kError &&
       !hardware_.Configure()) {
     v = {false, "RESET: the hardware cannot be configured again (the drives do not answer)"};
+    status_.trip_reason.Set(hardware_.error());  // still FAULT, with the reconnect's reason
   }
   if (!v.accepted) {
     Ack(item, false, v.reason);
@@ -183,6 +185,7 @@ void BenchServer::Begin(Maneuver* m) {
   end_reason_ = "";
   link_.RestartManeuver();
   can_at_start_ = {link_.frames(), link_.malformed(), link_.out_of_range(), link_.torque_commands_sent()};
+  loop_at_start_ = loop_ != nullptr ? loop_->Stats() : rt::LoopStatistics{};
   if (hardware_.state() == bench::HardwareState::kInactive) hardware_.Activate();
   SetLifecycle(Lifecycle::kActive);
   status_.state = velbench::bench_status_t::RUNNING;
@@ -240,7 +243,14 @@ void BenchServer::CheckManeuverEnd() {
 void BenchServer::TakeSummary(const char* end_reason) {
   const BenchCore& core = *maneuver_->core;
   ManeuverOutcome& out = maneuver_->outcome;
-  if (loop_ != nullptr) out.loop = loop_->Stats();
+  if (loop_ != nullptr) {
+    // The counts are this maneuver's (since Begin, at the loop's statistics refresh); the latency
+    // summaries stay the loop's since the daemon started (no histograms per maneuver).
+    out.loop = loop_->Stats();
+    out.loop.steps -= loop_at_start_.steps;
+    out.loop.overruns -= loop_at_start_.overruns;
+    out.loop.skipped -= loop_at_start_.skipped;
+  }
   telemetry::RunSummary& sum = out.summary;
   const loop::BenchSnapshot& s = core.snapshot();
   sum.utime = telemetry::Microseconds(s.t_s);
@@ -264,6 +274,7 @@ void BenchServer::TakeSummary(const char* end_reason) {
   out.watchdog_tripped = core.state().watchdog_tripped;
   out.trip_reason = TripReasonText(core);
   out.faulted = core.faulted();
+  if (summary_hook_ != nullptr) summary_hook_(summary_context_, *maneuver_);
   summary_taken_ = true;
 }
 
@@ -302,6 +313,7 @@ void BenchServer::IdlePeriod() {
   stepped_ = waiting_ = false;
   link_.Idle(now_s_);
   hardware_.Read(idle_measurements_);
+  LatchHardwareError();
   // Torque-free: no machine moment, no drive moment. The car holds its brakes between maneuvers,
   // as its driver does (a simulated bench applies them; real drives ignore the field).
   const bench::SideMeasurement* s = idle_measurements_.side.data();
@@ -315,6 +327,13 @@ void BenchServer::IdlePeriod() {
   }
   // Simulated time has no sender between maneuvers: let it pass at about the wall clock's pace.
   if (o_.sim_clock) std::this_thread::sleep_for(std::chrono::duration<double>(o_.period_s));
+}
+
+void BenchServer::LatchHardwareError() {
+  if (hardware_.state() != bench::HardwareState::kError || lifecycle() != Lifecycle::kInactive) return;
+  SetLifecycle(Lifecycle::kFault);
+  status_.trip_reason.Set(hardware_.error());
+  status_changed_ = true;
 }
 
 // --- Telemetry --------------------------------------------------------------------------------

@@ -3,6 +3,8 @@
 #include "velbench/drive/udp_drive_bench.hpp"
 
 #include <algorithm>
+#include <cstdarg>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -15,19 +17,21 @@ namespace {
 constexpr double kConnectResendS = 0.1;   // a lost connect frame is sent again
 constexpr int kMaxDatagramsPerRead = 64;  // a flooded socket must not hold up the period
 constexpr std::int64_t kNanosPerMicro = 1000;
+constexpr int kMaxStaleDatagrams = 4096;  // a reconnect drains at most this many of the old session
 
-std::string StatusText(std::uint16_t w) {
-  std::string s;
-  const auto add = [&s](const char* t) { s += s.empty() ? t : std::string("+") + t; };
+// "ready+enabled", "fault+watchdog", "none": a status word's bits, into `out` (no allocation).
+void StatusText(std::uint16_t w, std::array<char, 48>& out) {
+  std::size_t n = 0;
+  out[0] = '\0';
+  const auto add = [&](const char* t) {
+    const int k = std::snprintf(out.data() + n, out.size() - n, "%s%s", n == 0 ? "" : "+", t);
+    if (k > 0) n = std::min(out.size() - 1, n + static_cast<std::size_t>(k));
+  };
   if ((w & kStatusReady) != 0) add("ready");
   if ((w & kStatusEnabled) != 0) add("enabled");
   if ((w & kStatusFault) != 0) add("fault");
   if ((w & kStatusWatchdog) != 0) add("watchdog");
-  return s.empty() ? "none" : s;
-}
-
-std::string SidesText(const StatusFrame& f) {
-  return "left " + StatusText(f.side[0].status) + ", right " + StatusText(f.side[1].status);
+  if (n == 0) add("none");
 }
 
 }  // namespace
@@ -46,50 +50,72 @@ UdpDriveBench::UdpDriveBench(const UdpDriveOptions& options)
   // Sessions start at different sequence numbers (the clock): a reply to an earlier process's
   // frame is not taken for one of ours.
   connect_seq_ = used_seq_ = next_seq_ - 1;
+  // Built now: a fault or a failed reconnect on the loop thread (Read, RESET's Configure, START's
+  // Activate) fills error_ within its capacity, without allocating.
+  timeout_text_ = io::FormatShortest(o_.connect_timeout_s);
+  fault_text_ = "drive link: more than " + std::to_string(o_.max_missed_cycles) +
+                " periods in a row without the expected reply from " + o_.peer;
+  error_.reserve(std::max(fault_text_.size(), message_.size()));
 }
 
 UdpDriveBench::~UdpDriveBench() = default;
 
-bool UdpDriveBench::Fail(const std::string& why) {
+bool UdpDriveBench::Fail(const char* format, ...) {
+  std::va_list args;
+  va_start(args, format);
+  std::vsnprintf(message_.data(), message_.size(), format, args);
+  va_end(args);
   state_ = bench::HardwareState::kError;
-  error_ = why;
+  error_.assign(message_.data());  // within the capacity reserved in the constructor
   return false;
 }
 
+bool UdpDriveBench::Fail(const StatusFrame& f, const char* what) {
+  std::array<char, 48> left{}, right{};
+  StatusText(f.side[0].status, left);
+  StatusText(f.side[1].status, right);
+  return Fail("the drive at %s %s: left %s, right %s", o_.peer.c_str(), what, left.data(), right.data());
+}
+
 bool UdpDriveBench::Configure() {
-  link_.reset();
-  try {
-    link_ = std::make_unique<UdpLink>(o_.listen, o_.peer);
-  } catch (const DriveLinkError& e) {
-    return Fail(std::string("drive link: ") + e.what());
+  if (link_ == nullptr) {  // the first time (start-up): the socket; a reconnect keeps it
+    try {
+      link_ = std::make_unique<UdpLink>(o_.listen, o_.peer);
+    } catch (const DriveLinkError& e) {
+      return Fail("drive link: %s", e.what());
+    }
+  } else {
+    DrainStale();
   }
   cycles_ = 0;
   ring_ = {};
   last_commands_ = {};
   s_.consecutive_missed = 0;
   if (!Exchange(kControlConnect | kControlFaultReset)) {
-    return Fail("no drive answered at " + o_.peer + " within " + io::FormatShortest(o_.connect_timeout_s) + " s");
+    return Fail("no drive answered at %s within %s s", o_.peer.c_str(), timeout_text_.c_str());
   }
   if (((held_.side[0].status | held_.side[1].status) & kStatusFault) != 0) {
-    return Fail("the drive at " + o_.peer + " reports a fault after a fault reset: " + SidesText(held_));
+    return Fail(held_, "reports a fault after a fault reset");
   }
-  // Built now: the fault in Read swaps it in without allocating.
-  fault_text_ = "drive link: more than " + std::to_string(o_.max_missed_cycles) +
-                " periods in a row without the expected reply from " + o_.peer;
   state_ = bench::HardwareState::kInactive;
   error_.clear();
   return true;
 }
 
+void UdpDriveBench::DrainStale() {
+  bool from_peer = false;
+  for (int i = 0; i < kMaxStaleDatagrams && link_->Receive(rx_.data(), rx_.size(), from_peer) >= 0; ++i) {
+  }
+}
+
 bool UdpDriveBench::Activate() {
   if (state_ != bench::HardwareState::kInactive) return false;
   if (!Exchange(kControlConnect | kControlEnable)) {
-    return Fail("the drive at " + o_.peer + " did not answer the enable within " +
-                io::FormatShortest(o_.connect_timeout_s) + " s");
+    return Fail("the drive at %s did not answer the enable within %s s", o_.peer.c_str(), timeout_text_.c_str());
   }
   const std::uint16_t both = held_.side[0].status & held_.side[1].status;
   if ((both & kStatusEnabled) == 0 || ((held_.side[0].status | held_.side[1].status) & kStatusFault) != 0) {
-    return Fail("the drive at " + o_.peer + " did not enable: " + SidesText(held_));
+    return Fail(held_, "did not enable");
   }
   state_ = bench::HardwareState::kActive;
   return true;
@@ -219,7 +245,7 @@ void UdpDriveBench::CountCycle(bool on_time, bool stale) {
   s_.max_consecutive_missed = std::max(s_.max_consecutive_missed, s_.consecutive_missed);
   if (s_.consecutive_missed > o_.max_missed_cycles && state_ != bench::HardwareState::kError) {
     state_ = bench::HardwareState::kError;
-    std::swap(error_, fault_text_);  // no allocation in the loop
+    error_.assign(fault_text_);  // within the capacity reserved in the constructor: no allocation
   }
 }
 

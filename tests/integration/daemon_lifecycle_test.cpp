@@ -9,7 +9,10 @@
 //     ("operator E-stop"), RESET -> INACTIVE, and a START after it runs (once the wheels are at rest);
 //   - START while ACTIVE rejected with its reason; malformed commands counted and rejected;
 //   - a status subscriber that loses every message for 0.5 s around a CAN-watchdog trip sees
-//     the trip within one heartbeat period after its loss.
+//     the trip within one heartbeat period after its loss;
+//   - the drives over UDP (`velbench drive-sim`): a link fault while INACTIVE latches FAULT with
+//     the link's reason, RESET reconnects (on the loop thread, without allocating), two maneuvers
+//     run; their JSON summaries count the loop per maneuver and carry the link's counts.
 // Ports 10000-19999 (hil_test 20000-40004, the golden test 61000+, bench/daemon_latency.sh
 // 30000-50002); every child process is bounded in time and killed when its test ends.
 #include <gtest/gtest.h>
@@ -18,7 +21,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -79,14 +84,15 @@ std::string WriteCycle() {
 // a recorder of its channels and a client for its commands.
 class DaemonLifecycle : public ::testing::Test {
  protected:
-  void StartDaemon(double state_rate_hz) {
+  void StartDaemon(double state_rate_hz, const std::vector<std::string>& extra = {}) {
     const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     tm_ = std::make_unique<Telemetry>(Ports().RecorderUrl());
     ASSERT_TRUE(tm_->good());
     const std::string cfg =
         velbench::testing::WriteDaemonConfig(name, Ports().LcmUrl(), state_rate_hz, Ports().DaemonBus());
-    daemon_ = std::make_unique<Child>(std::vector<std::string>{VELBENCHD, "--config", cfg, "--clock", "sim"},
-                                      Temp(name + "_daemon.out"), Temp(name + "_daemon.err"));
+    std::vector<std::string> argv = {VELBENCHD, "--config", cfg, "--clock", "sim"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    daemon_ = std::make_unique<Child>(argv, Temp(name + "_daemon.out"), Temp(name + "_daemon.err"));
     velbench::daemon::OperatorClientOptions o;
     o.lcm_url = Ports().LcmUrl();
     o.timeout_s = 5.0;
@@ -420,6 +426,77 @@ TEST_F(DaemonLifecycle, StatusSubscriberDroppingAroundATripSeesItWithinAHeartbea
   std::printf("CAN-watchdog trip at %.4f s (daemon time): seen at most %.4f s after a 0.5 s loss (heartbeat %.3f s)\n",
               Seconds(trip_us), Seconds(worst_us), heartbeat_s);
   ShutDown();
+}
+
+// The number after the `n`-th (0, 1, ...) "key": in `text` (velbenchd's JSON summaries, one after
+// the other), or -1 when there is none.
+long long JsonCount(const std::string& text, const std::string& key, int n) {
+  std::size_t at = 0;
+  for (int i = 0; i <= n; ++i) {
+    at = text.find("\"" + key + "\":", at);
+    if (at == std::string::npos) return -1;
+    at += key.size() + 3;
+  }
+  return std::strtoll(text.c_str() + at, nullptr, 10);
+}
+
+// Issue 17's soak findings: with the drives over UDP, a link fault between maneuvers (drive-sim
+// stopped 0.5 s: more than max_missed = 5 periods without a reply) is FAULT with the link's
+// reason (not INACTIVE with START refused "RESET" and RESET refused "not in FAULT"); RESET
+// reconnects the link on the loop thread without a heap allocation; the two maneuvers after it
+// count the loop's periods each since its own start and print the link's counts.
+TEST_F(DaemonLifecycle, ADriveLinkFaultWhileInactiveLatchesFaultResetReconnectsWithoutAllocating) {
+  const std::string bench_end = "127.0.0.1:" + std::to_string(Ports().base + 2);
+  const std::string drives_end = "127.0.0.1:" + std::to_string(Ports().base + 3);
+  const Child drives({VELBENCH_CLI, "drive-sim", "--listen", drives_end, "--peer", bench_end, "--watchdog", "5"},
+                     Temp("link_fault_drives.out"));
+  const std::string hardware = "udp:listen=" + bench_end + ",peer=" + drives_end +
+                               ",delay_cycles=0,max_missed=5,timeout_s=5,lockstep_timeout_s=0.01";
+  StartDaemon(100.0, {"--hardware", hardware, "--json"});
+  drives.Signal(SIGSTOP);
+  const bool faulted =
+      WaitForStatus([](const bench_status_t& s) { return s.lifecycle == bench_status_t::FAULT; }, 10.0);
+  drives.Signal(SIGCONT);
+  ASSERT_TRUE(faulted) << DaemonOutput();
+  {
+    std::lock_guard<std::mutex> lock(tm_->m_);
+    EXPECT_NE(std::string(tm_->statuses.back().trip_reason).find("drive link: more than 5 periods in a row"),
+              std::string::npos)
+        << tm_->statuses.back().trip_reason;
+  }
+  const OperatorReply refused = Start("PI", 1.0);
+  EXPECT_FALSE(refused.accepted());
+  EXPECT_NE(refused.reason.find("RESET"), std::string::npos) << refused.reason;
+  const OperatorReply reset = Send(OperatorCommand::kReset);
+  ASSERT_TRUE(reset.accepted()) << reset.reason << "\n" << DaemonOutput();
+  EXPECT_EQ(reset.lifecycle, bench_status_t::INACTIVE);
+  const double length_s = 15.5;  // ends at standstill
+  for (int index = 1; index <= 2; ++index) {
+    const OperatorReply r = Start("PI", length_s);
+    ASSERT_TRUE(r.accepted()) << r.reason << "\n" << DaemonOutput();
+    const std::unique_ptr<Child> car = Car();
+    EXPECT_EQ(car->Wait(60.0), 0) << car->output();
+    ASSERT_TRUE(WaitForStatus(
+        [&](const bench_status_t& s) { return s.maneuver_index == index && s.lifecycle == bench_status_t::INACTIVE; },
+        10.0))
+        << DaemonOutput();
+  }
+  ShutDown();
+  const std::string out = daemon_->output();  // stdout: the JSON summaries
+  const long long steps = std::llround(length_s / kPeriodS);
+  for (int n = 0; n < 2; ++n) {
+    EXPECT_EQ(JsonCount(out, "loop_allocations", n), 0) << "summary " << n + 1 << ":\n" << out;
+    EXPECT_EQ(JsonCount(out, "steps", n), steps) << out;
+    // The loop's periods in this maneuver (a lockstep wait repeats one; the loop's statistics are
+    // refreshed every 0.1 s of loop time), not since the daemon started (maneuver 2: > 2 steps).
+    const long long loop_steps = JsonCount(out, "loop_steps", n);
+    EXPECT_GE(loop_steps, steps - 1000) << out;
+    EXPECT_LT(loop_steps, 2 * steps) << out;
+    EXPECT_GE(JsonCount(out, "missed_cycles", n), 6) << "the link's counts since the daemon started";
+    EXPECT_GT(JsonCount(out, "replies_received", n), steps * (n + 1)) << out;
+  }
+  EXPECT_NE(out.find("\"counts_since\": \"daemon start\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"latency_since\": \"daemon start\""), std::string::npos) << out;
 }
 
 }  // namespace

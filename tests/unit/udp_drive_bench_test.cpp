@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -303,6 +304,48 @@ TEST(UdpDriveBench, MissedCyclesFaultTheBenchAfterMaxMissedPlusOnePeriods) {
 }
 
 TEST(UdpDriveBench, ADriveFaultInTheStatusWordTripsTheLoop) {
+// The daemon's RESET after a drive link fault (issue 17 soak): Configure again runs on the loop
+// thread, so the reconnect keeps the socket (the same local port), drops the old session's
+// datagrams and allocates nothing, whether it fails (no drive: the reason formatted into the
+// reserved error text) or succeeds (a drive back on the same port); then the link runs again.
+TEST(UdpDriveBench, AReconnectAfterALinkFaultKeepsTheSocketAndDoesNotAllocate) {
+  Link link(true, 0);
+  link.bench.max_missed_cycles = 3;
+  link.bench.lockstep_timeout_s = 0.02;
+  link.bench.connect_timeout_s = 0.2;
+  constexpr long long kAnswered = 20;
+  auto drives = std::make_unique<ServerThread>(link.drives, kAnswered);
+  UdpDriveBench udp(link.bench);
+  ASSERT_TRUE(udp.Configure()) << udp.error();
+  bench::BenchMeasurements m;
+  for (long long k = 0; k < kAnswered + 10; ++k) {
+    udp.Read(m);
+    udp.Write({});
+  }
+  ASSERT_EQ(udp.state(), bench::HardwareState::kError);
+  drives.reset();  // the drives' socket closed: nobody answers
+  long long before = testing::ThreadAllocations();
+  EXPECT_FALSE(udp.Configure());
+  EXPECT_EQ(testing::ThreadAllocations() - before, 0) << "a failed reconnect";
+  EXPECT_EQ(udp.error(), "no drive answered at " + link.drives.listen + " within 0.2 s");
+  drives = std::make_unique<ServerThread>(link.drives);  // the drives back, on the same ports
+  before = testing::ThreadAllocations();
+  const bool reconnected = udp.Configure();
+  const bool activated = reconnected && udp.Activate();
+  EXPECT_EQ(testing::ThreadAllocations() - before, 0) << "a reconnect and an enable";
+  ASSERT_TRUE(reconnected) << udp.error();
+  ASSERT_TRUE(activated) << udp.error();
+  EXPECT_EQ(udp.error(), "");
+  const long long missed = udp.stats().missed_cycles;
+  for (long long k = 0; k < 50; ++k) {
+    udp.Read(m);
+    udp.Write({});
+  }
+  EXPECT_EQ(udp.state(), bench::HardwareState::kActive);
+  EXPECT_EQ(udp.stats().missed_cycles, missed) << "every period answered after the reconnect";
+  EXPECT_FALSE(m.side[0].drive_fault);
+}
+
   const Link link(true, 0);
   constexpr long long kFaultAt = 30;
   ServerThread drives(link.drives, -1, kFaultAt);

@@ -10,7 +10,10 @@
 //   ACTIVE:   the maneuver's BenchCore; its end (length, --duration, the end of the lockstep
 //             input) or STOP ramps the machines down -> summary -> INACTIVE
 //   FAULT:    a trip (the safety monitor, the CAN watchdog, a drive fault) ramps down -> summary;
-//             latched until RESET (a faulted hardware backend is configured again on RESET)
+//             latched until RESET (a faulted hardware backend is configured again on RESET).
+//             A hardware backend in kError while INACTIVE (a drive link fault between
+//             maneuvers, an enable that failed at START) latches FAULT too, its error() the trip
+//             reason.
 //   ESTOP:    the ramp at once, from any state -> FAULT once the machines are at zero
 //
 // Period k's order: commands, then the state's work, then the status. A command's ack goes out
@@ -75,6 +78,14 @@ class BenchServer {
   /// One period; false when the daemon shuts down (SHUTDOWN, a signal, a batch run's end).
   bool Step(const rt::StepInfo& info);
   void set_loop(const rt::RtLoop& loop) { loop_ = &loop; }
+  /// Loop thread, as each maneuver's summary is taken (before TakeEnded hands the maneuver to the
+  /// main thread): e.g. a copy of the hardware backend's own counters into a slot of `context`
+  /// by m.index. Must not allocate, lock or block. Set before the loop runs.
+  using SummaryHook = void (*)(void* context, const Maneuver& m);
+  void set_summary_hook(SummaryHook hook, void* context) {
+    summary_hook_ = hook;
+    summary_context_ = context;
+  }
 
   /// Main thread: the next ended maneuver (outcome filled) or a rejected START's (accepted false).
   std::unique_ptr<Maneuver> TakeEnded();
@@ -100,7 +111,8 @@ class BenchServer {
   void Retire(Maneuver* m);
   void SetLifecycle(Lifecycle s) { lifecycle_.store(s, std::memory_order_relaxed); }
   bool ShuttingDown() const;
-  bool AtRest() const;  // both hubs below kRestSpeed_rad_s at the last idle period
+  bool AtRest() const;        // both hubs below kRestSpeed_rad_s at the last idle period
+  void LatchHardwareError();  // INACTIVE with the hardware in kError -> FAULT, its error the reason
 
   BenchServerOptions o_;
   bench::BenchHardware& hardware_;
@@ -109,6 +121,9 @@ class BenchServer {
   CommandListener* commands_;
   const core::StopFlag* stop_;
   const rt::RtLoop* loop_ = nullptr;
+  rt::LoopStatistics loop_at_start_;  // the loop's counts at the maneuver's Begin
+  SummaryHook summary_hook_ = nullptr;
+  void* summary_context_ = nullptr;
   /// Due at periods 0, every, 2 every, ... of a count that goes up by one per call (k % every == 0
   /// without the division in every period).
   struct Schedule {

@@ -14,7 +14,9 @@
 //   loop::BenchLoop loop(setup, hw, {});          // Read/Write once per period
 //   UdpDriveStats s = hw.stats();                 // frames, missed cycles, round trip p50/p99/max
 //
-// Lifecycle. Configure() opens the socket and connects: a connect frame (control word: connect,
+// Lifecycle. Configure() opens the socket (the first time; a Configure again after a fault, the
+// daemon's RESET on its loop thread, keeps the socket, drops the datagrams still queued and
+// reconnects without allocating) and connects: a connect frame (control word: connect,
 // fault reset, no enable) answered within `connect_timeout_s`. Activate() sends a connect frame
 // with enable and waits for both drives to report enabled (a drive in fault: kError). Deactivate()
 // clears the enable bit of the following frames. Read/Write run in kInactive too (the daemon keeps
@@ -43,7 +45,8 @@
 // Real-time: Read/Write do not allocate or lock; their only system calls are this backend's own
 // sendto (Write, KeepAlive), recvfrom (Read, KeepAlive) and, in lockstep, ppoll (Read), plus
 // clock_gettime. Configure and
-// Activate block up to `connect_timeout_s`. stats() is for the loop thread (or after the run).
+// Activate block up to `connect_timeout_s`; neither allocates but the first Configure (the socket). stats() is for the
+// loop thread (or after the run).
 
 #include <array>
 #include <cstdint>
@@ -116,7 +119,11 @@ class UdpDriveBench final : public bench::BenchHardware {
     StatusFrame frame;
   };
 
-  bool Fail(const std::string& why);
+  /// kError with the formatted reason (message_, then error_ within its reserved capacity: no
+  /// allocation, so that a reconnect or an enable on the loop thread that fails does not allocate).
+  bool Fail(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  bool Fail(const StatusFrame& f, const char* what);  // "the drive at PEER <what>: left .., right .."
+  void DrainStale();                                  // a reconnect: the old session's datagrams still queued, dropped
   std::uint32_t Send(std::uint16_t control, const bench::BenchCommands& c);
   /// Sends a connect frame and waits for its answer; false (error set) on timeout.
   bool Exchange(std::uint16_t control);
@@ -134,7 +141,10 @@ class UdpDriveBench final : public bench::BenchHardware {
   UdpDriveOptions o_;
   std::unique_ptr<UdpLink> link_;
   bench::HardwareState state_ = bench::HardwareState::kUnconfigured;
-  std::string error_, fault_text_;  // fault_text_: the missed-cycles error, built in Configure
+  std::string error_;                // capacity reserved in the constructor
+  std::string fault_text_;           // the missed-cycles error, built in the constructor
+  std::string timeout_text_;         // connect_timeout_s, formatted in the constructor
+  std::array<char, 512> message_{};  // Fail's formatted reason
 
   std::uint32_t next_seq_ = 1;
   std::uint32_t connect_seq_ = 0;  // the last connect frame answered
