@@ -9,6 +9,7 @@
 #include <string_view>
 #include <utility>
 
+#include "velbench/io/physical_limits.hpp"
 #include "velbench/io/text_fields.hpp"
 
 namespace velbench::fit {
@@ -132,9 +133,17 @@ struct CsvLogReader {
   }
 };
 
-// Time: strictly increasing, then uniform within kStepTolerance of the median step.
+// Time: |t| <= io::kMaxAbsTraceTime_s (steps and the period stay finite: -1e308..1e308 gave an
+// infinite sample period), strictly increasing, then uniform within kStepTolerance of the median step.
 void CheckUniformTime(const std::string& path, const CsvLog& log) {
   const auto& t = log.Column("time_s");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::abs(t[i]) > io::kMaxAbsTraceTime_s) {
+      throw FitLogError(path, log.lines[i],
+                        "time_s " + io::FormatShortest(t[i]) + " is outside +-" +
+                            io::FormatShortest(io::kMaxAbsTraceTime_s) + " s (31.7 years: a typo or a unit slip?)");
+    }
+  }
   std::vector<double> steps(t.size() - 1);
   for (std::size_t i = 1; i < t.size(); ++i) {
     steps[i - 1] = t[i] - t[i - 1];

@@ -19,6 +19,11 @@ constexpr uint32_t kMaxExtendedId = 0x1FFFFFFFu;
 constexpr uint32_t kErrorFlag = 0x20000000u;  // CAN_ERR_FLAG of <linux/can.h>
 constexpr std::size_t kClassicMaxLen = 8;
 constexpr std::size_t kFdMaxLen = 64;
+// Times are seconds since the epoch, written to the microsecond: the microsecond count must fit in
+// a long long (9.2e18 us), rounded down here to 9e12 s (285,000 years).
+constexpr double kMaxTime_s = 9e12;
+
+bool ValidTime(double t) { return t >= 0.0 && t < kMaxTime_s; }
 
 // Splits off the first blank-separated token of `s` (which loses it and the blanks after it).
 std::string_view TakeToken(std::string_view& s) {
@@ -94,6 +99,10 @@ bool SplitLine(std::string_view text, CanFrame& f, std::string_view& iface, std:
   if (time_text.empty() || res.ec != std::errc() || res.ptr != time_text.data() + time_text.size() ||
       !std::isfinite(f.time_s)) {
     reason = "time " + Quote(time_text) + " is not a number";
+    return false;
+  }
+  if (!ValidTime(f.time_s)) {
+    reason = "time " + Quote(time_text) + " is not 0 <= t < 9e12 s (seconds since the epoch)";
     return false;
   }
   std::string_view rest = text.substr(close + 1);
@@ -253,8 +262,8 @@ std::string FormatCandumpLine(const CanFrame& frame, const std::string& iface) {
                                     .append(frame.extended ? "29" : "11")
                                     .append(" bits"));
   }
-  if (!(frame.time_s >= 0.0) || !std::isfinite(frame.time_s)) {
-    throw std::invalid_argument("candump: time " + std::to_string(frame.time_s) + " is not a time >= 0");
+  if (!ValidTime(frame.time_s)) {
+    throw std::invalid_argument("candump: time " + FormatShortest(frame.time_s) + " is not 0 <= t < 9e12 s");
   }
   // Whole microseconds first, so that x.9999996 s is written x+1.000000, not x.1000000.
   const long long us = std::llround(frame.time_s * 1e6);

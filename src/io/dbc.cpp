@@ -398,6 +398,7 @@ class Parser {
     s.length = static_cast<int>(l.length);
     s.byte_order = l.order == '1' ? ByteOrder::kIntel : ByteOrder::kMotorola;
     s.is_signed = l.sign == '-';
+    CheckPhysicalRange(msg, s);
     if (s.BytesNeeded() > msg.dlc) {
       throw Error("signal '" + s.name + "' (" + std::to_string(s.length) + " bits from bit " +
                   std::to_string(s.start_bit) + (s.byte_order == ByteOrder::kIntel ? ", Intel" : ", Motorola") +
@@ -407,6 +408,20 @@ class Parser {
     if (msg.FindSignal(s.name) != nullptr) {
       throw Error("duplicate signal name '" + s.name + "' in message '" + msg.name + "' (first on line " +
                   std::to_string(msg.FindSignal(s.name)->line) + "; it has " + JoinNames(msg.signals) + ")");
+    }
+  }
+
+  // Decode gives raw * factor + offset: at both ends of the raw range it must be a finite double
+  // (a factor of 1e300 on a 16-bit signal would decode to inf, and inf - inf to NaN downstream).
+  void CheckPhysicalRange(const DbcMessage& msg, const DbcSignal& s) const {
+    const double raw_min = s.is_signed ? -std::ldexp(1.0, s.length - 1) : 0.0;
+    const double raw_max = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
+    for (const double raw : {raw_min, raw_max}) {
+      if (!std::isfinite(raw * s.factor + s.offset)) {
+        throw MalformedSignal(msg, "factor " + FormatShortest(s.factor) + " and offset " + FormatShortest(s.offset) +
+                                       " overflow a double at the raw value " + FormatShortest(raw) + " of its " +
+                                       std::to_string(s.length) + " bits");
+      }
     }
   }
 

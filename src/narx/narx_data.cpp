@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <numbers>
 
@@ -300,7 +301,13 @@ void ValidateNarxData(const NarxData& d, const std::string& file) {
       if (!std::isfinite(vals[c])) throw NarxDataError(file, line, std::string(names[c]) + " is not finite");
     if (k > 0) {
       const double step = d.t_s[k] - d.t_s[k - 1];
-      if (std::abs(step - dt) > 1e-6 * dt + 1e-9 * std::abs(d.t_s[k]))
+      // The slack is the rounding of the time stamps (a few ulps of t), not a fraction of |t|: with
+      // 1e-9 |t|, t = 1e10 s let steps of 0 or -5 s pass as "uniform" with dt = 1 s.
+      if (!(step > 0.0))
+        throw NarxDataError(file, line,
+                            "time " + io::FormatShortest(d.t_s[k]) + " s does not increase (after " +
+                                io::FormatShortest(d.t_s[k - 1]) + " s)");
+      if (std::abs(step - dt) > 1e-6 * dt + 8.0 * std::numeric_limits<double>::epsilon() * std::abs(d.t_s[k]))
         throw NarxDataError(file, line,
                             "time step " + io::FormatShortest(step) + " s differs from the first step " +
                                 io::FormatShortest(dt) +

@@ -126,6 +126,27 @@ TEST_F(CandumpLogTest, MalformedLinesAreCountedWithTheirLineAndTheRestIsRead) {
   }
 }
 
+// Fuzz finding (candump_log): a negative time was read as a frame that FormatCandumpLine (the
+// log's writer) then refused with an exception; a time beyond the microsecond count of a long
+// long overflowed llround. Both are malformed lines now, and the writer refuses the large one.
+TEST_F(CandumpLogTest, TimesOutsideTheFormatAreMalformed) {
+  const CandumpReadResult r =
+      ReadCandumpLog(Write("(-700000000.040000) can0 100#00\n"
+                           "(1e300) can0 100#00\n"
+                           "(9000000000000.000000) can0 100#00\n"
+                           "(8000000000000.000000) can0 100#01\n"));
+  ASSERT_EQ(r.frames.size(), 1u);
+  EXPECT_EQ(FormatCandumpLine(r.frames[0], "can0"), "(8000000000000.000000) can0 100#01");
+  ASSERT_EQ(r.malformed.size(), 3u);
+  EXPECT_EQ(r.malformed[0].line, 1);
+  EXPECT_EQ(r.malformed[0].reason, "time '-700000000.040000' is not 0 <= t < 9e12 s (seconds since the epoch)");
+  EXPECT_EQ(r.malformed[1].line, 2);
+  EXPECT_EQ(r.malformed[2].line, 3);
+  CanFrame late;
+  late.time_s = 1e300;
+  EXPECT_THROW((void)FormatCandumpLine(late, "can0"), std::invalid_argument);
+}
+
 TEST_F(CandumpLogTest, AllMalformedLinesAreCountedButOnlyTheFirstKept) {
   std::string text;
   for (int i = 0; i < 25; ++i) {

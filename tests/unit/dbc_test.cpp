@@ -466,6 +466,20 @@ TEST(DbcTest, MalformedSignalLines) {
   ExpectDbcError(bo + " SG_ S : 0|8@1+ (0,0) [0|1] \"\" X\n", 2, {"factor 0"});
 }
 
+// Fuzz finding (dbc): a factor of 1.1e307 on a 16-bit signal decoded to inf (the raw range times
+// the factor overflows a double); the SG_ line is an error naming it.
+TEST(DbcTest, PhysicalRangeMustBeFiniteDoubles) {
+  const std::string bo = "BO_ 256 Msg: 8 ECU\n";
+  ExpectDbcError(bo + " SG_ S : 16|16@1- (0.11e308,0) [0|1] \"\" X\n", 2,
+                 {"malformed SG_", "'Msg'", "factor 1.1e+307 and offset 0 overflow a double", "raw value -32768"});
+  ExpectDbcError(bo + " SG_ S : 0|64@1+ (1e300,0) [0|1] \"\" X\n", 2, {"overflow a double", "of its 64 bits"});
+  ExpectDbcError(bo + " SG_ S : 0|8@1+ (1e308,1e308) [0|1] \"\" X\n", 2, {"offset 1e+308 overflow"});
+  // The largest factors that stay finite are fine, and decode finite values.
+  const DbcDatabase db = ParseDbc(bo + " SG_ S : 0|64@1- (1e289,-1e307) [0|1] \"\" X\n");
+  const std::vector<uint8_t> ones(8, 0xFF);
+  EXPECT_TRUE(std::isfinite(db.messages[0].signals[0].Decode(ones.data(), 8)));
+}
+
 TEST(DbcTest, SignalOutsideAMessage) {
   ExpectDbcError("VERSION \"\"\n\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" X\n", 3, {"SG_ outside a message"});
   // Another statement between the BO_ and the SG_ ends the message.

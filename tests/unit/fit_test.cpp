@@ -228,6 +228,9 @@ TEST(FitLog, BadLogsAreRejectedWithFileAndLine) {
       {"missing column", "time_s,current_a,voltage_v\n0,1,370\n", 1, "missing column"},
       {"soc in percent", head + "0,1,370,50\n1,1,370,50\n2,1,370,50\n", 2, "outside [0, 1]"},
       {"no header", "0,1,370,0.5\n", 1, "no header"},
+      // Fuzz finding (coastdown_log): -1e308, 0, 1e308 gave an infinite sample period.
+      {"time beyond 1e9 s", head + "-1e308,1,370,0.5\n0,1,370,0.5\n1e308,1,370,0.5\n", 2,
+       "time_s -1e+308 is outside +-1e+09 s"},
   };
   for (const auto& c : cases) {
     const std::string path = TempPath("bad.csv");

@@ -402,6 +402,13 @@ TEST(NarxData, CsvRoundTripAndErrors) {
   bad[30] = "0.29,1,x,1,1";
   EXPECT_NE(load_error(bad).find(path + ":31: bad number in pedal_pct"), std::string::npos) << load_error(bad);
   EXPECT_NE(load_error({lines.begin(), lines.begin() + 50}).find("too short"), std::string::npos);
+  // Fuzz finding (narx_data): with times around 1e10 s the step tolerance (1e-9 |t| = 10 s) let a
+  // repeated time through as uniform with a 1 s step; it is named now.
+  std::vector<std::string> late = {lines[0]};
+  for (int k = 0; k < 100; ++k) late.push_back(std::to_string(10000000000 + k) + ",1,1,1,1");
+  late.push_back("10000000099,1,1,1,1");
+  EXPECT_NE(load_error(late).find(path + ":102: time 10000000099 s does not increase"), std::string::npos)
+      << load_error(late);
   EXPECT_NE(load_error({"t_s,vx_m_s,pedal_pct,me_nm", "0,1,1,1"}).find(":1: missing column 'omega_rad_s'"),
             std::string::npos);
   std::filesystem::remove(path);

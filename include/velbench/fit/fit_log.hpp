@@ -14,6 +14,7 @@
 //   - '#' lines and blank lines are skipped; '# key: value' lines before the header are metadata
 //     (numbers only), e.g. '# mass_kg: 1528' in a coast-down log;
 //   - every cell a finite number (NaN/inf rejected with their line), every row complete;
+//   - |time_s| <= 1e9 s (io::kMaxAbsTraceTime_s, as drive cycles and maneuvers);
 //   - time_s strictly increasing and uniformly sampled: a step that differs from the median step
 //     by more than 1 % is a gap (or a duplicate) and an error, because the fits discretise with one
 //     fixed step and a gap would be integrated as if it were one sample period.

@@ -7,7 +7,9 @@
 //   (1700000000.123456) can0 123#R             remote request (123#R4: requesting 4 bytes)
 //   (1700000000.123456) can0 123##1DEADBEEF    CAN FD ('##' + flags nibble): counted, not read
 // Payload bytes may be separated by '.' (11.22.33, as cansend accepts). A trailing direction
-// marker (' R' or ' T', from candump -x) is accepted and ignored. Blank lines are skipped; lines
+// marker (' R' or ' T', from candump -x) is accepted and ignored. Times are seconds since the
+// epoch, 0 <= t < 9e12 s (a negative or larger time is a malformed line: FormatCandumpLine could
+// not write it back). Blank lines are skipped; lines
 // end in \n, \r\n or a lone \r.
 //
 // A malformed line does not stop the read, so that a log cut short by a crashing bench PC still
@@ -79,7 +81,8 @@ CandumpReadResult ReadCandumpLog(const std::string& path, std::string_view only_
 
 /// One log line, without the newline: "(1700000000.123456) can0 123#DEADBEEF". Times are
 /// written to the microsecond, as candump does. Throws std::invalid_argument for a frame that
-/// the format cannot hold as classic CAN (len > 8, an id beyond 11/29 bits, negative time).
+/// the format cannot hold as classic CAN (len > 8, an id beyond 11/29 bits, a time outside
+/// 0 <= t < 9e12 s).
 std::string FormatCandumpLine(const CanFrame& frame, const std::string& iface);
 
 }  // namespace velbench::io

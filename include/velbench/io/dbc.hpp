@@ -23,7 +23,8 @@
 //     runs towards higher bits and on into the next byte.
 //   Motorola (@0, big-endian): the start bit is the signal's most significant bit; the signal
 //     runs towards lower bits and continues at bit 7 of the next byte.
-// physical = raw * factor + offset, raw in two's complement for '-' (signed) signals.
+// physical = raw * factor + offset, raw in two's complement for '-' (signed) signals; a factor
+// and offset whose physical value overflows a double anywhere in the raw range are an error.
 //
 // Usage:
 //   DbcDatabase db = LoadDbc(ConfigPath("can/velbench.dbc"));   // throws DbcError (file, line)

@@ -84,8 +84,9 @@ struct NarxDataOptions {
 
 NarxData GenerateNarxData(const NarxDataOptions& options);
 
-/// Throws NarxDataError (file:line) for a missing column, NaN/inf, a time gap or a non-uniform
-/// step (> 1e-6 relative deviation from the first step), or fewer than kMinSamples rows.
+/// Throws NarxDataError (file:line) for a missing column, NaN/inf, a time that does not increase,
+/// a time gap or a non-uniform step (> 1e-6 relative deviation from the first step, plus the
+/// rounding of the time stamps), or fewer than kMinSamples rows.
 NarxData LoadNarxCsv(const std::string& path);
 void WriteNarxCsv(const NarxData& data, const std::string& path);
 /// Same checks on data in memory (file name only used in messages; line = sample + 2).
