@@ -13,6 +13,13 @@
 #   hil_test               velbenchd (RtLoop, CanReceiver, CanSender, LcmPublisher, command listener)
 #   daemon_lifecycle_test  and `velbench ecu-sim` built with TSan, as processes in lockstep
 #
+# Left out (not races: wall-clock throughput or timing under TSan's 5-15x slowdown):
+#   Hil.TrackingDuringAManeuverInLockstep, DaemonLifecycle.TwoManeuversBackToBackTwoSummaries and
+#   DaemonLifecycle.ADriveLinkFault*: ecu-sim plays a WLTC minute at --speed 20 (200,000 loop steps
+#   per wall second); velbenchd under TSan (compute p99 ~350 us) falls behind, the CAN datagrams
+#   overflow the socket (RcvbufErrors) and the CAN watchdog trips at ~7 s of simulated time.
+#   UdpDriveBench.KeepAlivesFeedTheWatchdogWithoutSteppingAndSilenceTripsIt: compares wall times
+#   taken before the drive-simulator thread starts with its trip time; a slow thread start breaks it.
 # Reports in child processes (velbenchd, ecu-sim) go to TSAN_OPTIONS log_path files that
 # scripts/tsan.sh checks after the run (a child's stderr is a test's temporary file).
 set(_tsan_properties LABELS tsan TIMEOUT 300)
@@ -24,11 +31,14 @@ gtest_discover_tests(rt_test TEST_PREFIX tsan. TEST_FILTER "RtLoop.*:LcmPublishe
                      DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(daemon_core_test TEST_PREFIX tsan. PROPERTIES ${_tsan_properties} DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(operator_client_test TEST_PREFIX tsan. PROPERTIES ${_tsan_properties} DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(drive_test TEST_PREFIX tsan. TEST_FILTER "UdpDriveBench.*" PROPERTIES ${_tsan_properties}
-                     DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(hil_test TEST_PREFIX tsan. PROPERTIES ${_tsan_properties} ${_tsan_env} DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(daemon_lifecycle_test TEST_PREFIX tsan. PROPERTIES ${_tsan_properties} ${_tsan_env}
-                     DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(drive_test TEST_PREFIX tsan.
+                     TEST_FILTER "UdpDriveBench.*:-UdpDriveBench.KeepAlivesFeedTheWatchdogWithoutSteppingAndSilenceTripsIt"
+                     PROPERTIES ${_tsan_properties} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hil_test TEST_PREFIX tsan. TEST_FILTER "-Hil.TrackingDuringAManeuverInLockstep"
+                     PROPERTIES ${_tsan_properties} ${_tsan_env} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(daemon_lifecycle_test TEST_PREFIX tsan.
+                     TEST_FILTER "-DaemonLifecycle.TwoManeuversBackToBackTwoSummaries:DaemonLifecycle.ADriveLinkFault*"
+                     PROPERTIES ${_tsan_properties} ${_tsan_env} DISCOVERY_TIMEOUT 60)
 
 # What the tsan label needs, so scripts/tsan.sh builds only that (the CLI and velbenchd come with
 # the HIL tests' dependencies).

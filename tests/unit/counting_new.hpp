@@ -22,6 +22,25 @@ inline long long Allocations() { return g_allocations.load(std::memory_order_rel
 inline long long ThreadAllocations() { return t_allocations; }
 }  // namespace velbench::testing
 
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define VELBENCH_COUNT_AT_MALLOC_HOOK 1
+#endif
+#endif
+#ifdef VELBENCH_COUNT_AT_MALLOC_HOOK
+// ThreadSanitizer (clang 14) defines operator new and delete itself, as strong symbols a
+// replacement collides with at link time: count at the sanitizer's malloc hook instead, which
+// sees every operator new (and every malloc, so it is the stricter count).
+#include <sanitizer/allocator_interface.h>
+namespace velbench::testing {
+inline void CountAllocation(const volatile void*, std::size_t) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
+}
+inline void IgnoreFree(const volatile void*) {}
+inline const int g_malloc_hook_installed = __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
+}  // namespace velbench::testing
+#else
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-declarations"
 // GCC 12 inlines the deletes into callers and then reports free() of memory from "operator new"
@@ -36,3 +55,4 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
+#endif
