@@ -23,6 +23,13 @@ sockaddr_in ParseUdpEndpoint(std::string_view text, std::string_view key) {
   const auto colon = text.rfind(':');
   if (colon == std::string_view::npos || colon == 0) throw UdpEndpointError(field + "expected HOST:PORT", true);
   const std::string host(text.substr(0, colon));
+  // inet_pton and getaddrinfo would read "127.0.0.1\0junk" (a YAML "\0") as 127.0.0.1; what()
+  // shows the NUL as \0 (a C string would end there).
+  if (host.find('\0') != std::string::npos) {
+    std::string shown;
+    for (const char c : field) shown += c == '\0' ? std::string("\\0") : std::string(1, c);
+    throw UdpEndpointError(shown + "HOST has a NUL byte", false);
+  }
   const std::string_view port_text = text.substr(colon + 1);
   unsigned port = 0;
   const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);

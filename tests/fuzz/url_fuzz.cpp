@@ -32,12 +32,12 @@
 
 // --- no network: these replace the C library's for this program only ------------------------
 
-// NOLINTNEXTLINE(readability-inconsistent-declaration-parameter-name)
 extern "C" int socket(int, int, int) noexcept {
   errno = EACCES;
   return -1;
 }
 
+// NOLINTNEXTLINE(readability-inconsistent-declaration-parameter-name): glibc's names are reserved
 extern "C" int getaddrinfo(const char* name, const char* /*service*/, const addrinfo* /*hints*/, addrinfo** found) {
   if (name == nullptr || std::strcmp(name, "localhost") != 0) return EAI_NONAME;
   auto* addr = new sockaddr_in{};
@@ -51,6 +51,7 @@ extern "C" int getaddrinfo(const char* name, const char* /*service*/, const addr
   return 0;
 }
 
+// NOLINTNEXTLINE(readability-inconsistent-declaration-parameter-name): likewise
 extern "C" void freeaddrinfo(addrinfo* found) noexcept {
   if (found == nullptr) return;
   delete reinterpret_cast<sockaddr_in*>(found->ai_addr);
@@ -65,6 +66,7 @@ void Endpoint(const std::string& text) {
   try {
     const sockaddr_in addr = velbench::io::ParseUdpEndpoint(text, "peer");
     Require(addr.sin_family == AF_INET && ntohs(addr.sin_port) >= 1, "an IPv4 address with a port in 1..65535");
+    Require(text.find('\0') == std::string::npos, "a HOST with a NUL byte is not an address nor a name");
   } catch (const velbench::io::UdpEndpointError& e) {
     Require(std::string_view(e.what()).starts_with("'peer="), "the error names the field");
   }

@@ -30,6 +30,7 @@
 #include "velbench/drive/drive_sim_server.hpp"
 #include "velbench/drive/hardware_url.hpp"
 #include "velbench/drive/udp_drive_bench.hpp"
+#include "velbench/io/udp_socket.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/loop/bench_loop.hpp"
 #include "velbench/loop/bench_setup.hpp"
@@ -303,7 +304,6 @@ TEST(UdpDriveBench, MissedCyclesFaultTheBenchAfterMaxMissedPlusOnePeriods) {
   EXPECT_FALSE(udp.Configure());
 }
 
-TEST(UdpDriveBench, ADriveFaultInTheStatusWordTripsTheLoop) {
 // The daemon's RESET after a drive link fault (issue 17 soak): Configure again runs on the loop
 // thread, so the reconnect keeps the socket (the same local port), drops the old session's
 // datagrams and allocates nothing, whether it fails (no drive: the reason formatted into the
@@ -346,6 +346,7 @@ TEST(UdpDriveBench, AReconnectAfterALinkFaultKeepsTheSocketAndDoesNotAllocate) {
   EXPECT_FALSE(m.side[0].drive_fault);
 }
 
+TEST(UdpDriveBench, ADriveFaultInTheStatusWordTripsTheLoop) {
   const Link link(true, 0);
   constexpr long long kFaultAt = 30;
   ServerThread drives(link.drives, -1, kFaultAt);
@@ -667,6 +668,20 @@ TEST(HardwareUrl, BadUrlsNameTheUrlAndTheBadPart) {
     EXPECT_NE(m.find("bench hardware '" + url + "'"), std::string::npos) << m;
     EXPECT_NE(m.find(part), std::string::npos) << url << " -> " << m;
   }
+}
+
+// Fuzzing (issue 17): inet_pton read "127.0.0.1\0junk" (a YAML "\0" in hardware.url or can.url)
+// as 127.0.0.1; a NUL in HOST is an error, and what() shows it as \0.
+TEST(HardwareUrl, NulByteInHostIsAnErrorNotTheAddressBeforeIt) {
+  using namespace std::string_literals;
+  try {
+    (void)io::ParseUdpEndpoint("127.0.0.1\0junk:6002"s, "peer");
+    ADD_FAILURE() << "a HOST with a NUL byte was accepted";
+  } catch (const io::UdpEndpointError& e) {
+    EXPECT_STREQ(e.what(), "'peer=127.0.0.1\\0junk:6002': HOST has a NUL byte");
+    EXPECT_FALSE(e.syntax());
+  }
+  EXPECT_THROW((void)ParseUdpDriveUrl("udp:listen=127.0.0.1\0x:1,peer=127.0.0.1:2"s, false), std::invalid_argument);
 }
 
 }  // namespace
