@@ -108,36 +108,44 @@ void PrintJsonSummary(const DaemonRunOptions& o, const daemon::Maneuver& m, cons
   const daemon::ManeuverOutcome& out = m.outcome;
   const telemetry::RunSummary& sum = out.summary;
   const auto& L = sum.latency;
-  nlohmann::json j = {
-      {"exit_reason", std::string(sum.exit_reason.view())},
-      {"clock", o.sim_clock ? "sim" : "real"},
-      {"duration_s", sum.duration_s},
-      {"steps", sum.steps},
-      {"loop_steps", out.loop.steps},   // the loop's periods in this maneuver (a lockstep wait repeats one)
-      {"overruns", out.loop.overruns},  // this maneuver's (and skipped, steps: BenchServer)
-      {"skipped", out.loop.skipped},
-      {"latency_since", "daemon start"},  // wakeup_us, compute_us: the loop's since it started
-      {"wakeup_us",
-       {{"p50", L.wakeup_p50_us}, {"p99", L.wakeup_p99_us}, {"p999", L.wakeup_p999_us}, {"max", L.wakeup_max_us}}},
-      {"compute_us",
-       {{"p50", L.compute_p50_us}, {"p99", L.compute_p99_us}, {"p999", L.compute_p999_us}, {"max", L.compute_max_us}}},
-      {"can",
-       {{"frames", out.can_frames},
-        {"malformed", out.can_malformed},
-        {"out_of_range", out.can_out_of_range},
-        {"torque_commands_sent", out.torque_commands_sent},
-        {"watchdog_tripped", out.watchdog_tripped}}},
-      {"lcm", {{"published", lcm.published}, {"dropped", lcm.dropped}, {"errors", lcm.errors}}},
-      {"tracking",
-       {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
-        {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
-      {"energy_j", sum.energy_j},
-      {"distance_m", out.distance_m},
-      {"tripped", out.tripped},
-      {"loop_allocations", LoopAllocations()},
-      {"trip_reason", out.trip_reason},
-      {"warnings", warnings},
-      {"incomplete_logs", IncompleteLogsJson(lcm)}};
+  nlohmann::json j = {{"exit_reason", std::string(sum.exit_reason.view())},
+                      {"clock", o.sim_clock ? "sim" : "real"},
+                      {"duration_s", sum.duration_s},
+                      {"steps", sum.steps},
+                      {"overruns", out.loop.overruns},  // this maneuver's (and skipped, steps: BenchServer)
+                      {"skipped", out.loop.skipped},
+                      {"wakeup_us",
+                       {{"p50", L.wakeup_p50_us},
+                        {"p99", L.wakeup_p99_us},
+                        {"p999", L.wakeup_p999_us},
+                        {"max", L.wakeup_max_us},
+                        {"since", "daemon start"}}},
+                      {"compute_us",
+                       {{"p50", L.compute_p50_us},
+                        {"p99", L.compute_p99_us},
+                        {"p999", L.compute_p999_us},
+                        {"max", L.compute_max_us},
+                        {"since", "daemon start"}}},
+                      {"can",
+                       {{"frames", out.can_frames},
+                        {"malformed", out.can_malformed},
+                        {"out_of_range", out.can_out_of_range},
+                        {"torque_commands_sent", out.torque_commands_sent},
+                        {"watchdog_tripped", out.watchdog_tripped}}},
+                      {"lcm", {{"published", lcm.published}, {"dropped", lcm.dropped}, {"errors", lcm.errors}}},
+                      {"tracking",
+                       {{"speed_rmse_rad_s", {sum.speed_rmse_rad_s[0], sum.speed_rmse_rad_s[1]}},
+                        {"drive_moment_rmse_nm", sum.drive_moment_rmse_nm}}},
+                      {"energy_j", sum.energy_j},
+                      {"distance_m", out.distance_m},
+                      {"tripped", out.tripped},
+                      {"loop_allocations", LoopAllocations()},
+                      {"trip_reason", out.trip_reason},
+                      {"warnings", warnings},
+                      {"incomplete_logs", IncompleteLogsJson(lcm)}};
+  // A server's maneuver is not the whole loop: its periods (a lockstep wait repeats one). Not in
+  // a batch run's summary, whose fields stay those of the golden runs (tests/golden/summaries).
+  if (!o.auto_start) j["loop_steps"] = out.loop.steps;
   if (!drives.is_null()) j["drives"] = drives;  // the UDP backend's link, counts since the daemon started
   std::printf("%s\n", SummaryJsonText(j).c_str());
   std::fflush(stdout);

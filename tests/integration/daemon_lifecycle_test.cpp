@@ -474,7 +474,9 @@ TEST_F(DaemonLifecycle, ADriveLinkFaultWhileInactiveLatchesFaultResetReconnectsW
   for (int index = 1; index <= 2; ++index) {
     const OperatorReply r = Start("PI", length_s);
     ASSERT_TRUE(r.accepted()) << r.reason << "\n" << DaemonOutput();
-    const std::unique_ptr<Child> car = Car();
+    // In real time: each lockstep period waits for the drives' reply too (drive_hil_test.py's
+    // ~36k periods/s on an idle host), and a car ahead of the daemon overruns the CAN socket.
+    const std::unique_ptr<Child> car = Car({}, 1.0);
     EXPECT_EQ(car->Wait(60.0), 0) << car->output();
     ASSERT_TRUE(WaitForStatus(
         [&](const bench_status_t& s) { return s.maneuver_index == index && s.lifecycle == bench_status_t::INACTIVE; },
@@ -496,7 +498,7 @@ TEST_F(DaemonLifecycle, ADriveLinkFaultWhileInactiveLatchesFaultResetReconnectsW
     EXPECT_GT(JsonCount(out, "replies_received", n), steps * (n + 1)) << out;
   }
   EXPECT_NE(out.find("\"counts_since\": \"daemon start\""), std::string::npos) << out;
-  EXPECT_NE(out.find("\"latency_since\": \"daemon start\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"since\": \"daemon start\""), std::string::npos) << "wakeup_us, compute_us:\n" << out;
 }
 
 }  // namespace
