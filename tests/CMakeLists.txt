@@ -1,6 +1,19 @@
 # SPDX-License-Identifier: Apache-2.0
 include(GoogleTest)
 
+# The velbench CLI that the tests of velbenchd and of the operator client run as a process
+# (`velbench ecu-sim`, `velbench bench`). The tsan preset takes the release build's
+# (VELBENCH_TEST_CLI): its own would build every command (the Ceres fits, NARX, roller) under TSan,
+# half of the stage's time, for tools of the test rather than the threaded code under test.
+set(VELBENCH_TEST_CLI "" CACHE FILEPATH "velbench for the daemon's process tests (empty: this build's)")
+if(VELBENCH_TEST_CLI)
+  set(VELBENCH_TEST_CLI_FILE ${VELBENCH_TEST_CLI})
+  set(VELBENCH_TEST_CLI_TARGET "")
+else()
+  set(VELBENCH_TEST_CLI_FILE "$<TARGET_FILE:velbench>")
+  set(VELBENCH_TEST_CLI_TARGET velbench)
+endif()
+
 # Unit tests: one executable per module, labelled "unit" (also run under ASan/UBSan in CI).
 function(velbench_unit_test name)
   add_executable(${name} ${ARGN})
@@ -104,9 +117,9 @@ add_executable(hil_test integration/hil_test.cpp)
 target_link_libraries(hil_test PRIVATE velbench_lcmtypes nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings Threads::Threads)
 target_compile_definitions(hil_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCH_CLI="${VELBENCH_TEST_CLI_FILE}"
   VELBENCHD="$<TARGET_FILE:velbenchd>")
-add_dependencies(hil_test velbench velbenchd)
+add_dependencies(hil_test velbenchd ${VELBENCH_TEST_CLI_TARGET})
 gtest_discover_tests(hil_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
 # velbenchd as a server (issue 16): maneuvers back to back, E-stop/RESET, rejected and malformed
@@ -115,9 +128,9 @@ add_executable(daemon_lifecycle_test integration/daemon_lifecycle_test.cpp)
 target_link_libraries(daemon_lifecycle_test PRIVATE velbench_daemon velbench_lcmtypes GTest::gtest_main velbench_warnings Threads::Threads)
 target_compile_definitions(daemon_lifecycle_test PRIVATE
   VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VELBENCH_CLI="$<TARGET_FILE:velbench>"
+  VELBENCH_CLI="${VELBENCH_TEST_CLI_FILE}"
   VELBENCHD="$<TARGET_FILE:velbenchd>")
-add_dependencies(daemon_lifecycle_test velbench velbenchd)
+add_dependencies(daemon_lifecycle_test velbenchd ${VELBENCH_TEST_CLI_TARGET})
 gtest_discover_tests(daemon_lifecycle_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
 
@@ -235,8 +248,10 @@ gtest_discover_tests(version_test PROPERTIES LABELS integration DISCOVERY_TIMEOU
 # velbenchd thread over LCM on loopback (a per-process port, a channel prefix per test).
 add_executable(operator_client_test unit/operator_client_test.cpp)
 target_link_libraries(operator_client_test PRIVATE velbench_daemon nlohmann_json::nlohmann_json GTest::gtest_main velbench_warnings Threads::Threads)
-target_compile_definitions(operator_client_test PRIVATE VELBENCH_CLI="$<TARGET_FILE:velbench>" VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(operator_client_test velbench)
+target_compile_definitions(operator_client_test PRIVATE VELBENCH_CLI="${VELBENCH_TEST_CLI_FILE}" VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(VELBENCH_TEST_CLI_TARGET)
+  add_dependencies(operator_client_test velbench)
+endif()
 # Labelled integration: it runs the velbench CLI as a process (the sanitizer build of the unit
 # label does not build the CLI).
 gtest_discover_tests(operator_client_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
@@ -287,6 +302,14 @@ target_compile_definitions(fault_injection_test PRIVATE
 add_dependencies(fault_injection_test velbench velbenchd)
 gtest_discover_tests(fault_injection_test PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
                      ENVIRONMENT "VELBENCH_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
+# Fault injection at the signals (issue 17 item 5), unit level: every CAN signal the daemon reads at
+# its extremes, NaN and +-inf; every drive measurement at NaN, +-inf and beyond its range.
+add_executable(fault_signals_test unit/fault_signals_test.cpp)
+target_link_libraries(fault_signals_test PRIVATE velbench_daemon velbench_drive velbench_loop velbench_telemetry GTest::gtest_main
+                      velbench_warnings)
+target_compile_definitions(fault_signals_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(fault_signals_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests fault_signals_test)
 # Issue 17 item 5, faults of the output logs (fault_logs_test.py): a file-size limit hit while
 # writing --lcm-log and --csv (velbench replay, velbenchd: the run goes on, the log ends at its last
 # complete record, the summary names it, exit 7), SIGKILL while logging (the logs decode up to their
@@ -300,17 +323,15 @@ foreach(fault_logs_case disk-full-replay-lcm disk-full-replay-csv disk-full-daem
   set_tests_properties(fault_logs_${fault_logs_case} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77
                        ENVIRONMENT "PYTHONPATH=$<TARGET_PROPERTY:velbench_lcmtypes,VELBENCH_PYTHON_DIR>")
 endforeach()
+# The output logs under a file-size limit, unit level (log_faults_test.cpp): LcmLogWriter, CsvWriter
+# and LcmPublisher end the file at its last complete record and report it.
+add_executable(log_faults_test unit/log_faults_test.cpp)
+target_link_libraries(log_faults_test PRIVATE velbench_rt velbench_io GTest::gtest_main velbench_warnings)
+gtest_discover_tests(log_faults_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(velbench_unit_tests log_faults_test)
 
 # ThreadSanitizer (issue 17 item 3): the threaded code's tests under the label tsan, in the tsan
 # build only (tests/tsan_tests.cmake, scripts/tsan.sh).
 if(VELBENCH_SANITIZERS MATCHES "thread")
   include(${CMAKE_CURRENT_SOURCE_DIR}/tsan_tests.cmake)
 endif()
-# Fault injection at the signals (issue 17 item 5), unit level: every CAN signal the daemon reads at
-# its extremes, NaN and +-inf; every drive measurement at NaN, +-inf and beyond its range.
-add_executable(fault_signals_test unit/fault_signals_test.cpp)
-target_link_libraries(fault_signals_test PRIVATE velbench_daemon velbench_drive velbench_loop velbench_telemetry GTest::gtest_main
-                      velbench_warnings)
-target_compile_definitions(fault_signals_test PRIVATE VELBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(fault_signals_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-add_dependencies(velbench_unit_tests fault_signals_test)

@@ -11,7 +11,8 @@
 #   operator_client_test   OperatorClient / `velbench bench` against a fake velbenchd thread over LCM
 #   drive_test             UdpDriveBench against the drive simulator in a thread
 #   hil_test               velbenchd (RtLoop, CanReceiver, CanSender, LcmPublisher, command listener)
-#   daemon_lifecycle_test  and `velbench ecu-sim` built with TSan, as processes in lockstep
+#   daemon_lifecycle_test  velbenchd built with TSan as a process in lockstep; `velbench ecu-sim` and
+#                          `velbench bench` are the release build's (VELBENCH_TEST_CLI, tests/CMakeLists.txt)
 #
 # Left out (not races: wall-clock throughput or timing under TSan's 5-15x slowdown):
 #   Hil.TrackingDuringAManeuverInLockstep, DaemonLifecycle.TwoManeuversBackToBackTwoSummaries and
@@ -40,8 +41,8 @@ gtest_discover_tests(daemon_lifecycle_test TEST_PREFIX tsan.
                      TEST_FILTER "-DaemonLifecycle.TwoManeuversBackToBackTwoSummaries:DaemonLifecycle.ADriveLinkFault*"
                      PROPERTIES ${_tsan_properties} ${_tsan_env} DISCOVERY_TIMEOUT 60)
 
-# What the tsan label needs, so scripts/tsan.sh builds only that (the CLI and velbenchd come with
-# the HIL tests' dependencies).
+# What the tsan label needs, so scripts/tsan.sh builds only that (velbenchd comes with the HIL
+# tests' dependencies; the CLI is the release build's).
 add_custom_target(velbench_tsan_tests)
 add_dependencies(velbench_tsan_tests canbus_test core_test rt_test daemon_core_test operator_client_test drive_test
                  hil_test daemon_lifecycle_test)
