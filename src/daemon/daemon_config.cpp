@@ -78,6 +78,20 @@ void ReadRealtime(const io::ConfigNode& rt, DaemonConfig::Realtime& r) {
   rt.RejectUnknownKeys();
 }
 
+// A section the file leaves out keeps its default rates; they must fit a slower loop too (the
+// file's realtime.period_s), or the publishing schedule would be less than one period.
+void CheckDefaultRates(const io::ConfigNode& root, const io::ConfigNode& rt, const DaemonConfig& c) {
+  const auto check = [&](const char* section, const char* key, double hz) {
+    if (root.OptionalChild(section) || hz * c.realtime.period_s <= 1.0 + 1e-9) return;
+    rt.Fail("period_s", "the loop (" + std::to_string(1.0 / c.realtime.period_s) + " Hz) is slower than the default " +
+                            section + "." + key + " (" + std::to_string(hz) + " Hz): set " + section + "." + key);
+  };
+  check("can", "torque_command_rate_hz", c.torque_command_rate_hz);
+  check("lcm", "state_rate_hz", c.state_rate_hz);
+  check("lcm", "stats_rate_hz", c.stats_rate_hz);
+  check("lcm", "status_rate_hz", c.status_rate_hz);
+}
+
 }  // namespace
 
 DaemonConfig LoadDaemonConfig(const std::string& path) {
@@ -112,6 +126,7 @@ DaemonConfig LoadDaemonConfig(const std::string& path) {
     if (c.status_rate_hz < 10.0) lcm->Fail("status_rate_hz", "below 10 Hz: a lost status would go unnoticed too long");
     lcm->RejectUnknownKeys();
   }
+  if (const auto rt = root.OptionalChild("realtime")) CheckDefaultRates(root, *rt, c);
   root.RejectUnknownKeys();
   return c;
 }

@@ -282,6 +282,17 @@ TEST_F(ConfigValidationTest, DaemonNumbersHaveRanges) {
   ExpectError([&] { daemon::LoadDaemonConfig(timeout); }, timeout, 2, "can.input_timeout_s", "must be in [0.0001, 10]");
 }
 
+// Fuzz finding (daemon_config): a slow loop with the lcm and can sections left out kept their
+// default rates (state 1 kHz) faster than the loop; the period's line names the rate to set.
+TEST_F(ConfigValidationTest, DefaultRatesMustFitASlowerLoop) {
+  const std::string slow = Write("slow.yaml", "realtime: {period_s: 2.1e-3}\n");
+  ExpectError([&] { daemon::LoadDaemonConfig(slow); }, slow, 1, "realtime.period_s",
+              "slower than the default lcm.state_rate_hz");
+  const std::string set =
+      Write("set.yaml", "realtime: {period_s: 2.1e-3}\nlcm: {state_rate_hz: 100, stats_rate_hz: 10}\n");
+  EXPECT_NO_THROW(daemon::LoadDaemonConfig(set));
+}
+
 // The ranges hold every value shipped: each shipped file loads.
 TEST_F(ConfigValidationTest, EveryShippedConfigurationLoads) {
   for (const char* bench : {"config/bench/default.yaml", "config/bench/table_jw0464.yaml"}) {

@@ -1,0 +1,1 @@
+realtime: {period_s: 2.1e-3}
