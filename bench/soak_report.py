@@ -53,10 +53,10 @@ def span(rows, key):
 
 
 def maneuver_lines(maneuvers, summaries):
-    """One line per maneuver. velbenchd's summary counts the loop's overruns and its allocations
-    since the daemon started: "+N" is the difference to the summary before (the maneuver and the
-    idle time, FAULT and RESET before it)."""
-    lines, before, allocations_before = [], 0, 0
+    """One line per maneuver. velbenchd's summary counts the loop's overruns per maneuver (since
+    its START) and its allocations since the daemon started: "+N" of the allocations is the
+    difference to the summary before (the maneuver and the idle time, FAULT and RESET before it)."""
+    lines, allocations_before = [], 0
     for i, m in enumerate(maneuvers):
         s = summaries[i] if i < len(summaries) else None
         if s is None:
@@ -65,9 +65,9 @@ def maneuver_lines(maneuvers, summaries):
         verdict = s["exit_reason"] + (f", FAULT: {s['trip_reason']}" if m["fault"] == "yes" else "")
         rmse = s["tracking"]["speed_rmse_rad_s"]
         lines.append(f"  {m['index']:>3} {m['controller']:<5} ended by {m['ended_by']:<4} {s['duration_s']:6.1f} s  "
-                     f"{verdict:<20} overruns +{s['overruns'] - before:<5}  speed RMSE {rmse[0]:.4f}/{rmse[1]:.4f} "
+                     f"{verdict:<20} overruns {s['overruns']:<6}  speed RMSE {rmse[0]:.4f}/{rmse[1]:.4f} "
                      f"rad/s  CAN {s['can']['frames']} frames  loop allocations +{s['loop_allocations'] - allocations_before}")
-        before, allocations_before = s["overruns"], s["loop_allocations"]
+        allocations_before = s["loop_allocations"]
     return lines
 
 
