@@ -19,9 +19,11 @@ else
   mapfile -t files < <(python3 - "$BUILD/compile_commands.json" "$PWD" <<'PY'
 import json, sys
 root = sys.argv[2] + "/"
+seen = set()  # a file compiled into several targets (tests/fuzz/replay_main.cpp) is checked once
 for e in json.load(open(sys.argv[1])):
     f = e["file"]
-    if f.startswith(root) and f[len(root):].split("/")[0] in ("src", "apps", "tests", "bench"):
+    if f not in seen and f.startswith(root) and f[len(root):].split("/")[0] in ("src", "apps", "tests", "bench"):
+        seen.add(f)
         print(f)
 PY
   )
