@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The whole test suite: setup + release build, the format check, clang-tidy on every translation
-# unit (zero warnings), every ctest test (with the fuzz corpus replays), then the `fuzz` build
+# The whole test suite: setup + release build, the format check, clang-tidy on the product code
+# (src/, apps/; zero warnings), every ctest test (with the fuzz corpus replays), then the `fuzz` build
 # (clang-14, libFuzzer, AddressSanitizer, UndefinedBehaviorSanitizer): the unit tests, the corpus
 # replays and a short bounded fuzzing run of every target, and the `tsan` build's tests of the
 # threaded code (scripts/tsan.sh). Stages print their wall times.
@@ -14,9 +14,12 @@ echo "== setup and release build: ${SECONDS} s"
 echo "== format (clang-format-14, SPDX lines)"
 scripts/format.sh --check
 
-echo "== clang-tidy (every translation unit)"
+# clang-tidy on the product code (src/, apps/) in CI: the whole tree (tests/, bench/ too) took 23 of
+# the 45 minutes; run `scripts/tidy.sh` (every folder) or `scripts/tidy.sh FILE...` before a
+# commit that touches tests or benchmarks.
+echo "== clang-tidy (src/, apps/)"
 start=$SECONDS
-scripts/tidy.sh
+TIDY_DIRS="src apps" scripts/tidy.sh
 echo "== clang-tidy: $((SECONDS - start)) s"
 
 echo "== release build: all tests"

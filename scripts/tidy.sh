@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # clang-tidy-14 (.clang-tidy) on the translation units of the release build's
 # compile_commands.json: src/, apps/, tests/ and bench/. Zero warnings is the bar (CI).
-#   scripts/tidy.sh              every translation unit (about 10 min on 2 cores)
+#   scripts/tidy.sh              every translation unit (about 20 min on 2 cores)
+#   TIDY_DIRS="src apps" scripts/tidy.sh   only those top folders (CI: the product code)
 #   scripts/tidy.sh FILE...      only these files (e.g. the ones a change touched)
 # Needs a configured release build (scripts/setup.sh makes one); generated headers
 # (lcmtypes) must exist, so build first.
@@ -16,13 +17,14 @@ trap 'rm -f "$log"' EXIT
 if (($#)); then
   files=("$@")
 else
-  mapfile -t files < <(python3 - "$BUILD/compile_commands.json" "$PWD" <<'PY'
+  mapfile -t files < <(python3 - "$BUILD/compile_commands.json" "$PWD" "${TIDY_DIRS:-src apps tests bench}" <<'PY'
 import json, sys
 root = sys.argv[2] + "/"
+dirs = sys.argv[3].split()
 seen = set()  # a file compiled into several targets (tests/fuzz/replay_main.cpp) is checked once
 for e in json.load(open(sys.argv[1])):
     f = e["file"]
-    if f not in seen and f.startswith(root) and f[len(root):].split("/")[0] in ("src", "apps", "tests", "bench"):
+    if f not in seen and f.startswith(root) and f[len(root):].split("/")[0] in dirs:
         seen.add(f)
         print(f)
 PY
