@@ -406,7 +406,7 @@ TEST(NarxData, CsvRoundTripAndErrors) {
   // repeated time through as uniform with a 1 s step; it is named now.
   std::vector<std::string> late = {lines[0]};
   for (int k = 0; k < 100; ++k) late.push_back(std::to_string(10000000000 + k) + ",1,1,1,1");
-  late.push_back("10000000099,1,1,1,1");
+  late.emplace_back("10000000099,1,1,1,1");
   EXPECT_NE(load_error(late).find(path + ":102: time 10000000099 s does not increase"), std::string::npos)
       << load_error(late);
   EXPECT_NE(load_error({"t_s,vx_m_s,pedal_pct,me_nm", "0,1,1,1"}).find(":1: missing column 'omega_rad_s'"),
