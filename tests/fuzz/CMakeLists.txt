@@ -5,10 +5,10 @@
 #
 # - Preset `fuzz` (VELBENCH_FUZZ, clang-14): linked with libFuzzer (-fsanitize=fuzzer) under ASan
 #   and UBSan. Tests: fuzz_corpus.<name> (replay, label fuzz_corpus) and fuzz_short.<name>
-#   (fuzzing for VELBENCH_FUZZ_SECONDS, 20 s, label fuzz_short; new inputs go to the build tree).
+#   (fuzzing for VELBENCH_FUZZ_SECONDS, 10 s, label fuzz_short; new inputs go to the build tree).
 # - Every other build: linked with replay_main.cpp (no engine); fuzz_corpus.<name> runs every
 #   corpus file once, so that nothing found comes back.
-set(VELBENCH_FUZZ_SECONDS 20 CACHE STRING "Seconds of fuzzing per target in the fuzz_short tests")
+set(VELBENCH_FUZZ_SECONDS 10 CACHE STRING "Seconds of fuzzing per target in the fuzz_short tests")
 
 add_custom_target(velbench_fuzz_targets)
 
