@@ -7,7 +7,6 @@ target_link_libraries(velbench_app_json INTERFACE velbench_core nlohmann_json::n
 add_executable(velbench
   velbench/main.cpp
   velbench/analyze_command.cpp
-  velbench/json_format.cpp
   velbench/run_verdict.cpp
   velbench/scenario_command.cpp
   velbench/replay_command.cpp
@@ -22,6 +21,7 @@ add_executable(velbench
 )
 target_include_directories(velbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(velbench PRIVATE velbench_narx)
+target_link_libraries(velbench PRIVATE velbench_report)  # the --json summaries
 target_link_libraries(velbench PRIVATE velbench_fit)
 target_link_libraries(velbench PRIVATE velbench_daemon)  # bench: daemon::OperatorClient
 target_link_libraries(velbench PRIVATE velbench_core velbench_scenario velbench_vehicle velbench_replay velbench_roller velbench_io velbench_can nlohmann_json::nlohmann_json velbench_app_json velbench_warnings)

@@ -164,3 +164,11 @@ target_link_libraries(velbench_roller PUBLIC velbench_vehicle PRIVATE velbench_w
 add_library(velbench_drive drive/process_image.cpp drive/udp_link.cpp drive/udp_drive_bench.cpp
             drive/drive_sim_server.cpp drive/hardware_url.cpp)
 target_link_libraries(velbench_drive PUBLIC velbench_bench velbench_io PRIVATE velbench_warnings)
+
+# --- report: the --json summaries of the runs (scenario, analyze, street, VEL bench, roller, NARX
+# evaluation) and the verdict on them, as nlohmann::json: the CLI prints them, the Python package
+# (python/) returns them as dicts. No printing, no files.
+add_library(velbench_report report/json_format.cpp report/run_verdict.cpp report/scenario_json.cpp
+            report/analysis_json.cpp report/replay_json.cpp report/narx_json.cpp)
+target_link_libraries(velbench_report PUBLIC velbench_scenario velbench_replay velbench_roller velbench_narx
+                      nlohmann_json::nlohmann_json PRIVATE velbench_warnings)

@@ -29,6 +29,7 @@
 #include "velbench/replay/lcm_replay_recorder.hpp"
 #include "velbench/replay/narx_motor_model.hpp"
 #include "velbench/replay/vel_replay.hpp"
+#include "velbench/report/replay_json.hpp"
 #include "velbench/core/exit_codes.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/run_verdict.hpp"
@@ -42,45 +43,6 @@
 
 namespace velbench::app {
 namespace {
-
-nlohmann::json Json(const replay::VelReplayResult& r, const std::string& controller, double step_s) {
-  auto metric = [](const replay::SignalMetrics& m) {
-    return nlohmann::json{{"pearson", m.pearson}, {"rmse", m.rmse}, {"samples", m.samples}};
-  };
-  nlohmann::json j = {{"bench", "vel"},
-                      {"level", r.level},
-                      {"cycle", r.name},
-                      {"vehicle", r.vehicle},
-                      {"controller", controller},
-                      {"step_s", step_s},
-                      {"steps", r.steps},
-                      {"wall_s", r.wall_s},
-                      {"duration_s", r.duration_s},
-                      {"interrupted", r.interrupted},
-                      {"tripped", r.tripped},
-                      {"trip_reason", r.trip_reason},
-                      {"drive_moment_peak_nm", r.drive_moment_peak_nm},
-                      {"metrics",
-                       {{"wheel_speed_fl", metric(r.wheel_speed_fl)},
-                        {"wheel_speed_fr", metric(r.wheel_speed_fr)},
-                        {"drive_moment", metric(r.drive_moment)},
-                        {"mech_power", metric(r.mech_power)}}},
-                      {"energy",
-                       {{"street_j", r.street_energy_j},
-                        {"bench_j", r.bench_energy_j},
-                        {"diff_pct", r.energy_diff_pct},
-                        {"reference_chain_j", r.reference_chain_energy_j}}},
-                      {"soc", {{"street_final", r.final_soc_street}, {"bench_final", r.final_soc_bench}}}};
-  if (const auto t = replay::DissertationTargetsFor(r)) {
-    const nlohmann::json speed = {{"pearson_min", t->speed_pearson_min}, {"rmse_max", t->speed_rmse_max}};
-    j["targets"] = {{"source", t->source},
-                    {"wheel_speed_fl", speed},
-                    {"wheel_speed_fr", speed},
-                    {"drive_moment", {{"pearson_min", t->moment_pearson_min}, {"rmse_max", t->moment_rmse_max}}},
-                    {"energy", {{"diff_pct_max", t->energy_diff_pct_max}}}};
-  }
-  return j;
-}
 
 // The table of the run's figures; next to them the dissertation's (targets) where it has some.
 void PrintFigures(const replay::VelReplayResult& r) {
@@ -318,8 +280,7 @@ int RunBenchReplay(const ReplayOptions& o) {
   progress.Done();
   if (lcm) lcm->Finish(r);
   const std::string controller = control::ToString(opt.controller);
-  nlohmann::json summary = Json(r, controller, setup.step_s);
-  summary["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(r.bench_energy);
+  nlohmann::json summary = report::VelReplayJson(r, controller, setup.step_s);
   const RunVerdict verdict =
       JudgeRun(summary, replay::CheckReplayResult(r), RunEvents{r.interrupted, r.tripped, r.trip_reason});
   std::vector<IncompleteLog> incomplete;

@@ -17,7 +17,7 @@
 #include "velbench/fit/synthetic_logs.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/io/text_fields.hpp"
-#include "velbench/json_format.hpp"
+#include "velbench/report/json_format.hpp"
 #include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
@@ -32,7 +32,7 @@ nlohmann::json ParametersJson(const std::vector<fit::FittedParameter>& ps) {
     out.push_back({{"name", p.name},
                    {"unit", p.unit},
                    {"value", p.value},
-                   {"std", FiniteOrNull(p.std_dev)},
+                   {"std", report::FiniteOrNull(p.std_dev)},
                    {"initial", p.initial}});
   }
   return out;
@@ -49,8 +49,8 @@ nlohmann::json SolverJson(const fit::SolverReport& s) {
 
 nlohmann::json ConditioningJson(const fit::Conditioning& c) {
   return {{"covariance_available", c.covariance_available},
-          {"condition_number", FiniteOrNull(c.condition_number)},
-          {"max_relative_std", FiniteOrNull(c.max_relative_std)},
+          {"condition_number", report::FiniteOrNull(c.condition_number)},
+          {"max_relative_std", report::FiniteOrNull(c.max_relative_std)},
           {"ill_conditioned", c.ill_conditioned},
           {"warning", c.warning}};
 }

@@ -12,7 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "velbench/io/csv_writer.hpp"
-#include "velbench/json_format.hpp"
+#include "velbench/report/json_format.hpp"
+#include "velbench/report/narx_json.hpp"
 #include "velbench/narx/narx_coverage.hpp"
 #include "velbench/narx/narx_data.hpp"
 #include "velbench/narx/narx_model.hpp"
@@ -44,21 +45,12 @@ void PrintData(const char* label, const narx::NarxData& d) {
               MinOf(d.pedal_pct), MaxOf(d.pedal_pct), 3.6 * MaxOf(d.vx_m_s), MinOf(d.me_nm), MaxOf(d.me_nm));
 }
 
-nlohmann::json MetricsJson(const narx::NarxMetrics& m) {
-  return {
-      {"fit_pct", FiniteOrNull(m.fit_pct)}, {"pearson", FiniteOrNull(m.pearson)}, {"rmse_nm", FiniteOrNull(m.rmse_nm)}};
-}
-
 nlohmann::json StageJson(const narx::NarxStageSummary& s) {
   return {{"iterations", s.iterations},
           {"initial_cost", s.initial_cost},
           {"final_cost", s.final_cost},
           {"seconds", s.seconds},
           {"termination", s.termination}};
-}
-
-nlohmann::json DataJson(const narx::NarxData& d) {
-  return {{"file", d.name}, {"samples", d.size()}, {"duration_s", static_cast<double>(d.size()) * d.sample_period_s}};
 }
 
 int Generate(const NarxCommandOptions& o) {
@@ -126,17 +118,17 @@ int Train(const NarxCommandOptions& o) {
         {"parameters", m.parameter_count()},
         {"sample_period_s", m.sample_period_s},
         {"seed", o.seed},
-        {"train", DataJson(train)},
-        {"validation", DataJson(validation)},
+        {"train", report::NarxDataJson(train)},
+        {"validation", report::NarxDataJson(validation)},
         {"linear",
-         {{"free_run_fit_pct", FiniteOrNull(s.linear_free_run_fit_pct)},
-          {"one_step_fit_pct", FiniteOrNull(s.linear_one_step_fit_pct)},
-          {"validation_fit_pct", FiniteOrNull(linear_validation.fit_pct)}}},
+         {{"free_run_fit_pct", report::FiniteOrNull(s.linear_free_run_fit_pct)},
+          {"one_step_fit_pct", report::FiniteOrNull(s.linear_one_step_fit_pct)},
+          {"validation_fit_pct", report::FiniteOrNull(linear_validation.fit_pct)}}},
         {"narx",
-         {{"train", MetricsJson(train_free_run)},
-          {"train_one_step", MetricsJson(train_one_step)},
-          {"validation", MetricsJson(validation_free_run)},
-          {"validation_one_step", MetricsJson(validation_one_step)}}},
+         {{"train", report::NarxMetricsJson(train_free_run)},
+          {"train_one_step", report::NarxMetricsJson(train_one_step)},
+          {"validation", report::NarxMetricsJson(validation_free_run)},
+          {"validation_one_step", report::NarxMetricsJson(validation_one_step)}}},
         {"stages", {{"one_step", one_step}, {"free_run", free_run}}},
         {"training_s", s.seconds},
         {"coverage", CoverageComparisonJson(coverage)},
@@ -176,10 +168,7 @@ int Eval(const NarxCommandOptions& o) {
   const narx::NarxMetrics free_run_metrics = narx::Metrics(d.me_nm, free_run),
                           one_step_metrics = narx::Metrics(d.me_nm, one_step);
   if (o.json) {
-    nlohmann::json j = {{"model_file", o.model},
-                        {"data", DataJson(d)},
-                        {"free_run", MetricsJson(free_run_metrics)},
-                        {"one_step", MetricsJson(one_step_metrics)}};
+    nlohmann::json j = report::NarxEvalJson(o.model, d, free_run_metrics, one_step_metrics);
     if (!o.out.empty()) j["predictions_file"] = o.out;
     std::cout << SummaryJsonText(j) << "\n";
     return 0;

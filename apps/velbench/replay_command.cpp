@@ -16,53 +16,11 @@
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/vehicle/street_model.hpp"
+#include "velbench/report/replay_json.hpp"
 #include "velbench/app/summary_json.hpp"
 
 namespace velbench::app {
 namespace {
-
-nlohmann::json StreetJson(const vehicle::StreetSummary& s) {
-  const auto& e = s.energy;
-  return {{"model", "street"},
-          {"vehicle", s.vehicle},
-          {"cycle", s.cycle},
-          {"mode", s.mode},
-          {"step_s", s.step_s},
-          {"steps", s.steps},
-          {"wall_s", s.wall_s},
-          {"duration_s", s.duration_s},
-          {"distance_m", s.distance_m},
-          {"cycle_distance_m", s.cycle_distance_m},
-          {"battery_energy_j", e.battery_j},
-          {"terminal_energy_j", e.terminal_j},
-          {"consumption_wh_per_km", s.consumption_wh_per_km},
-          {"regen_energy_j", e.regen_j},
-          {"regen_share", s.regen_share},
-          {"initial_soc", s.initial_soc},
-          {"final_soc", s.final_soc},
-          {"wheel_energy_j", e.wheel_j},
-          {"wheel_traction_energy_j", e.wheel_traction_j},
-          {"wheel_braking_energy_j", e.wheel_braking_j},
-          {"losses_j",
-           {{"motor", e.loss_motor_j},
-            {"inverter", e.loss_inverter_j},
-            {"gear", e.loss_gear_j},
-            {"battery", e.loss_battery_j},
-            {"brake", e.loss_brake_j},
-            {"aux", e.aux_j}}},
-          {"friction_brake_energy_j", e.friction_brake_j},
-          {"unserved_energy_j", e.unserved_j},
-          {"energy_balance_residual", s.BalanceResidual()},
-          {"battery_voltage_v", {{"min", s.min_voltage_v}, {"max", s.max_voltage_v}}},
-          {"battery_current_a", {{"min", s.min_current_a}, {"max", s.max_current_a}}},
-          {"voltage_limited_steps", s.voltage_limited_steps},
-          {"motor_limited_steps", s.motor_limited_steps},
-          {"friction_limit_steps", s.friction_limit_steps},
-          {"soc_range", {{"min", s.min_soc}, {"max", s.max_soc}}},
-          {"interrupted", s.interrupted},
-          {"max_speed_error_kmh", s.max_speed_error_kmh},
-          {"tolerance_violations", s.tolerance_violations}};
-}
 
 void PrintStreet(const vehicle::StreetSummary& s) {
   const auto& e = s.energy;
@@ -133,7 +91,7 @@ int RunReplay(const ReplayOptions& o) {
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);
   progress.Done();
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
-  nlohmann::json j = StreetJson(s);
+  nlohmann::json j = report::StreetJson(s);
   const RunVerdict verdict = JudgeRun(j, vehicle::CheckStreetResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
     if (!o.csv.empty()) j["csv"] = o.csv;

@@ -17,6 +17,7 @@
 #include "velbench/vehicle/vehicle_config.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/roller/roller_dyno.hpp"
+#include "velbench/report/replay_json.hpp"
 #include "velbench/run_verdict.hpp"
 #include "velbench/scenario_command.hpp"
 #include "velbench/terminal_progress.hpp"
@@ -112,65 +113,6 @@ roller::RollerOptions RollerOptionsFrom(const ReplayOptions& o) {
   return opt;
 }
 
-// The --json summary of a roller run (a second program could use it: a candidate for src/roller/).
-nlohmann::json RollerSummaryJson(const roller::RollerSummary& s, const roller::RollerOptions& opt) {
-  const auto& e = s.energy;
-  nlohmann::json j = {{"bench", "roller"},
-                      {"vehicle", s.vehicle},
-                      {"cycle", s.cycle},
-                      {"friction", s.friction},
-                      {"step_s", s.step_s},
-                      {"steps", s.steps},
-                      {"duration_s", s.duration_s},
-                      {"distance_m", s.distance_m},
-                      {"battery_energy_j", s.battery_j},
-                      {"battery_energy_wh", s.battery_j / 3600.0},
-                      {"mean_battery_power_w", s.mean_battery_power_w},
-                      {"consumption_wh_per_km", s.consumption_wh_per_km},
-                      {"final_soc", s.final_soc},
-                      {"energy",
-                       {{"wheel_j", e.wheel_j},
-                        {"wheel_traction_j", e.wheel_traction_j},
-                        {"wheel_braking_j", e.wheel_braking_j},
-                        {"regen_j", e.regen_j},
-                        {"loss_gear_j", e.loss_gear_j},
-                        {"loss_motor_j", e.loss_motor_j},
-                        {"loss_inverter_j", e.loss_inverter_j},
-                        {"loss_battery_j", e.loss_battery_j},
-                        {"aux_j", e.aux_j}}},
-                      {"roller",
-                       {{"radius_m", opt.geometry.roller_radius_m},
-                        {"patch_length_m", s.roller_patch_length_m},
-                        {"rr_factor", s.roller_rr_factor},
-                        {"rr_roller_j", s.rr_roller_j},
-                        {"rr_flat_j", s.rr_flat_j},
-                        {"restraint_height_m", opt.restraint_height_m},
-                        {"max_restraint_force_n", s.max_restraint_force_n},
-                        {"min_front_axle_load_n", s.min_front_axle_load_n},
-                        {"traction_limit_steps", s.traction_limit_steps}}},
-                      {"road_load",
-                       {{"source", s.road_load_source},
-                        {"f0_n", s.road_load.f0_n},
-                        {"f1_n_per_m_s", s.road_load.f1_n_per_m_s},
-                        {"f2_n_per_m2_s2", s.road_load.f2_n_per_m2_s2}}},
-                      {"slip", {{"max", s.max_slip}, {"min", s.min_slip}, {"rms", s.rms_slip}}},
-                      {"speed_tracking", {{"rmse_kmh", s.speed_rmse_kmh}, {"max_error_kmh", s.max_speed_error_kmh}}},
-                      {"street",
-                       {{"compared", s.street_compared},
-                        {"battery_energy_j", s.street_battery_j},
-                        {"mean_battery_power_w", s.street_mean_battery_power_w},
-                        {"power_rmse_w", s.deviation.rmse_w},
-                        {"power_mean_diff_w", s.deviation.mean_w},
-                        {"power_pearson", s.deviation.pearson},
-                        {"energy_diff_pct", s.deviation.energy_diff_pct},
-                        {"samples", s.deviation.samples}}},
-                      {"wall_s", s.wall_s},
-                      {"street_wall_s", s.street_wall_s},
-                      {"interrupted", s.interrupted}};
-  j["energy"]["balance_residual"] = vehicle::EnergyBalanceResidual(e);
-  return j;
-}
-
 void PrintRollerSummary(const roller::RollerSummary& s, const roller::RollerOptions& opt) {
   std::printf("replay %s on the roller dynamometer, %s, friction %s: %lld steps in %.3f s wall\n", s.cycle.c_str(),
               s.vehicle.c_str(), s.friction.c_str(), s.steps, s.wall_s);
@@ -208,7 +150,7 @@ int RunRollerReplay(const ReplayOptions& o) {
   core::TimeSeries series;
   const roller::RollerSummary s = roller::RunRollerDyno(vehicle, cycle, opt, o.csv.empty() ? nullptr : &series);
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
-  nlohmann::json j = RollerSummaryJson(s, opt);
+  nlohmann::json j = report::RollerSummaryJson(s, opt);
   const RunVerdict verdict = JudgeRun(j, roller::CheckRollerResult(s), RunEvents{s.interrupted, false, ""});
   if (o.json) {
     if (!o.csv.empty()) j["csv"] = o.csv;

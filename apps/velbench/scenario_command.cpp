@@ -15,7 +15,7 @@
 
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/io/csv_writer.hpp"
-#include "velbench/json_format.hpp"
+#include "velbench/report/scenario_json.hpp"
 #include "velbench/scenario/monte_carlo_summary.hpp"
 #include "velbench/scenario/scenario_library.hpp"
 #include "velbench/terminal_progress.hpp"
@@ -25,35 +25,6 @@ namespace velbench::app {
 namespace {
 
 using scenario::RunSummary;
-
-nlohmann::json SummaryJson(const RunSummary& r) {
-  return {{"scenario", r.scenario},
-          {"controller", control::ToString(r.controller)},
-          {"seed", r.seed},
-          {"steps", r.steps},
-          {"duration_s", r.duration_s},
-          {"wall_s", r.wall_s},
-          {"peak_error_rad_s", r.peak_error_rad_s},
-          {"peak_error_after_event_rad_s", r.peak_error_after_event_rad_s},
-          {"recovery_time_s", r.recovery_time_s},
-          {"offset_before_event_rad_s", r.offset_before_event_rad_s},
-          {"offset_end_rad_s", r.offset_end_rad_s},
-          {"rms_error_rad_s", r.rms_error_rad_s},
-          {"rms_error_after_event_rad_s", r.rms_error_after_event_rad_s},
-          {"max_machine_moment_nm", r.max_machine_moment_nm},
-          {"rms_machine_moment_nm", r.rms_machine_moment_nm},
-          {"max_command_nm", r.max_command_nm},
-          {"saturated", r.saturated},
-          {"machine_moment_std_end_nm", r.machine_moment_std_end_nm},
-          {"drive_moment_error_end_nm", r.drive_moment_error_end_nm},
-          {"oscillation_early_rad_s", r.oscillation_early_rad_s},
-          {"oscillation_late_rad_s", r.oscillation_late_rad_s},
-          {"stable", r.stable},
-          {"interrupted", r.interrupted},
-          {"tripped", r.tripped},
-          {"trip_reason", bench::ToString(r.trip_reason)},
-          {"trip_time_s", r.tripped ? nlohmann::json(r.trip_time_s) : nlohmann::json()}};
-}
 
 void PrintSummary(const RunSummary& r) {
   std::printf("scenario %s, controller %s, seed %llu: %lld steps (%.1f s simulated) in %.3f s wall\n",
@@ -84,7 +55,7 @@ int RunSingle(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec,
   const RunSummary r = scenario::RunScenario(setup, spec, run, o.csv.empty() ? nullptr : &series);
   if (!o.csv.empty()) io::WriteTimeSeriesCsv(o.csv, series);
   if (o.json) {
-    nlohmann::json j = SummaryJson(r);
+    nlohmann::json j = report::ScenarioRunJson(r);
     if (!o.csv.empty()) j["csv"] = o.csv;
     std::cout << SummaryJsonText(j) << "\n";
   } else {
@@ -116,24 +87,7 @@ int RunDelaySweep(const loop::BenchSetup& setup, const scenario::ScenarioSpec& s
   const scenario::DelaySweepSummary s = scenario::SummarizeDelaySweep(result, requested_draws);
   if (!o.csv.empty()) WriteDelaySweepCsv(o.csv, result);
   if (o.json) {
-    nlohmann::json j = {
-        {"scenario", "delay-sweep"},
-        {"controller", control::ToString(run.controller)},
-        {"seed", run.seed},
-        {"draws", s.draws},
-        {"stable_draws", s.stable_draws},
-        {"largest_stable_Tm_s", s.largest_stable_Tm_s},
-        {"interrupted", s.interrupted},
-        {"smallest_unstable_Tm_s",
-         std::isfinite(s.smallest_unstable_Tm_s) ? nlohmann::json(s.smallest_unstable_Tm_s) : nlohmann::json()},
-        {"wall_s", s.wall_s}};
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& d : result)
-      rows.push_back({{"T_m_s", d.T_m_s},
-                      {"stable", d.run.stable},
-                      {"peak_error_after_event_rad_s", d.run.peak_error_after_event_rad_s}});
-    j["runs"] = rows;
-    std::cout << SummaryJsonText(j) << "\n";
+    std::cout << SummaryJsonText(report::DelaySweepJson(run, result, s)) << "\n";
   } else {
     std::printf("delay sweep (S1 per draw), controller %s, seed %llu: %d draws of T_m in 0.5-5 ms, %.2f s wall\n",
                 control::ToString(run.controller), static_cast<unsigned long long>(run.seed), s.draws, s.wall_s);
@@ -190,20 +144,7 @@ int RunUncertainty(const loop::BenchSetup& setup, const scenario::ScenarioSpec& 
   if (!o.csv.empty()) WriteUncertaintyCsv(o.csv, result);
   const scenario::UncertaintySummary s = scenario::SummarizeParameterUncertainty(result, draws);
   if (o.json) {
-    nlohmann::json j = {{"scenario", "param-uncertainty"},
-                        {"controller", control::ToString(run.controller)},
-                        {"seed", run.seed},
-                        {"draws_per_group", draws}};
-    for (const auto& g : s.groups) {
-      j["groups"][g.group] = {{"runs", g.runs},
-                              {"stable", g.stable},
-                              {"over_rating", g.over_rating},
-                              {"worst_peak_error_after_event_rad_s", g.worst_peak_error_after_event_rad_s},
-                              {"worst_recovery_time_s", g.worst_recovery_time_s},
-                              {"worst_rms_error_after_event_rad_s", g.worst_rms_error_after_event_rad_s},
-                              {"max_machine_moment_nm", g.max_machine_moment_nm}};
-    }
-    std::cout << SummaryJsonText(j) << "\n";
+    std::cout << SummaryJsonText(report::UncertaintyJson(run, draws, s)) << "\n";
   } else {
     PrintUncertainty(s, run, draws, setup.limits.machine_moment_nm);
   }

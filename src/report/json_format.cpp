@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "velbench/json_format.hpp"
+#include "velbench/report/json_format.hpp"
 
 #include <cmath>
 
-namespace velbench::app {
+namespace velbench::report {
 
 nlohmann::json ComplexToJson(const Eigen::VectorXcd& v) {
   nlohmann::json out = nlohmann::json::array();
@@ -27,4 +27,4 @@ nlohmann::json ToJson(const Eigen::MatrixXd& m) {
 
 nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-}  // namespace velbench::app
+}  // namespace velbench::report
