@@ -150,11 +150,13 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& k
       line_(line),
       key_(key) {}
 
-ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file)
+ConfigNode::ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
+                       OverrideIndex overrides)
     : node_(node),  // YAML::Node has no move constructor: a copy either way
       path_(std::move(path)),
       file_(std::move(file)),
-      read_(std::make_shared<std::set<std::string>>()) {}
+      read_(std::make_shared<std::set<std::string>>()),
+      overrides_(std::move(overrides)) {}
 
 int ConfigNode::line() const { return node_.Mark().line + 1; }
 
@@ -169,8 +171,28 @@ int ConfigNode::LineOf(const std::string& key) const {
   return line();
 }
 
+ConfigError ConfigNode::ErrorAt(const std::string& key, int line, const std::string& message) const {
+  const std::string full = KeyPath(key);
+  if (overrides_) {
+    for (std::string p = full;;) {  // the key itself, then its parents: `plant: {J_W_kgm2: x}`
+      if (const auto it = overrides_->find(p); it != overrides_->end()) {
+        return ConfigError(it->second.source, it->second.line, full, message + " (overriding " + *file_ + ")");
+      }
+      const std::size_t dot = p.rfind('.');
+      if (dot == std::string::npos) break;
+      p.resize(dot);
+    }
+    // A mapping an override created on its way (`plantt.J_W_kgm2` makes `plantt`).
+    if (const auto it = overrides_->lower_bound(full + ".");
+        it != overrides_->end() && it->first.starts_with(full + ".")) {
+      return ConfigError(it->second.source, it->second.line, full, message + " (overriding " + *file_ + ")");
+    }
+  }
+  return ConfigError(*file_, line, full, message);
+}
+
 void ConfigNode::Fail(const std::string& key, const std::string& message) const {
-  throw ConfigError(*file_, LineOf(key), KeyPath(key), message);
+  throw ErrorAt(key, LineOf(key), message);
 }
 
 bool ConfigNode::Has(const std::string& key) const {
@@ -193,7 +215,7 @@ YAML::Node ConfigNode::Get(const std::string& key) const {
 ConfigNode ConfigNode::Child(const std::string& key) const {
   const YAML::Node child = Get(key);
   if (!child.IsMap()) Fail(key, "expected a mapping");
-  return ConfigNode(child, KeyPath(key), file_);
+  return ConfigNode(child, KeyPath(key), file_, overrides_);
 }
 
 std::optional<ConfigNode> ConfigNode::OptionalChild(const std::string& key) const {
@@ -320,6 +342,27 @@ std::string ConfigNode::TextOr(const std::string& key, const std::string& fallba
   return Text(key, allowed);
 }
 
+std::vector<std::string> ConfigNode::Texts(const std::string& key, std::size_t min_size) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsSequence() || v.size() < min_size) {
+    Fail(key, "expected a list of at least " + std::to_string(min_size) + " value" + (min_size == 1 ? "" : "s"));
+  }
+  std::vector<std::string> out;
+  for (const auto& item : v) {
+    if (!item.IsScalar()) Fail(key, "list entry " + std::to_string(out.size() + 1) + " is not a single value");
+    out.push_back(item.Scalar());
+  }
+  return out;
+}
+
+std::vector<std::string> ConfigNode::Keys() const {
+  std::vector<std::string> out;
+  if (node_.IsMap()) {
+    for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  }
+  return out;
+}
+
 void ConfigNode::RejectUnknownKeys() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
@@ -327,13 +370,53 @@ void ConfigNode::RejectUnknownKeys() const {
     if (read_->count(key) == 0) {
       std::string known;
       for (const auto& k : *read_) known += (known.empty() ? "" : ", ") + k;
-      throw ConfigError(*file_, kv.first.Mark().line + 1, KeyPath(key),
-                        "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+      throw ErrorAt(key, kv.first.Mark().line + 1,
+                    "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
     }
   }
 }
 
-ConfigFile::ConfigFile(const std::string& path)
+namespace {
+
+// Sets o.key (a dotted path; missing mappings on the way are created) in `root` to o.value.
+void ApplyOverride(const YAML::Node& root, const ConfigOverride& o, const std::string& file) {
+  const auto fail = [&o](const std::string& key, const std::string& message) {
+    throw ConfigError(o.source, o.line, key, message);
+  };
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = o.key.find('.', start);
+    parts.push_back(o.key.substr(start, dot - start));
+    if (parts.back().empty()) fail(o.key, "an override key is a dotted path of names, such as plant.J_W_kgm2");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    fail(o.key, "YAML syntax error in the value " + Quote(o.value) + ": " + e.msg);
+  }
+  YAML::Node map;
+  map.reset(root);  // reset, not =: assigning a Node would overwrite the tree it refers to
+  std::string prefix;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    prefix += (i == 0 ? "" : ".") + parts[i];
+    YAML::Node next = map[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      map[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next.reset(map[parts[i]]);
+    } else if (!next.IsMap()) {
+      fail(prefix, "is not a mapping in " + file + ": cannot set " + o.key);
+    }
+    map.reset(next);
+  }
+  map[parts.back()] = value;
+}
+
+}  // namespace
+
+ConfigFile::ConfigFile(const std::string& path, const ConfigOverrides& overrides)
     : path_(path), root_(YAML::Node(), "", std::make_shared<const std::string>(path)) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "", "cannot open file");
@@ -344,7 +427,12 @@ ConfigFile::ConfigFile(const std::string& path)
     const YAML::Node node = YAML::Load(yaml);  // the first document
     if (!node.IsMap()) throw ConfigError(path, 1, "", "expected a YAML mapping at the top level");
     KeyChecker{path}.Check(node, "", 0);
-    root_ = ConfigNode(node, "", std::make_shared<const std::string>(path));
+    auto index = std::make_shared<std::map<std::string, ConfigOverride>>();
+    for (const ConfigOverride& o : overrides) {
+      ApplyOverride(node, o, path);
+      (*index)[o.key] = o;
+    }
+    root_ = ConfigNode(node, "", std::make_shared<const std::string>(path), std::move(index));
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }

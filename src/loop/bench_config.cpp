@@ -163,8 +163,8 @@ control::PlantModel BenchConfig::DesignModel() const {
   return control::PlantModel::FromPlant(bench::ThreeMassPlant<double>::FromTable(design_plant));
 }
 
-BenchConfig LoadBenchConfig(const std::string& path) {
-  const ConfigFile file(path);
+BenchConfig LoadBenchConfig(const std::string& path, const io::ConfigOverrides& overrides) {
+  const ConfigFile file(path, overrides);
   const ConfigNode& root = file.root();
   BenchConfig cfg;
   cfg.source_file = path;

@@ -119,8 +119,8 @@ void ReadDriver(const ConfigNode& n, vehicle::DriverParams& p) {
 
 }  // namespace
 
-vehicle::VehicleParams LoadVehicleConfig(const std::string& path) {
-  const ConfigFile file(path);
+vehicle::VehicleParams LoadVehicleConfig(const std::string& path, const io::ConfigOverrides& overrides) {
+  const ConfigFile file(path, overrides);
   const ConfigNode& root = file.root();
   vehicle::VehicleParams v;
   v.name = root.Text("name", {});
@@ -141,12 +141,12 @@ vehicle::VehicleParams LoadVehicleConfig(const std::string& path) {
 
 std::string DefaultVehiclePath() { return io::ConfigPath("vehicles/a_class_research_ev.yaml"); }
 
-vehicle::VehicleParams LoadVehicle(const std::string& name_or_path) {
+vehicle::VehicleParams LoadVehicle(const std::string& name_or_path, const io::ConfigOverrides& overrides) {
   const std::string shipped = io::ConfigPath("vehicles/" + name_or_path + ".yaml");
   std::error_code error;  // a name too long for a file: not shipped, read as a path (a ConfigError)
   if (name_or_path.find('/') == std::string::npos && std::filesystem::exists(shipped, error))
-    return LoadVehicleConfig(shipped);
-  return LoadVehicleConfig(name_or_path);
+    return LoadVehicleConfig(shipped, overrides);
+  return LoadVehicleConfig(name_or_path, overrides);
 }
 
 }  // namespace velbench::vehicle

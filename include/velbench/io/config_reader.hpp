@@ -14,10 +14,16 @@
 //   plant.RejectUnknownKeys();                            // after reading every key of the map
 //
 // ConfigError::what() reads "config/x.yaml:12: plant.J_W_kgm2: must be in [0.001, 100] (got 1e+308)".
+//
+// Overrides set any key by its dotted path before the file is read (`velbench --set`, the Python
+// API, sweep points); an error in an overridden value, or an override of a key nobody reads, names
+// the override's source and line instead of the file:
+//   ConfigFile file(path, {{.key = "plant.J_W_kgm2", .value = "0.2", .source = "sweep.yaml", .line = 7}});
 
 #include <yaml-cpp/yaml.h>
 
 #include <climits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -40,6 +46,15 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
+/// One key set by its dotted path, in place of (or in addition to) the file's value.
+struct ConfigOverride {
+  std::string key;                  ///< dotted path into the file's mappings: "plant.J_W_kgm2"
+  std::string value;                ///< YAML text of the value: "0.2", "[1, 2]", "PI"
+  std::string source = "override";  ///< named in errors instead of the configuration file
+  int line = 0;                     ///< line in `source` (0: none)
+};
+using ConfigOverrides = std::vector<ConfigOverride>;
+
 /// A closed interval [min, max] a value must lie in.
 struct Range {
   double min;
@@ -51,7 +66,10 @@ struct Range {
 // NOLINTNEXTLINE(bugprone-exception-escape)
 class ConfigNode {
  public:
-  ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file);
+  /// Overrides, keyed by their dotted path, for locating errors (ConfigFile sets them).
+  using OverrideIndex = std::shared_ptr<const std::map<std::string, ConfigOverride>>;
+  ConfigNode(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
+             OverrideIndex overrides = nullptr);
 
   bool Has(const std::string& key) const;
   ConfigNode Child(const std::string& key) const;                         ///< must exist and be a map
@@ -72,6 +90,10 @@ class ConfigNode {
   std::string TextOr(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& allowed) const;
 
+  /// A list of at least `min_size` scalars, each as its YAML text ("0.2", "PI").
+  std::vector<std::string> Texts(const std::string& key, std::size_t min_size = 1) const;
+  /// This map's keys in file order (for maps keyed by the user: a sweep's `grid`); marks none read.
+  std::vector<std::string> Keys() const;
   /// Throws for the first key of this map that no accessor has read.
   void RejectUnknownKeys() const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
@@ -83,15 +105,19 @@ class ConfigNode {
 
  private:
   YAML::Node Get(const std::string& key) const;  // marks the key as read
+  /// The error for `key`: at the override that set it (or one of its parents), else at `line`.
+  ConfigError ErrorAt(const std::string& key, int line, const std::string& message) const;
   YAML::Node node_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
   std::shared_ptr<std::set<std::string>> read_;
+  OverrideIndex overrides_;
 };
 
 class ConfigFile {
  public:
-  explicit ConfigFile(const std::string& path);
+  /// Reads `path` and applies `overrides` in order; a bad override is a ConfigError at its source.
+  explicit ConfigFile(const std::string& path, const ConfigOverrides& overrides = {});
   const ConfigNode& root() const { return root_; }
   const std::string& path() const { return path_; }
 

@@ -17,6 +17,7 @@
 #include "velbench/bench/two_wheel_bench.hpp"
 #include "velbench/control/axle_controller.hpp"
 #include "velbench/control/bench_controllers.hpp"
+#include "velbench/io/config_reader.hpp"
 
 namespace velbench::loop {
 
@@ -40,7 +41,8 @@ struct BenchConfig {
   control::BenchControllers Controllers() const;
 };
 
-BenchConfig LoadBenchConfig(const std::string& path);
+/// `overrides` set keys by dotted path first ("plant.J_W_kgm2"), see io::ConfigOverride.
+BenchConfig LoadBenchConfig(const std::string& path, const io::ConfigOverrides& overrides = {});
 
 /// $VELBENCH_CONFIG_DIR (or the source tree's config/) + relative path.
 std::string DefaultBenchConfigPath();

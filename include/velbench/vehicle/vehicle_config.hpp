@@ -10,13 +10,16 @@
 
 #include <string>
 
+#include "velbench/io/config_reader.hpp"
+
 #include "velbench/vehicle/vehicle_params.hpp"
 
 namespace velbench::vehicle {
 
-VehicleParams LoadVehicleConfig(const std::string& path);
+/// `overrides` set keys by dotted path first ("battery.temperature_C"), see io::ConfigOverride.
+VehicleParams LoadVehicleConfig(const std::string& path, const io::ConfigOverrides& overrides = {});
 /// A shipped vehicle by name (config/vehicles/NAME.yaml) or a path.
-VehicleParams LoadVehicle(const std::string& name_or_path);
+VehicleParams LoadVehicle(const std::string& name_or_path, const io::ConfigOverrides& overrides = {});
 std::string DefaultVehiclePath();
 
 }  // namespace velbench::vehicle
