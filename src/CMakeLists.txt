@@ -172,3 +172,8 @@ add_library(velbench_report report/json_format.cpp report/run_verdict.cpp report
             report/analysis_json.cpp report/replay_json.cpp report/narx_json.cpp)
 target_link_libraries(velbench_report PUBLIC velbench_scenario velbench_replay velbench_roller velbench_narx
                       nlohmann_json::nlohmann_json PRIVATE velbench_warnings)
+
+# --- sweep: parameter sweeps (docs/sweeps.md): the spec file, its expansion into points with
+# their own seeds, one point run (python/velbench/sweep/ runs the points on Dask).
+add_library(velbench_sweep sweep/sweep_spec.cpp sweep/sweep_points.cpp)
+target_link_libraries(velbench_sweep PUBLIC velbench_report velbench_io nlohmann_json::nlohmann_json PRIVATE velbench_warnings)

@@ -335,3 +335,7 @@ add_dependencies(velbench_unit_tests log_faults_test)
 if(VELBENCH_SANITIZERS MATCHES "thread")
   include(${CMAKE_CURRENT_SOURCE_DIR}/tsan_tests.cmake)
 endif()
+
+# Sweep specs and their expansion (docs/sweeps.md; the Dask runner: tests/python/).
+velbench_unit_test(sweep_test unit/sweep_test.cpp)
+target_link_libraries(sweep_test PRIVATE velbench_sweep)
