@@ -42,3 +42,5 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(velbenchd PRIVATE CLI11::CLI11)
 endif()
 set_target_properties(velbenchd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# sweep: execs python3 -m velbench.sweep (the Dask runner, docs/sweeps.md).
+target_sources(velbench PRIVATE velbench/sweep_command.cpp)

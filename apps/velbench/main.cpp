@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // velbench: the command-line front end (subcommands: analyze, scenario, replay, ecu-sim, drive-sim, fit, narx,
-// bench).
+// bench, sweep).
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include "velbench/fit_command.hpp"
 #include "velbench/replay_command.hpp"
 #include "velbench/scenario_command.hpp"
+#include "velbench/sweep_command.hpp"
 #include "velbench/core/exit_codes.hpp"
 #include "velbench/io/config_reader.hpp"
 #include "velbench/can/can_bus.hpp"
@@ -68,6 +69,8 @@ int Main(int argc, char** argv) {
   velbench::app::AddFitCommand(app, fit);
   velbench::app::BenchCommandOptions bench;
   velbench::app::AddBenchCommand(app, bench);
+  velbench::app::SweepCommandOptions sweep;
+  velbench::app::AddSweepCommand(app, sweep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,6 +86,7 @@ int Main(int argc, char** argv) {
     if (app.got_subcommand("narx")) return velbench::app::RunNarxCommand(narx);
     if (app.got_subcommand("fit")) return velbench::app::RunFitCommand(fit);
     if (app.got_subcommand("bench")) return velbench::app::RunBenchCommand(bench);
+    if (app.got_subcommand("sweep")) return velbench::app::RunSweepCommand(sweep);
   } catch (const velbench::io::DriveCycleError& e) {
     std::fprintf(stderr, "velbench: drive cycle error: %s\n", e.what());
     return velbench::core::kExitBadInput;

@@ -61,9 +61,16 @@ io::ConfigOverrides GridOverrides(const SweepSpec& spec, long long g) {
   return out;
 }
 
+// a * b, held at kTooMany (the count only has to say "too many" beyond the limit).
+long long TimesAtMost(long long a, std::size_t b) {
+  constexpr long long kTooMany = 1LL << 40;
+  const auto m = static_cast<long long>(std::max<std::size_t>(1, b));
+  return a > kTooMany / m ? kTooMany : a * m;
+}
+
 long long GridSize(const SweepSpec& spec) {
   long long n = 1;
-  for (const GridAxis& a : spec.grid) n *= static_cast<long long>(a.values.size());
+  for (const GridAxis& a : spec.grid) n = TimesAtMost(n, a.values.size());
   return n;
 }
 
@@ -76,11 +83,11 @@ std::string NumberText(double v) {
 }
 
 long long PointCount(const SweepSpec& spec) {
-  long long n = static_cast<long long>(spec.configs.size()) * GridSize(spec);
-  n *= static_cast<long long>(std::max<std::size_t>(1, spec.controllers.size()));
-  n *= static_cast<long long>(std::max<std::size_t>(1, spec.cycles.size()));
-  n *= static_cast<long long>(std::max<std::size_t>(1, spec.seeds.size()));
-  return n * std::max(1, spec.draws);
+  long long n = TimesAtMost(GridSize(spec), spec.configs.size());
+  n = TimesAtMost(n, spec.controllers.size());
+  n = TimesAtMost(n, spec.cycles.size());
+  n = TimesAtMost(n, spec.seeds.size());
+  return TimesAtMost(n, static_cast<std::size_t>(std::max(1, spec.draws)));
 }
 
 std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec) {

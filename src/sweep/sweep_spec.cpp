@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 
 #include "sweep_internal.hpp"
@@ -37,9 +38,20 @@ std::string ResolveConfig(const std::string& spec_path, const std::string& name)
   return p.is_absolute() ? name : (std::filesystem::path(spec_path).parent_path() / p).string();
 }
 
+// Two equal entries would be two runs of one point (one hash): an error at `key`.
+void RejectDuplicates(const ConfigNode& n, const std::string& key, const std::vector<std::string>& values) {
+  std::set<std::string> seen;
+  for (const std::string& v : values)
+    if (!seen.insert(v).second) n.Fail(key, "'" + v + "' is given twice (two runs of one point)");
+}
+
 // A list, or `fallback` when the key is absent.
 std::vector<std::string> TextsOr(const ConfigNode& n, const std::string& key, std::vector<std::string> fallback) {
-  if (n.Has(key)) return n.Texts(key);
+  if (n.Has(key)) {
+    std::vector<std::string> values = n.Texts(key);
+    RejectDuplicates(n, key, values);
+    return values;
+  }
   (void)n.TextOr(key, "", {});  // absent: marks the key as known
   return fallback;
 }
@@ -74,6 +86,7 @@ void ReadStreetStudy(const ConfigNode& root, SweepSpec& spec) {
                                : ResolveConfig(spec.path, v));
   }
   spec.cycles = root.Texts("cycles");
+  RejectDuplicates(root, "cycles", spec.cycles);
   for (const std::string& c : spec.cycles) {
     try {
       (void)io::LoadDriveCycle(c);
@@ -85,7 +98,11 @@ void ReadStreetStudy(const ConfigNode& root, SweepSpec& spec) {
 }
 
 std::vector<std::string> ReadAxisValues(const ConfigNode& axis) {
-  if (axis.Has("values")) return axis.Texts("values");
+  if (axis.Has("values")) {
+    std::vector<std::string> values = axis.Texts("values");
+    RejectDuplicates(axis, "values", values);
+    return values;
+  }
   const double from = axis.Number("from");
   const double to = axis.Number("to");
   const auto steps = static_cast<int>(axis.Integer("steps", 1, 1'000'000));
@@ -95,6 +112,7 @@ std::vector<std::string> ReadAxisValues(const ConfigNode& axis) {
     const double t = steps == 1 ? 0.0 : static_cast<double>(i) / (steps - 1);
     values.push_back(NumberText(i + 1 == steps && steps > 1 ? to : from + (to - from) * t));
   }
+  RejectDuplicates(axis, "steps", values);  // from and to closer than `steps` doubles
   return values;
 }
 

@@ -90,6 +90,15 @@ TEST(SweepSpec, EmptyRangesAreErrors) {
       6, "monte_carlo.parameters.plant.J_W_kgm2.to");
 }
 
+TEST(SweepSpec, AValueGivenTwiceIsAnError) {
+  const std::string head = "study: scenario\nscenario: torque-inversion\n";
+  ExpectSpecError(head + "grid:\n  plant.J_W_kgm2: {values: [0.2, 0.3, 0.2]}\n", 4, "grid.plant.J_W_kgm2.values");
+  ExpectSpecError(head + "grid:\n  plant.J_W_kgm2: {from: 0.2, to: 0.2000000000000001, steps: 10}\n", 4,
+                  "grid.plant.J_W_kgm2.steps");
+  ExpectSpecError(head + "controllers: [PI, LQ, PI]\n", 3, "controllers");
+  ExpectSpecError(head + "seeds: [1, 2, 1]\n", 3, "seeds");
+}
+
 TEST(SweepSpec, NamesAreCheckedAtLoad) {
   ExpectSpecError("study: scenario\nscenario: torque-inversion\ncontrollers: [PI, PID]\n", 3, "controllers");
   ExpectSpecError("study: scenario\nscenario: delay-sweep\n", 2, "scenario");

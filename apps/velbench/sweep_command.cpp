@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "velbench/sweep_command.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "velbench/core/exit_codes.hpp"
+
+extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawnp
+
+namespace velbench::app {
+namespace {
+
+std::string Python() {
+  const char* python = std::getenv("VELBENCH_PYTHON");  // NOLINT(concurrency-mt-unsafe): one thread here
+  return python != nullptr && *python != '\0' ? python : "python3";
+}
+
+// Whether `python` can import velbench.sweep (a child process: the check must not replace us).
+bool HasSweepPackage(const std::string& python) {
+  const char* argv[] = {python.c_str(), "-c",
+                        "import importlib.util, sys\n"
+                        "try:\n  found = importlib.util.find_spec('velbench.sweep') is not None\n"
+                        "except ImportError:\n  found = False\n"
+                        "sys.exit(0 if found else 1)",
+                        nullptr};
+  pid_t pid = 0;
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): posix_spawnp's argv is char* const[]
+  if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("sweep", "Run a parameter sweep on Dask distributed (docs/sweeps.md)");
+  cmd->prefix_command();  // every argument goes to python3 -m velbench.sweep
+  cmd->set_help_flag();   // --help too: the Python runner prints its own
+  cmd->final_callback([cmd, &o] { o.args = cmd->remaining(); });
+  return cmd;
+}
+
+int RunSweepCommand(const SweepCommandOptions& o) {
+  const std::string python = Python();
+  if (!HasSweepPackage(python)) {
+    std::fprintf(stderr,
+                 "velbench sweep: the Python package velbench.sweep is not installed (or does not import) for %s "
+                 "(run scripts/setup.sh, or set VELBENCH_PYTHON; docs/sweeps.md)\n",
+                 python.c_str());
+    return core::kExitError;
+  }
+  std::vector<std::string> args = {python, "-m", "velbench.sweep"};
+  args.insert(args.end(), o.args.begin(), o.args.end());
+  std::vector<char*> argv;
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): execvp's argv is char* const[]
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  execvp(python.c_str(), argv.data());
+  std::fprintf(stderr, "velbench sweep: cannot run %s: %s\n", python.c_str(), std::strerror(errno));
+  return core::kExitError;
+}
+
+}  // namespace velbench::app
