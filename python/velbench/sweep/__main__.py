@@ -17,12 +17,14 @@ def main(argv=None):
                         "with --scheduler: wait for this many workers")
     parser.add_argument("--metric", help="the metric of the summary and the plot (default: the spec's)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--flush-rows", type=int, default=100, metavar="N",
+                        help="write a part file every N rows (default 100) or 5 s, whichever comes first")
     args = parser.parse_args(argv)
     from velbench import ConfigError
 
     try:
         code, summary = sweep(args.spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                              metric=args.metric, quiet=args.quiet)
+                              metric=args.metric, quiet=args.quiet, flush_rows=args.flush_rows)
     except ConfigError as error:
         print(f"velbench sweep: configuration error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
