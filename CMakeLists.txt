@@ -15,6 +15,9 @@ set(VELBENCH_SANITIZE "OFF" CACHE STRING "OFF, ON (address,undefined) or a -fsan
 # libFuzzer coverage instrumentation of the project code and the fuzz targets (clang; preset fuzz).
 option(VELBENCH_FUZZ "Instrument for libFuzzer and build the fuzz targets with the fuzzing engine" OFF)
 option(VELBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+# The Python package alone (pyproject.toml, scikit-build-core): src/ and python/, no apps, tests,
+# benchmarks or install rules of the C++ tree (docs/python.md).
+option(VELBENCH_PYTHON_ONLY "Configure only the libraries and the Python module velbench._velbench" OFF)
 
 # --- Dependencies (Debian bookworm packages, see scripts/setup.sh) ---------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -22,7 +25,9 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3.11 REQUIRED)
-find_package(GTest REQUIRED)
+if(NOT VELBENCH_PYTHON_ONLY)
+  find_package(GTest REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 
 # Project code: warnings on and fatal. Third-party headers are SYSTEM includes.
@@ -45,6 +50,10 @@ endif()
 set(VELBENCH_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config" CACHE PATH "Default configuration directory")
 
 add_subdirectory(src)
+if(VELBENCH_PYTHON_ONLY)
+  add_subdirectory(python)
+  return()
+endif()
 if(VELBENCH_FUZZ)
   # libFuzzer's coverage (edges) on the libraries that parse input and on what they hand it to,
   # not on the solvers no input reaches (the Ceres fits, the NARX training, the models and the
@@ -52,7 +61,7 @@ if(VELBENCH_FUZZ)
   set(VELBENCH_UNFUZZED_SOURCES fit/plant_fit.cpp fit/battery_fit.cpp fit/coastdown_fit.cpp fit/synthetic_logs.cpp
                                  narx/narx_training.cpp)
   foreach(lib velbench_core velbench_io velbench_can velbench_drive velbench_daemon velbench_loop velbench_narx
-              velbench_fit velbench_vehicle velbench_telemetry velbench_rt)
+              velbench_fit velbench_vehicle velbench_telemetry velbench_rt velbench_sweep)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
   list(TRANSFORM VELBENCH_UNFUZZED_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/src/)

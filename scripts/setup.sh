@@ -14,8 +14,10 @@ APT_PACKAGES=(
   clang-format-14 clang-tidy-14
   clang-14 libclang-rt-14-dev libfuzzer-14-dev libomp-14-dev
 )
-PY_MODULES=(control lcm can cantools matplotlib numpy scipy)   # import names
-PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy)
+# Import names and PyPI names, in the same order (issue 18: the velbench package's build and its
+# Dask sweeps: nanobind, scikit-build-core, dask, distributed, pyarrow, tqdm, pytest).
+PY_MODULES=(control lcm can cantools matplotlib numpy scipy nanobind scikit_build_core dask distributed pyarrow tqdm pytest)
+PY_PACKAGES=(control lcm python-can cantools matplotlib numpy scipy nanobind scikit-build-core dask distributed pyarrow tqdm pytest)
 
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
@@ -49,4 +51,23 @@ if ! cmake --build --preset release >build/setup-build.log 2>&1; then
   cat build/setup-build.log
   echo "setup: build failed (log: build/setup-build.log)" >&2
   exit 1
+fi
+
+# The velbench Python package (docs/python.md): built by scikit-build-core in the persistent
+# build/python (incremental), installed into $PYTHON's site-packages. Skipped while a hash of its
+# sources (the tracked files of src include python pyproject.toml CMakeLists.txt cmake lcmtypes)
+# matches the stamp of the last install.
+py_stamp=build/python/velbench-sources.sha256
+py_hash=$(git ls-files -z src include python pyproject.toml CMakeLists.txt cmake lcmtypes | sort -z |
+          xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
+if [[ ! -f $py_stamp || $(cat "$py_stamp") != "$py_hash" ]] || ! "$PYTHON" -c "import velbench._velbench" 2>/dev/null; then
+  echo "setup: installing the velbench Python package (build/python, log build/setup-python.log)"
+  mkdir -p build/python
+  if ! "$PYTHON" -m pip install --no-build-isolation --disable-pip-version-check -C build-dir=build/python . \
+       >build/setup-python.log 2>&1; then
+    cat build/setup-python.log
+    echo "setup: the Python package failed to build (log: build/setup-python.log)" >&2
+    exit 1
+  fi
+  echo "$py_hash" >"$py_stamp"
 fi

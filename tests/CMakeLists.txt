@@ -339,3 +339,6 @@ endif()
 # Sweep specs and their expansion (docs/sweeps.md; the Dask runner: tests/python/).
 velbench_unit_test(sweep_test unit/sweep_test.cpp)
 target_link_libraries(sweep_test PRIVATE velbench_sweep)
+
+# The velbench Python package (docs/python.md): pytest under ctest, label python (tests/python/).
+add_subdirectory(python)

@@ -123,28 +123,14 @@ void PrintExtraDelays(const std::vector<report::ExtraDelayAnalysis>& extra) {
 int RunAnalyze(const AnalyzeOptions& options) {
   const std::string path = options.config.empty() ? loop::DefaultBenchConfigPath() : options.config;
   const loop::BenchConfig cfg = loop::LoadBenchConfig(path);
-  const control::BenchControllers ctl = cfg.Controllers();  // a failed design: file:line error, exit 2
-  const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
-  const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);
-  std::vector<report::ExtraDelayAnalysis> extra;
-  bool all_stable = a.all_stable();
-  for (const double s : options.extra_delay_s) {
-    if (!std::isfinite(s) || s < 0.0)
-      throw std::invalid_argument("analyze: --extra-delay " + io::FormatShortest(s) + ": a dead time >= 0 s");
-    control::LoopDelays d = delays;
-    d.T_m_s += s;
-    extra.push_back({s, control::AnalyzeBench(cfg.PlantModel(), ctl, d)});
-    all_stable = all_stable && extra.back().analysis.all_stable();
-  }
+  const report::BenchAnalysisRun run = report::AnalyzeBenchConfig(cfg, options.extra_delay_s);
   if (options.json) {
-    nlohmann::json j = report::AnalysisJson(cfg, ctl, a);
-    if (!extra.empty()) j["extra_delay"] = report::ExtraDelayJson(extra);
-    std::cout << SummaryJsonText(j) << "\n";
+    std::cout << SummaryJsonText(report::AnalysisJson(cfg, run)) << "\n";
   } else {
-    PrintText(cfg, ctl, a);
-    if (!extra.empty()) PrintExtraDelays(extra);
+    PrintText(cfg, run.controllers, run.analysis);
+    if (!run.extra.empty()) PrintExtraDelays(run.extra);
   }
-  return all_stable ? core::kExitOk : core::kExitInvalidResult;  // an unstable design must not be run
+  return run.all_stable ? core::kExitOk : core::kExitInvalidResult;  // an unstable design must not be run
 }
 
 void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {

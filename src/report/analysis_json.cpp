@@ -2,8 +2,10 @@
 #include "velbench/report/analysis_json.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "velbench/control/controller_kind.hpp"
+#include "velbench/io/text_fields.hpp"
 #include "velbench/report/json_format.hpp"
 
 namespace velbench::report {
@@ -106,6 +108,29 @@ nlohmann::json ExtraDelayJson(const std::vector<ExtraDelayAnalysis>& extra) {
                    {"all_stable", e.analysis.all_stable()}});
   }
   return out;
+}
+
+BenchAnalysisRun AnalyzeBenchConfig(const loop::BenchConfig& cfg, const std::vector<double>& extra_delay_s) {
+  BenchAnalysisRun run;
+  run.controllers = cfg.Controllers();  // a failed design: file:line error
+  const control::LoopDelays delays{cfg.loop.drive.alpha_t_rad_s, cfg.loop.T_d_s, cfg.loop.T_m_s, false};
+  run.analysis = control::AnalyzeBench(cfg.PlantModel(), run.controllers, delays);
+  run.all_stable = run.analysis.all_stable();
+  for (const double s : extra_delay_s) {
+    if (!std::isfinite(s) || s < 0.0)
+      throw std::invalid_argument("analyze: --extra-delay " + io::FormatShortest(s) + ": a dead time >= 0 s");
+    control::LoopDelays d = delays;
+    d.T_m_s += s;
+    run.extra.push_back({s, control::AnalyzeBench(cfg.PlantModel(), run.controllers, d)});
+    run.all_stable = run.all_stable && run.extra.back().analysis.all_stable();
+  }
+  return run;
+}
+
+nlohmann::json AnalysisJson(const loop::BenchConfig& cfg, const BenchAnalysisRun& run) {
+  nlohmann::json j = AnalysisJson(cfg, run.controllers, run.analysis);
+  if (!run.extra.empty()) j["extra_delay"] = ExtraDelayJson(run.extra);
+  return j;
 }
 
 }  // namespace velbench::report

@@ -6,9 +6,8 @@
 // it, the Python package returns it as a dict.
 //
 // Usage:
-//   const control::BenchAnalysis a = control::AnalyzeBench(cfg.PlantModel(), ctl, delays);
-//   nlohmann::json j = report::AnalysisJson(cfg, ctl, a);
-//   j["extra_delay"] = report::ExtraDelayJson({{100e-6, control::AnalyzeBench(...)}});
+//   const report::BenchAnalysisRun run = report::AnalyzeBenchConfig(cfg, {0.0, 100e-6});
+//   nlohmann::json j = report::AnalysisJson(cfg, run);   // run.all_stable: exit status
 
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -31,5 +30,18 @@ struct ExtraDelayAnalysis {
 
 /// The "extra_delay" list: per dead time T_m, per controller the margins, stability and T_m margin.
 nlohmann::json ExtraDelayJson(const std::vector<ExtraDelayAnalysis>& extra);
+
+/// `velbench analyze`: the controllers of `cfg` designed (a failed design: ConfigError) and their
+/// loops analysed with the configured delays and with each extra dead time on T_m.
+struct BenchAnalysisRun {
+  control::BenchControllers controllers;
+  control::BenchAnalysis analysis;
+  std::vector<ExtraDelayAnalysis> extra;
+  bool all_stable = false;  ///< every controller, with every delay
+};
+/// Throws std::invalid_argument for an extra delay that is not a finite dead time >= 0 s.
+BenchAnalysisRun AnalyzeBenchConfig(const loop::BenchConfig& cfg, const std::vector<double>& extra_delay_s = {});
+/// The whole summary of `velbench analyze --json` ("extra_delay" when there are extra delays).
+nlohmann::json AnalysisJson(const loop::BenchConfig& cfg, const BenchAnalysisRun& run);
 
 }  // namespace velbench::report

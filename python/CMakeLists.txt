@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: Apache-2.0
+# velbench._velbench: the nanobind module over the C++ libraries (docs/python.md). Configured by
+# pyproject.toml (scikit-build-core, VELBENCH_PYTHON_ONLY); target velbench_python builds it, the
+# package staged in the build tree (velbench/: the Python sources, the LCM types) and the stubs.
+# `cmake --install` component `python` puts the module, the stubs and the LCM types into the wheel
+# next to python/velbench/ (pyproject.toml wheel.packages).
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                OUTPUT_VARIABLE nanobind_ROOT COMMAND_ERROR_IS_FATAL ANY)
+find_package(nanobind CONFIG REQUIRED)
+
+set(VELBENCH_PY_STAGE "${CMAKE_CURRENT_BINARY_DIR}/stage")  # an importable `velbench` package
+# NB_SUPPRESS_WARNINGS: nanobind's headers as SYSTEM includes (third-party), -Werror stays on ours.
+nanobind_add_module(_velbench NB_STATIC NB_SUPPRESS_WARNINGS
+  src/module.cpp src/convert.cpp src/config_bindings.cpp src/run_bindings.cpp src/sweep_bindings.cpp)
+target_link_libraries(_velbench PRIVATE velbench_report velbench_sweep velbench_warnings)
+set_target_properties(_velbench PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${VELBENCH_PY_STAGE}/velbench")
+
+# The Python sources and the lcm-gen types (their __init__.py becomes velbench/_lcmtypes.py:
+# velbench/__init__.py re-exports them, so `velbench.bench_state_t` keeps working).
+file(GLOB_RECURSE VELBENCH_PY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/velbench/*.py")
+get_target_property(VELBENCH_LCM_PY velbench_lcmtypes VELBENCH_PYTHON_DIR)
+add_custom_command(
+  OUTPUT "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py"
+  COMMAND ${CMAKE_COMMAND} -E copy_directory "${CMAKE_CURRENT_SOURCE_DIR}/velbench" "${VELBENCH_PY_STAGE}/velbench"
+  COMMAND ${CMAKE_COMMAND} -E copy_directory "${VELBENCH_LCM_PY}/velbench" "${VELBENCH_PY_STAGE}/velbench"
+  COMMAND ${CMAKE_COMMAND} -E copy "${VELBENCH_LCM_PY}/velbench/__init__.py" "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py"
+  DEPENDS ${VELBENCH_PY_SOURCES} velbench_lcmtypes_gen
+  COMMENT "velbench Python package staged in ${VELBENCH_PY_STAGE}"
+  VERBATIM)
+add_custom_target(velbench_python_stage DEPENDS "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py")
+
+nanobind_add_stub(velbench_python_stub MODULE velbench._velbench OUTPUT "${VELBENCH_PY_STAGE}/velbench/_velbench.pyi"
+                  PYTHON_PATH "${VELBENCH_PY_STAGE}" DEPENDS _velbench velbench_python_stage)
+add_custom_target(velbench_python ALL DEPENDS _velbench velbench_python_stub)
+
+install(TARGETS _velbench LIBRARY DESTINATION velbench COMPONENT python)
+install(FILES "${VELBENCH_PY_STAGE}/velbench/_velbench.pyi" "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py"
+        DESTINATION velbench COMPONENT python)
+install(DIRECTORY "${VELBENCH_LCM_PY}/velbench/" DESTINATION velbench COMPONENT python FILES_MATCHING PATTERN "*_t.py")

@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: Apache-2.0
+// velbench._velbench: the compiled part of the velbench package (python/velbench/__init__.py
+// re-exports it; docs/python.md).
+#include "bindings.hpp"
+#include "velbench/version.hpp"
+
+NB_MODULE(_velbench, m) {
+  m.doc() =
+      "velbench: the VEL test bench's C++ libraries from Python (docs/python.md).\n\n"
+      "    >>> import velbench\n"
+      "    >>> summary, series = velbench.run_scenario('torque-inversion')\n"
+      "    >>> summary['stable'], series['t_s'].shape\n";
+  m.attr("__version__") = velbench::kVersion;
+  velbench::python::BindConfig(m);
+  velbench::python::BindRuns(m);
+  BindSweep(m);
+}
