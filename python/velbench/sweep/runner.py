@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """Runs a sweep's points as Dask tasks and streams the rows into the Parquet dataset."""
+import logging
 import os
 import sys
 import time
@@ -37,7 +38,7 @@ def connect(scheduler, workers):
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
-        silence_logs="error",
+        silence_logs=logging.ERROR,
     )
     return Client(cluster), cluster
 

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
+"""Sweep scaling (docs/PERFORMANCE.md "Sweeps on Dask"): a torque-inversion Monte Carlo of
+`--points` points (default 1000; LQI*, 10 s scenario, K_Ax and the powertrain inertias drawn)
+run three ways in one process, one after the other:
+
+  bare     the points one after the other in this process, no Dask: run_sweep_point's own C++
+           wall time (`wall_s`: configuration, design, simulation) and the loop's time around it;
+  1 worker an embedded LocalCluster with one worker process (threads_per_worker=1);
+  2 workers the same with two.
+
+Reported: the sweep's wall time from the first submission to the last row (the cluster's start
+apart), the per-point overhead of the sweep against the bare C++ run,
+  overhead = (workers * T_sweep / points - mean bare wall_s) / mean bare wall_s,
+and the parallel efficiency T_1 / (2 T_2). Targets (issue 18): efficiency >= 85 %, overhead <= 5 %.
+
+    python3 bench/sweep_scaling.py [--points 1000] [--json]
+"""
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+SPEC = """\
+study: scenario
+scenario: torque-inversion
+controllers: [LQI*]
+seed: 2024
+set:
+  control.design_plant.J_Ax_kgm2: 3.7e-4
+  control.design_plant.J_g_kgm2: 0.0524
+  control.design_plant.K_Ax_nm_per_rad: 7700
+  limits.machine_moment_nm: 1.0e6
+  limits.drive_moment_nm: 1.0e6
+monte_carlo:
+  draws: {points}
+  parameters:
+    plant.J_Ax_kgm2: {{distribution: uniform, from: 0.5, to: 1.5, scale: true}}
+    plant.J_g_kgm2: {{distribution: uniform, from: 0.5, to: 1.5, scale: true}}
+    plant.K_Ax_nm_per_rad: {{distribution: uniform, from: 0.5, to: 1.5, scale: true}}
+metric: peak_error_after_event_rad_s
+"""
+
+
+class Rows:
+    """A result sink that keeps the rows in memory (the benchmark times Dask, not Parquet)."""
+
+    def __init__(self):
+        self.rows = []
+
+    def add(self, row):
+        self.rows.append(row)
+
+    def flush(self):
+        pass
+
+
+def bare(points):
+    from velbench._velbench import run_sweep_point
+
+    walls = []
+    start = time.perf_counter()
+    for p in points:
+        walls.append(run_sweep_point(p)["wall_s"])
+    return time.perf_counter() - start, walls
+
+
+def on_dask(points, workers):
+    from velbench.sweep.runner import connect, run_points
+
+    start = time.perf_counter()
+    client, cluster = connect(None, workers)
+    started = time.perf_counter() - start
+    try:
+        rows = Rows()
+        start = time.perf_counter()
+        failed = run_points(client, points, rows, quiet=True)
+        wall = time.perf_counter() - start
+    finally:
+        client.close()
+        cluster.close()
+    assert failed == 0 and len(rows.rows) == len(points)
+    return {"workers": workers, "startup_s": started, "wall_s": wall,
+            "cxx_mean_s": statistics.mean(r["wall_s"] for r in rows.rows),
+            "task_mean_s": statistics.mean(r["task_s"] for r in rows.rows)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=1000)
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    args = parser.parse_args()
+    from velbench._velbench import expand_sweep, load_sweep_spec
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "scaling.yaml")
+        with open(path, "w") as f:
+            f.write(SPEC.format(points=args.points))
+        points = expand_sweep(load_sweep_spec(path))
+    bare_loop_s, walls = bare(points)
+    cxx = statistics.mean(walls)
+    runs = [on_dask(points, 1), on_dask(points, 2)]
+    for r in runs:
+        r["per_point_s"] = r["workers"] * r["wall_s"] / len(points)
+        r["overhead"] = (r["per_point_s"] - cxx) / cxx
+    result = {
+        "points": len(points), "cores": os.cpu_count(), "bare_loop_s": bare_loop_s, "bare_cxx_mean_s": cxx,
+        "bare_binding_overhead": (bare_loop_s / len(points) - cxx) / cxx,
+        "runs": runs, "efficiency": runs[0]["wall_s"] / (2 * runs[1]["wall_s"]),
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"{len(points)} points of torque-inversion (10 s, LQI*), {os.cpu_count()} cores")
+    print(f"bare: {bare_loop_s:.2f} s in this process, C++ run {1e3 * cxx:.2f} ms a point "
+          f"(binding call {100 * result['bare_binding_overhead']:+.2f} %)")
+    print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker | overhead |")
+    print("|---|---|---|---|---|---|")
+    for r in runs:
+        print(f"| {r['workers']} | {r['startup_s']:.2f} s | {r['wall_s']:.2f} s | {1e3 * r['per_point_s']:.2f} ms | "
+              f"{1e3 * r['cxx_mean_s']:.2f} ms | {100 * r['overhead']:+.2f} % |")
+    print(f"parallel efficiency 1 -> 2 workers: {100 * result['efficiency']:.1f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

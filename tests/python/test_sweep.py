@@ -1,0 +1,182 @@
+# SPDX-License-Identifier: Apache-2.0
+"""velbench sweep on Dask (docs/sweeps.md): a real multi-process cluster on loopback gives the rows
+of the embedded one; a worker killed mid-sweep and the sweep still writes every row; SIGINT, then
+a rerun that skips the rows written; bad specs fail before any task runs, naming file, line and
+key. Small sweeps of shortened scenarios, loopback only, every wait bounded."""
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+from velbench._velbench import expand_sweep, load_sweep_spec
+from velbench.sweep import read_results, sweep
+from velbench.sweep.store import part_files
+
+TIMEOUT_S = 120
+IGNORED = {"wall_s", "task_s"}  # wall times differ run to run
+
+SMALL_GRID = """\
+study: scenario
+scenario: torque-inversion
+duration_s: 0.3
+controllers: [PI, LQI]
+grid:
+  sensor.T_m_s: {from: 0.5e-3, to: 3.0e-3, steps: 3}
+  plant.J_W_kgm2: {values: [0.1243, 0.3]}
+metric: rms_error_rad_s
+"""
+
+# ~10 ms a point: long enough to interrupt mid-way, short enough to finish in seconds.
+LONG_MC = """\
+study: scenario
+scenario: torque-inversion
+duration_s: 3.0
+seed: 3
+monte_carlo:
+  draws: 240
+  parameters:
+    plant.K_Ax_nm_per_rad: {distribution: uniform, from: 0.5, to: 1.5, scale: true}
+metric: peak_error_after_event_rad_s
+"""
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def rows_by_hash(out):
+    rows = {}
+    for row in read_results(out).to_pylist():
+        assert row["hash"] not in rows, "a point written twice"
+        rows[row["hash"]] = {k: v for k, v in row.items() if k not in IGNORED}
+    return rows
+
+
+def expected_hashes(spec_path):
+    return {p["hash"] for p in expand_sweep(load_sweep_spec(spec_path))}
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_until(predicate, what, timeout=TIMEOUT_S):
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.05)
+
+
+@pytest.fixture
+def cluster():
+    """A `dask scheduler` and two `dask worker` processes (no nanny: the pid is the worker) on
+    127.0.0.1. Yields (address, [worker processes])."""
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    procs = [subprocess.Popen(dask + ["--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    worker = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-nanny",
+              "--no-dashboard", "--host", "127.0.0.1"]
+    workers = [subprocess.Popen(worker, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
+    procs += workers
+    try:
+        yield address, workers
+    finally:
+        for p in reversed(procs):
+            if p.poll() is None:
+                p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+def run_cli(args, **kwargs):
+    return subprocess.Popen([sys.executable, "-m", "velbench.sweep", *args, "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)
+
+
+def test_cluster_of_processes_gives_the_rows_of_the_embedded_run(tmp_path, cluster):
+    address, _ = cluster
+    spec = write(tmp_path, "grid.yaml", SMALL_GRID)
+    code, embedded = sweep(spec, out=str(tmp_path / "embedded.parquet"), workers=2, quiet=True)
+    assert code == 0 and embedded["counts"]["failed"] == 0
+    code, remote = sweep(spec, out=str(tmp_path / "remote.parquet"), scheduler=address, workers=2, quiet=True)
+    assert code == 0 and remote["counts"]["done"] == 12
+    a, b = rows_by_hash(embedded["out"]), rows_by_hash(remote["out"])
+    assert set(a) == expected_hashes(spec)
+    assert a == b
+    assert all(r["status"] == "ok" for r in a.values())
+    assert os.path.exists(remote["plot"])
+
+
+def test_worker_killed_mid_sweep_and_every_row_is_written(tmp_path, cluster):
+    address, workers = cluster
+    spec = write(tmp_path, "mc.yaml", LONG_MC)
+    out = str(tmp_path / "mc.parquet")
+    proc = run_cli([spec, "--scheduler", address, "--workers", "2", "--out", out, "--flush-rows", "10"])
+    wait_until(lambda: len(part_files(out)) >= 2 or proc.poll() is not None, "rows before the kill")
+    assert proc.poll() is None, "the sweep ended before the worker could be killed"
+    workers[0].send_signal(signal.SIGKILL)
+    stdout, stderr = proc.communicate(timeout=TIMEOUT_S)
+    assert proc.returncode == 0, stderr
+    assert workers[0].wait(timeout=10) == -signal.SIGKILL
+    rows = rows_by_hash(out)
+    assert set(rows) == expected_hashes(spec)
+    assert all(r["status"] == "ok" for r in rows.values()), [r["error"] for r in rows.values() if r["error"]]
+
+
+def test_sigint_then_rerun_skips_the_rows_written_and_completes(tmp_path):
+    spec = write(tmp_path, "mc.yaml", LONG_MC)
+    out = str(tmp_path / "mc.parquet")
+    proc = run_cli([spec, "--workers", "2", "--out", out, "--flush-rows", "10"])
+    wait_until(lambda: len(part_files(out)) >= 2 or proc.poll() is not None, "rows before SIGINT")
+    assert proc.poll() is None, "the sweep ended before SIGINT"
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=TIMEOUT_S)
+    assert proc.returncode == 130, stderr
+    assert "Run the same command again to resume" in stderr
+    first = rows_by_hash(out)
+    total = len(expected_hashes(spec))
+    assert 0 < len(first) < total
+    code, summary = sweep(spec, out=out, workers=2, quiet=True)
+    assert code == 0
+    assert summary["counts"]["skipped"] == len(first)
+    assert summary["counts"]["done"] == total - len(first)
+    rows = rows_by_hash(out)
+    assert set(rows) == expected_hashes(spec)
+    assert all(rows[h] == first[h] for h in first)
+
+
+@pytest.mark.parametrize(
+    "text, line, key",
+    [
+        ("grid:\n  plant.J_W_kgm3: {values: [0.2]}\n", 4, "plant.J_W_kgm3"),          # unknown key
+        ("grid:\n  sensor.T_m_s: {values: [1.0e-3, slow]}\n", 4, "sensor.T_m_s"),      # wrong type
+        ("grid:\n  sensor.T_m_s: {values: []}\n", 4, "grid.sensor.T_m_s.values"),      # empty range
+        ("grid:\n  sensor.T_m_s: {from: 1.0e-3, to: 2.0e-3, steps: 0}\n", 4, "grid.sensor.T_m_s.steps"),
+        ("controllers: [PI]\ncontrolers: [LQ]\n", 4, "controlers"),                    # unknown spec key
+    ],
+)
+def test_bad_spec_fails_before_any_task_naming_file_line_and_key(tmp_path, text, line, key):
+    spec = write(tmp_path, "bad.yaml", "study: scenario\nscenario: torque-inversion\n" + text)
+    out = tmp_path / "bad.parquet"
+    start = time.monotonic()
+    proc = run_cli([spec, "--workers", "1", "--out", str(out)])
+    stdout, stderr = proc.communicate(timeout=TIMEOUT_S)
+    assert proc.returncode == 2, stderr
+    assert f"{spec}:{line}: {key}:" in stderr
+    assert not out.exists(), "the output was created: the sweep started"
+    assert time.monotonic() - start < 30  # no cluster was started
