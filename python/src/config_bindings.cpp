@@ -97,7 +97,7 @@ void BindConfig(nb::module_& m) {
         "(gains, poles, margins with and without the delays, the largest stable T_m; with\n"
         "extra_delay_s the same per extra dead time on T_m, key 'extra_delay'). docs/analyze.md.\n\n"
         "    >>> a = velbench.analyze(velbench.load_bench_config(overrides={'plant.J_W_kgm2': 0.2}))\n"
-        "    >>> a['controllers']['LQI*']['max_stable_Tm_s']\n");
+        "    >>> a['controllers']['LQI']['max_stable_Tm_s']\n");
 }
 
 }  // namespace velbench::python

@@ -3,7 +3,7 @@
 
     >>> import velbench
     >>> cfg = velbench.load_bench_config(overrides={"plant.J_W_kgm2": 0.2})
-    >>> velbench.analyze(cfg)["controllers"]["LQI*"]["stable"]
+    >>> velbench.analyze(cfg)["controllers"]["LQI"]["stable"]
     >>> summary, series = velbench.run_scenario("torque-inversion", config=cfg)
 
 The compiled module is velbench._velbench (typing stubs: _velbench.pyi); the LCM message types

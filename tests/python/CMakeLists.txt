@@ -13,6 +13,10 @@ function(velbench_python_test file)
 endfunction()
 
 velbench_python_test(test_config.py)
+velbench_python_test(test_runs.py)
+velbench_python_test(test_gil.py)
+velbench_python_test(test_package.py)
+velbench_python_test(test_python_docs.py)
 # velbench sweep on Dask (docs/sweeps.md): loopback cluster, SIGKILL, SIGINT + rerun, bad specs; the examples of the page.
 velbench_python_test(test_sweep.py)
 velbench_python_test(test_sweep_docs.py)
