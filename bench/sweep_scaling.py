@@ -19,6 +19,7 @@ and the parallel efficiency T_1 / (2 T_2). Targets (issue 18): efficiency >= 85 
 import argparse
 import json
 import os
+import resource
 import statistics
 import sys
 import tempfile
@@ -71,21 +72,27 @@ def bare(points):
 def on_dask(points, workers):
     from velbench.sweep.runner import connect, run_points
 
+    load = os.getloadavg()[0]
     start = time.perf_counter()
     client, cluster = connect(None, workers)
     started = time.perf_counter() - start
     try:
         rows = Rows()
+        cpu = resource.getrusage(resource.RUSAGE_SELF)
         start = time.perf_counter()
         failed = run_points(client, points, rows, quiet=True)
         wall = time.perf_counter() - start
+        used = resource.getrusage(resource.RUSAGE_SELF)
+        # the client and the embedded scheduler run in this process: their CPU time per point
+        scheduler_cpu = (used.ru_utime - cpu.ru_utime) + (used.ru_stime - cpu.ru_stime)
     finally:
         client.close()
         cluster.close()
     assert failed == 0 and len(rows.rows) == len(points)
     return {"workers": workers, "startup_s": started, "wall_s": wall,
             "cxx_mean_s": statistics.mean(r["wall_s"] for r in rows.rows),
-            "task_mean_s": statistics.mean(r["task_s"] for r in rows.rows)}
+            "task_mean_s": statistics.mean(r["task_s"] for r in rows.rows),
+            "scheduler_cpu_per_point_s": scheduler_cpu / len(points), "load_before": load}
 
 
 def main():
@@ -117,11 +124,13 @@ def main():
     print(f"{len(points)} points of torque-inversion (10 s, LQI*), {os.cpu_count()} cores")
     print(f"bare: {bare_loop_s:.2f} s in this process, C++ run {1e3 * cxx:.2f} ms a point "
           f"(binding call {100 * result['bare_binding_overhead']:+.2f} %)")
-    print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker | overhead |")
-    print("|---|---|---|---|---|---|")
+    print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker | overhead "
+          "| client+scheduler CPU a point | load before |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in runs:
         print(f"| {r['workers']} | {r['startup_s']:.2f} s | {r['wall_s']:.2f} s | {1e3 * r['per_point_s']:.2f} ms | "
-              f"{1e3 * r['cxx_mean_s']:.2f} ms | {100 * r['overhead']:+.2f} % |")
+              f"{1e3 * r['cxx_mean_s']:.2f} ms | {100 * r['overhead']:+.2f} % | "
+              f"{1e3 * r['scheduler_cpu_per_point_s']:.2f} ms | {r['load_before']:.2f} |")
     print(f"parallel efficiency 1 -> 2 workers: {100 * result['efficiency']:.1f} %")
     return 0
 
