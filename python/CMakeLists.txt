@@ -22,9 +22,10 @@ file(GLOB_RECURSE VELBENCH_PY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_
 get_target_property(VELBENCH_LCM_PY velbench_lcmtypes VELBENCH_PYTHON_DIR)
 add_custom_command(
   OUTPUT "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py"
-  COMMAND ${CMAKE_COMMAND} -E copy_directory "${CMAKE_CURRENT_SOURCE_DIR}/velbench" "${VELBENCH_PY_STAGE}/velbench"
+  # the LCM types first: their lcm-gen __init__.py becomes _lcmtypes.py, ours replaces it
   COMMAND ${CMAKE_COMMAND} -E copy_directory "${VELBENCH_LCM_PY}/velbench" "${VELBENCH_PY_STAGE}/velbench"
   COMMAND ${CMAKE_COMMAND} -E copy "${VELBENCH_LCM_PY}/velbench/__init__.py" "${VELBENCH_PY_STAGE}/velbench/_lcmtypes.py"
+  COMMAND ${CMAKE_COMMAND} -E copy_directory "${CMAKE_CURRENT_SOURCE_DIR}/velbench" "${VELBENCH_PY_STAGE}/velbench"
   DEPENDS ${VELBENCH_PY_SOURCES} velbench_lcmtypes_gen
   COMMENT "velbench Python package staged in ${VELBENCH_PY_STAGE}"
   VERBATIM)

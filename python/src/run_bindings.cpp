@@ -34,14 +34,11 @@ namespace {
 using Config = std::optional<loop::BenchConfig>;
 using Vehicle = std::optional<vehicle::VehicleParams>;
 
-// What a run hands back to Python once it holds the GIL again.
-struct RunOutput {
-  nlohmann::json summary;
-  core::TimeSeries series;
-};
+// What a run hands back to Python once it holds the GIL again: the summary and the series.
+using RunOutput = std::pair<nlohmann::json, core::TimeSeries>;
 
 nb::tuple ToPython(RunOutput&& out) {
-  return nb::make_tuple(SummaryToPython(std::move(out.summary)), SeriesToPython(std::move(out.series)));
+  return nb::make_tuple(SummaryToPython(std::move(out.first)), SeriesToPython(std::move(out.second)));
 }
 
 loop::BenchConfig ConfigOrDefault(const Config& config) {
@@ -92,20 +89,20 @@ RunOutput Scenario(const std::string& name, const Config& config, const std::str
   RunOutput out;
   switch (entry->kind) {
     case scenario::ScenarioKind::kSingleRun:
-      out.summary = report::ScenarioRunJson(scenario::RunScenario(setup, spec, run, record ? &out.series : nullptr));
+      out.first = report::ScenarioRunJson(scenario::RunScenario(setup, spec, run, record ? &out.second : nullptr));
       break;
     case scenario::ScenarioKind::kDelaySweep: {
       const int n = draws > 0 ? draws : 200;
       const auto result = scenario::RunDelaySweep(setup, spec, run, n);
-      out.summary = report::DelaySweepJson(run, result, scenario::SummarizeDelaySweep(result, n));
-      out.series = DrawSeries(result);
+      out.first = report::DelaySweepJson(run, result, scenario::SummarizeDelaySweep(result, n));
+      out.second = DrawSeries(result);
       break;
     }
     case scenario::ScenarioKind::kParameterUncertainty: {
       const int n = draws > 0 ? draws : 50;
       const auto result = scenario::RunParameterUncertainty(setup, spec, run, n);
-      out.summary = report::UncertaintyJson(run, n, scenario::SummarizeParameterUncertainty(result, n));
-      out.series = DrawSeries(result);
+      out.first = report::UncertaintyJson(run, n, scenario::SummarizeParameterUncertainty(result, n));
+      out.second = DrawSeries(result);
       break;
     }
   }
@@ -126,9 +123,9 @@ RunOutput Street(const std::string& cycle_name, const Vehicle& vehicle_in, const
   opt.step_s = step_s;
   opt.record_interval_s = std::max(step_s, RecordInterval(record_rate_hz));
   RunOutput out;
-  const vehicle::StreetSummary s = vehicle::StreetModel(v, opt).Run(cycle, &out.series);
-  out.summary = report::StreetJson(s);
-  report::JudgeRun(out.summary, vehicle::CheckStreetResult(s), {s.interrupted, false, ""});
+  const vehicle::StreetSummary s = vehicle::StreetModel(v, opt).Run(cycle, &out.second);
+  out.first = report::StreetJson(s);
+  report::JudgeRun(out.first, vehicle::CheckStreetResult(s), {s.interrupted, false, ""});
   return out;
 }
 
@@ -155,9 +152,9 @@ RunOutput BenchReplay(int level, const std::optional<std::string>& cycle, const 
   opt.record_rate_hz = 1.0 / RecordInterval(record_rate_hz);
   replay::VelReplayResult r = replay::RunVelReplay(setup, v, refs, opt);
   RunOutput out;
-  out.summary = report::VelReplayJson(r, control::ToString(opt.controller), setup.step_s);
-  report::JudgeRun(out.summary, replay::CheckReplayResult(r), {r.interrupted, r.tripped, r.trip_reason});
-  out.series = std::move(r.series);
+  out.first = report::VelReplayJson(r, control::ToString(opt.controller), setup.step_s);
+  report::JudgeRun(out.first, replay::CheckReplayResult(r), {r.interrupted, r.tripped, r.trip_reason});
+  out.second = std::move(r.series);
   return out;
 }
 
@@ -173,9 +170,9 @@ RunOutput Roller(const std::string& cycle_name, const Vehicle& vehicle_in, const
   opt.record_interval_s = RecordInterval(record_rate_hz);
   const io::DriveCycle cycle = io::LoadDriveCycle(cycle_name);
   RunOutput out;
-  const roller::RollerSummary s = roller::RunRollerDyno(VehicleOrDefault(vehicle_in), cycle, opt, &out.series);
-  out.summary = report::RollerSummaryJson(s, opt);
-  report::JudgeRun(out.summary, roller::CheckRollerResult(s), {s.interrupted, false, ""});
+  const roller::RollerSummary s = roller::RunRollerDyno(VehicleOrDefault(vehicle_in), cycle, opt, &out.second);
+  out.first = report::RollerSummaryJson(s, opt);
+  report::JudgeRun(out.first, roller::CheckRollerResult(s), {s.interrupted, false, ""});
   return out;
 }
 
@@ -189,11 +186,11 @@ RunOutput NarxEvaluate(const std::string& model_file, const std::string& data_fi
   const auto free_run = narx::SimulateFreeRun(m, d);
   const auto one_step = narx::SimulateOneStep(m, d);
   RunOutput out;
-  out.summary = report::NarxEvalJson(model_file, d, narx::Metrics(d.me_nm, free_run), narx::Metrics(d.me_nm, one_step));
-  out.series.columns = {"t_s", "me_nm", "me_free_run_nm", "me_one_step_nm"};
-  out.series.values.reserve(4 * d.size());
+  out.first = report::NarxEvalJson(model_file, d, narx::Metrics(d.me_nm, free_run), narx::Metrics(d.me_nm, one_step));
+  out.second.columns = {"t_s", "me_nm", "me_free_run_nm", "me_one_step_nm"};
+  out.second.values.reserve(4 * d.size());
   for (std::size_t k = 0; k < d.size(); ++k)
-    out.series.values.insert(out.series.values.end(), {d.t_s[k], d.me_nm[k], free_run[k], one_step[k]});
+    out.second.values.insert(out.second.values.end(), {d.t_s[k], d.me_nm[k], free_run[k], one_step[k]});
   return out;
 }
 
