@@ -8,7 +8,8 @@ the same run, alternating, `--reps` times each after one warm-up of each:
              (the simulation alone, as the CLI measures it), and the process's wall time;
   python     velbench.run_scenario("torque-inversion", config=cfg): the call's wall time around
              it (time.perf_counter) and the summary's wall_s of the same call;
-  python+cfg the same with the configuration loaded inside the call (config=None).
+  python+cfg the same with the configuration loaded inside the call (config=None);
+  no record  run_scenario(..., config=cfg, record=False): no series (the sweeps' case).
 
 Reported as medians: the call's overhead over the run it makes (call - its own wall_s: argument
 conversion, the GIL release, BenchSetup and the controllers' design, the summary dict, the numpy
@@ -35,11 +36,11 @@ def cli_run(cli):
     return json.loads(out.stdout)["wall_s"], time.perf_counter() - start
 
 
-def python_run(cfg):
+def python_run(cfg, record=True):
     start = time.perf_counter()
-    summary, series = velbench.run_scenario("torque-inversion", config=cfg)
+    summary, series = velbench.run_scenario("torque-inversion", config=cfg, record=record)
     call = time.perf_counter() - start
-    assert len(series["t_s"]) == 10000 and summary["duration_s"] == 10.0
+    assert summary["duration_s"] == 10.0 and len(series.get("t_s", ())) == (10000 if record else 0)
     return summary["wall_s"], call
 
 
@@ -47,7 +48,7 @@ def measure(reps, cli):
     cfg = velbench.load_bench_config()
     cli_run(cli), python_run(cfg), python_run(None)  # warm-up: page cache, first-touch allocations
     rows = {"cli_wall_s": [], "cli_process_s": [], "py_wall_s": [], "py_call_s": [], "py_cfg_wall_s": [],
-            "py_cfg_call_s": []}
+            "py_cfg_call_s": [], "py_norec_wall_s": [], "py_norec_call_s": []}
     for _ in range(reps):
         wall, process = cli_run(cli)
         rows["cli_wall_s"].append(wall)
@@ -58,9 +59,14 @@ def measure(reps, cli):
         wall, call = python_run(None)
         rows["py_cfg_wall_s"].append(wall)
         rows["py_cfg_call_s"].append(call)
+        wall, call = python_run(cfg, record=False)
+        rows["py_norec_wall_s"].append(wall)
+        rows["py_norec_call_s"].append(call)
     med = {k: statistics.median(v) for k, v in rows.items()}
     med["py_overhead_s"] = statistics.median(c - w for c, w in zip(rows["py_call_s"], rows["py_wall_s"]))
     med["py_cfg_overhead_s"] = statistics.median(c - w for c, w in zip(rows["py_cfg_call_s"], rows["py_cfg_wall_s"]))
+    med["py_norec_overhead_s"] = statistics.median(
+        c - w for c, w in zip(rows["py_norec_call_s"], rows["py_norec_wall_s"]))
     med["py_call_over_cli_wall"] = med["py_call_s"] / med["cli_wall_s"]
     med["reps"] = reps
     return med
@@ -84,6 +90,8 @@ def main():
     print(f"    overhead over its own run (call-wall_s)  {ms(m['py_overhead_s'])}")
     print(f"  Python run_scenario(): wall_s              {ms(m['py_cfg_wall_s'])}, call {ms(m['py_cfg_call_s'])}")
     print(f"    overhead with the config load            {ms(m['py_cfg_overhead_s'])}")
+    print(f"  Python run_scenario(record=False): call     {ms(m['py_norec_call_s'])}, "
+          f"overhead {ms(m['py_norec_overhead_s'])}")
     print(f"  Python call / CLI wall_s                   {m['py_call_over_cli_wall']:.3f}")
 
 
