@@ -18,6 +18,24 @@ option(VELBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 # The Python package alone (pyproject.toml, scikit-build-core): src/ and python/, no apps, tests,
 # benchmarks or install rules of the C++ tree (docs/python.md).
 option(VELBENCH_PYTHON_ONLY "Configure only the libraries and the Python module velbench._velbench" OFF)
+# The Python module in this build too (python/, needs nanobind from PyPI): the ctest python tests
+# import it from build/<preset>/python/stage, and scripts/setup.sh installs that staged package
+# (VELBENCH_PYTHON_PREBUILT below) instead of compiling the libraries a second time. Off in the
+# sanitizer presets. The libraries of src/ are then position-independent (they link into it).
+set(_velbench_python_default ON)
+if(VELBENCH_FUZZ OR NOT VELBENCH_SANITIZE STREQUAL "OFF")
+  set(_velbench_python_default OFF)
+endif()
+option(VELBENCH_PYTHON "Build the Python module velbench._velbench with the libraries" ${_velbench_python_default})
+# pip install with -C cmake.define.VELBENCH_PYTHON_PREBUILT=<a build>/python/stage: package the
+# module staged by that build (no compiling); scikit-build-core still makes and installs the wheel.
+set(VELBENCH_PYTHON_PREBUILT "" CACHE PATH "A staged velbench package (build/release/python/stage) to install as is")
+if(VELBENCH_PYTHON_PREBUILT)
+  install(DIRECTORY "${VELBENCH_PYTHON_PREBUILT}/velbench/" DESTINATION velbench COMPONENT python
+          FILES_MATCHING PATTERN "_velbench*" PATTERN "_lcmtypes.py" PATTERN "*_t.py")
+  add_custom_target(velbench_python)  # pyproject.toml's build target: nothing to build
+  return()
+endif()
 
 # --- Dependencies (Debian bookworm packages, see scripts/setup.sh) ---------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -50,8 +68,22 @@ endif()
 set(VELBENCH_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config" CACHE PATH "Default configuration directory")
 
 add_subdirectory(src)
-if(VELBENCH_PYTHON_ONLY)
+if(VELBENCH_PYTHON AND NOT VELBENCH_PYTHON_ONLY)
+  # Position-independent libraries for the module; -fno-semantic-interposition keeps gcc inlining
+  # within a translation unit as without -fPIC (no result changes: tests golden_summaries).
+  get_property(_velbench_src_targets DIRECTORY src PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS _velbench_src_targets)
+    get_target_property(_type ${t} TYPE)
+    if(_type STREQUAL "STATIC_LIBRARY")
+      set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+    endif()
+  endforeach()
+endif()
+if(VELBENCH_PYTHON OR VELBENCH_PYTHON_ONLY)
   add_subdirectory(python)
+endif()
+if(VELBENCH_PYTHON_ONLY)
   return()
 endif()
 if(VELBENCH_FUZZ)

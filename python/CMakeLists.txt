@@ -4,12 +4,20 @@
 # package staged in the build tree (velbench/: the Python sources, the LCM types) and the stubs.
 # `cmake --install` component `python` puts the module, the stubs and the LCM types into the wheel
 # next to python/velbench/ (pyproject.toml wheel.packages).
+if(NOT Python_EXECUTABLE)  # scikit-build-core sets it; in the C++ build, the python3 on PATH (where pip put nanobind)
+  execute_process(COMMAND python3 -c "import sys; print(sys.executable)" OUTPUT_VARIABLE Python_EXECUTABLE
+                  OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+endif()
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_STRIP_TRAILING_WHITESPACE
-                OUTPUT_VARIABLE nanobind_ROOT COMMAND_ERROR_IS_FATAL ANY)
+                OUTPUT_VARIABLE nanobind_ROOT RESULT_VARIABLE _velbench_nanobind_missing)
+if(_velbench_nanobind_missing)
+  message(FATAL_ERROR "The Python module needs nanobind for ${Python_EXECUTABLE}: run scripts/setup.sh "
+                      "(or pip install nanobind), or configure with -DVELBENCH_PYTHON=OFF")
+endif()
 find_package(nanobind CONFIG REQUIRED)
 
-set(VELBENCH_PY_STAGE "${CMAKE_CURRENT_BINARY_DIR}/stage")  # an importable `velbench` package
+set(VELBENCH_PY_STAGE "${CMAKE_CURRENT_BINARY_DIR}/stage" CACHE INTERNAL "")  # an importable `velbench` package
 # NB_SUPPRESS_WARNINGS: nanobind's headers as SYSTEM includes (third-party), -Werror stays on ours.
 nanobind_add_module(_velbench NB_STATIC NB_SUPPRESS_WARNINGS
   src/module.cpp src/convert.cpp src/config_bindings.cpp src/run_bindings.cpp src/sweep_bindings.cpp)

@@ -53,20 +53,21 @@ if ! cmake --build --preset release >build/setup-build.log 2>&1; then
   exit 1
 fi
 
-# The velbench Python package (docs/python.md): built by scikit-build-core in the persistent
-# build/python (incremental), installed into $PYTHON's site-packages. Skipped while a hash of its
-# sources (the tracked files of src include python pyproject.toml CMakeLists.txt cmake lcmtypes)
-# matches the stamp of the last install.
-py_stamp=build/python/velbench-sources.sha256
-py_hash=$(git ls-files -z src include python pyproject.toml CMakeLists.txt cmake lcmtypes | sort -z |
+# The velbench Python package (docs/python.md), into $PYTHON's site-packages: the module the release
+# build staged in build/release/python/stage, packaged by scikit-build-core without compiling again
+# (VELBENCH_PYTHON_PREBUILT; `pip install .` alone builds it from source). Skipped while the staged
+# files match the stamp of the last install.
+stage=$PWD/build/release/python/stage
+py_stamp=build/python-install/velbench-stage.sha256
+py_hash=$(find "$stage/velbench" -type f \( -name '_velbench*' -o -name '*.py' \) -print0 | sort -z |
           xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
-if [[ ! -f $py_stamp || $(cat "$py_stamp") != "$py_hash" ]] || ! "$PYTHON" -c "import velbench._velbench" 2>/dev/null; then
-  echo "setup: installing the velbench Python package (build/python, log build/setup-python.log)"
-  mkdir -p build/python
-  if ! "$PYTHON" -m pip install --no-build-isolation --disable-pip-version-check -C build-dir=build/python . \
-       >build/setup-python.log 2>&1; then
+if [[ ! -f $py_stamp || $(cat "$py_stamp") != "$py_hash" ]] || ! (cd /tmp && "$PYTHON" -c "import velbench._velbench") 2>/dev/null; then
+  echo "setup: installing the velbench Python package (log build/setup-python.log)"
+  mkdir -p build/python-install
+  if ! "$PYTHON" -m pip install --no-build-isolation --disable-pip-version-check -C build-dir=build/python-install \
+       -C cmake.define.VELBENCH_PYTHON_PREBUILT="$stage" . >build/setup-python.log 2>&1; then
     cat build/setup-python.log
-    echo "setup: the Python package failed to build (log: build/setup-python.log)" >&2
+    echo "setup: the Python package failed to install (log: build/setup-python.log)" >&2
     exit 1
   fi
   echo "$py_hash" >"$py_stamp"

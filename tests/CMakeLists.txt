@@ -341,4 +341,6 @@ velbench_unit_test(sweep_test unit/sweep_test.cpp)
 target_link_libraries(sweep_test PRIVATE velbench_sweep)
 
 # The velbench Python package (docs/python.md): pytest under ctest, label python (tests/python/).
-add_subdirectory(python)
+if(VELBENCH_PYTHON)
+  add_subdirectory(python)
+endif()

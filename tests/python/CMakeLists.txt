@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # pytest tests of the installed velbench Python package (docs/python.md), one ctest test per file,
-# label `python`. They import the package that scripts/setup.sh installs (pip, build/python); the
-# CLI they compare with is this build's (VELBENCH_CLI). Other helpers append their files below
+# label `python`. They import this build's package (PYTHONPATH: build/<preset>/python/stage, the
+# package scripts/setup.sh installs); the CLI they compare with is this build's (VELBENCH_CLI).
+# Other helpers append their files below
 # (under flock /tmp/velbench-cmake.lock).
 function(velbench_python_test file)
   get_filename_component(name ${file} NAME_WE)
@@ -9,7 +10,7 @@ function(velbench_python_test file)
            COMMAND ${VELBENCH_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${file}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(py_${name} PROPERTIES LABELS python TIMEOUT 600
-                       ENVIRONMENT "VELBENCH_CLI=$<TARGET_FILE:velbench>;VELBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       ENVIRONMENT "VELBENCH_CLI=$<TARGET_FILE:velbench>;VELBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${VELBENCH_PY_STAGE}")
 endfunction()
 
 velbench_python_test(test_config.py)
