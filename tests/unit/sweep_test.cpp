@@ -178,5 +178,20 @@ TEST(SweepRun, APointGivesTheSameMetricsEveryRunAndABadValueNamesTheSpec) {
   }
 }
 
+TEST(SweepRun, AStreetPointRunsItsVehicleAndCycleWithTheSweptValue) {
+  const SweepSpec spec =
+      LoadSweepSpec(WriteSpec("study: street\nvehicles: [nissan_leaf_40kwh]\ncycles: [nedc]\n"
+                              "grid:\n  ambient_K: {values: [263.15, 298.15]}\n"));
+  const std::vector<SweepPoint> points = ExpandSweep(spec);
+  ASSERT_EQ(points.size(), 2u);
+  const nlohmann::json cold = RunSweepPoint(points[0]);
+  EXPECT_EQ(cold["metrics"]["cycle"], "nedc");
+  EXPECT_GT(cold["metrics"]["consumption_wh_per_km"].get<double>(), 0.0);
+  EXPECT_FALSE(cold["metrics"].contains("wall_s"));  // the point's own is at the top
+  SweepPoint bad = points[1];
+  bad.overrides[0].value = "1000";  // outside [200, 350] K
+  EXPECT_THROW((void)RunSweepPoint(bad), io::ConfigError);
+}
+
 }  // namespace
 }  // namespace velbench::sweep

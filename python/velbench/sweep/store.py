@@ -41,6 +41,20 @@ def written_hashes(directory):
     return hashes
 
 
+TEXT_COLUMNS = {"error", "status", "hash", "study", "scenario", "config", "controller", "cycle"}
+
+
+def _typed(table):
+    """A column with no value in this part (null type) gets the type it has where it has values:
+    text for the error, float64 for a metric such as trip_time_s; so every part has one schema
+    and any Parquet reader reads the directory (pyarrow.parquet.read_table(DIR))."""
+    for i, field in enumerate(table.schema):
+        if pa.types.is_null(field.type):
+            kind = pa.string() if field.name in TEXT_COLUMNS else pa.float64()
+            table = table.set_column(i, pa.field(field.name, kind), table.column(i).cast(kind))
+    return table
+
+
 class ResultStore:
     """Appends rows to the dataset directory `directory` in atomically written part files."""
 
@@ -66,7 +80,7 @@ class ResultStore:
             return
         name = f"part-{time.time_ns():020d}-{uuid.uuid4().hex[:8]}.parquet"
         tmp = os.path.join(self.directory, "." + name + ".tmp")
-        pq.write_table(pa.Table.from_pylist(self.rows), tmp)
+        pq.write_table(_typed(pa.Table.from_pylist(self.rows)), tmp)
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
         os.replace(tmp, os.path.join(self.directory, name))
