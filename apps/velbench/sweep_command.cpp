@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+#include <system_error>
 
 #include "velbench/core/exit_codes.hpp"
 
@@ -62,12 +62,14 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   std::vector<std::string> args = {python, "-m", "velbench.sweep"};
   args.insert(args.end(), o.args.begin(), o.args.end());
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): execvp's argv is char* const[]
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::fflush(nullptr);
   execvp(python.c_str(), argv.data());
-  std::fprintf(stderr, "velbench sweep: cannot run %s: %s\n", python.c_str(), std::strerror(errno));
+  const std::error_code error(errno, std::generic_category());
+  std::fprintf(stderr, "velbench sweep: cannot run %s: %s\n", python.c_str(), error.message().c_str());
   return core::kExitError;
 }
 
