@@ -12,7 +12,8 @@ run three ways in one process, one after the other:
 Reported: the sweep's wall time from the first submission to the last row (the cluster's start
 apart), the per-point overhead of the sweep against the bare C++ run,
   overhead = (workers * T_sweep / points - mean bare wall_s) / mean bare wall_s,
-and the parallel efficiency T_1 / (2 T_2). Targets (issue 18): efficiency >= 85 %, overhead <= 5 %.
+the parallel efficiency T_1 / (2 T_2), and Dask's own cost a task on the same cluster (as many
+tasks that do nothing, wall time per task). Targets (issue 18): efficiency >= 85 %, overhead <= 5 %.
 
     python3 bench/sweep_scaling.py [--points 1000] [--json]
 """
@@ -69,6 +70,21 @@ def bare(points):
     return time.perf_counter() - start, walls
 
 
+def _noop(i):
+    return {"i": i}
+
+
+def noop_cost(client, n):
+    """Dask's own wall time a task on this cluster: `n` tasks that do nothing, same pattern."""
+    from dask.distributed import as_completed
+
+    start = time.perf_counter()
+    futures = client.map(_noop, range(n), pure=False)
+    for batch in as_completed(futures).batches():
+        client.gather(batch)
+    return (time.perf_counter() - start) / n
+
+
 def on_dask(points, workers):
     from velbench.sweep.runner import connect, run_points
 
@@ -85,6 +101,7 @@ def on_dask(points, workers):
         used = resource.getrusage(resource.RUSAGE_SELF)
         # the client and the embedded scheduler run in this process: their CPU time per point
         scheduler_cpu = (used.ru_utime - cpu.ru_utime) + (used.ru_stime - cpu.ru_stime)
+        noop_s = noop_cost(client, len(points))
     finally:
         client.close()
         cluster.close()
@@ -92,7 +109,8 @@ def on_dask(points, workers):
     return {"workers": workers, "startup_s": started, "wall_s": wall,
             "cxx_mean_s": statistics.mean(r["wall_s"] for r in rows.rows),
             "task_mean_s": statistics.mean(r["task_s"] for r in rows.rows),
-            "scheduler_cpu_per_point_s": scheduler_cpu / len(points), "load_before": load}
+            "scheduler_cpu_per_point_s": scheduler_cpu / len(points), "load_before": load,
+            "noop_task_s": noop_s}
 
 
 def main():
@@ -125,12 +143,13 @@ def main():
     print(f"bare: {bare_loop_s:.2f} s in this process, C++ run {1e3 * cxx:.2f} ms a point "
           f"(binding call {100 * result['bare_binding_overhead']:+.2f} %)")
     print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker | overhead "
-          "| client+scheduler CPU a point | load before |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| client+scheduler CPU a point | no-op task | load before |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in runs:
         print(f"| {r['workers']} | {r['startup_s']:.2f} s | {r['wall_s']:.2f} s | {1e3 * r['per_point_s']:.2f} ms | "
               f"{1e3 * r['cxx_mean_s']:.2f} ms | {100 * r['overhead']:+.2f} % | "
-              f"{1e3 * r['scheduler_cpu_per_point_s']:.2f} ms | {r['load_before']:.2f} |")
+              f"{1e3 * r['scheduler_cpu_per_point_s']:.2f} ms | {1e3 * r['noop_task_s']:.2f} ms | "
+              f"{r['load_before']:.2f} |")
     print(f"parallel efficiency 1 -> 2 workers: {100 * result['efficiency']:.1f} %")
     return 0
 
