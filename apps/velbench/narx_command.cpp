@@ -154,10 +154,7 @@ int Train(const NarxCommandOptions& o) {
 int Eval(const NarxCommandOptions& o) {
   const narx::NarxModel m = narx::LoadNarxModel(o.model);
   const narx::NarxData d = narx::LoadNarxCsv(o.data);
-  if (std::abs(d.sample_period_s - m.sample_period_s) > 1e-6 * m.sample_period_s)
-    throw narx::NarxDataError(o.data, 0,
-                              "sample period " + std::to_string(d.sample_period_s) + " s differs from the model's " +
-                                  std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
+  narx::CheckSamplePeriod(m, d, o.data);
   const auto free_run = narx::SimulateFreeRun(m, d);
   const auto one_step = narx::SimulateOneStep(m, d);
   if (!o.out.empty()) {

@@ -71,13 +71,7 @@ int RunReplay(const ReplayOptions& o) {
   const io::DriveCycle cycle = io::LoadDriveCycle(o.cycle);
   const vehicle::VehicleParams vehicle =
       vehicle::LoadVehicle(o.vehicle.empty() ? vehicle::DefaultVehiclePath() : o.vehicle);
-  vehicle::StreetOptions opt;
-  if (o.mode != "backward" && o.mode != "forward") throw std::invalid_argument("--mode must be backward or forward");
-  opt.mode = o.mode == "forward" ? vehicle::StreetOptions::Mode::kForward : vehicle::StreetOptions::Mode::kBackward;
-  if (o.integrator != "fixed" && o.integrator != "arkode")
-    throw std::invalid_argument("--integrator must be fixed or arkode");
-  opt.wheel_integrator = o.integrator == "arkode" ? vehicle::StreetOptions::WheelIntegrator::kArkode
-                                                  : vehicle::StreetOptions::WheelIntegrator::kFixed;
+  vehicle::StreetOptions opt = vehicle::StreetOptionsFromText(o.mode, o.integrator);
   opt.step_s = o.step_s;
   opt.stop = o.stop;
   TerminalProgress progress("replay " + cycle.name, o.quiet);
@@ -85,7 +79,7 @@ int RunReplay(const ReplayOptions& o) {
   progress.set_simulated_duration_s(cycle.duration_s());
   const double rate_hz = o.rate_hz == 0.0 ? 10.0 : o.rate_hz;
   if (!(rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  opt.record_interval_s = o.csv.empty() ? 0.0 : std::max(o.step_s, 1.0 / rate_hz);
+  opt.record_interval_s = o.csv.empty() ? 0.0 : vehicle::StreetRecordInterval(rate_hz, o.step_s);
   const vehicle::StreetModel model(vehicle, opt);
   core::TimeSeries series;
   const vehicle::StreetSummary s = model.Run(cycle, o.csv.empty() ? nullptr : &series);

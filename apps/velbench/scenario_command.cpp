@@ -159,21 +159,20 @@ int RunScenarioCommand(const ScenarioCommandOptions& o) {
     return 0;
   }
   if (o.name.empty()) throw std::invalid_argument("scenario: give a scenario name (velbench scenario --list)");
-  const scenario::ScenarioEntry* entry = scenario::FindScenario(o.name);
-  if (entry == nullptr) throw std::invalid_argument("unknown scenario '" + o.name + "' (velbench scenario --list)");
-  const loop::BenchConfig cfg = loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config);
-  loop::BenchSetup setup = loop::BenchSetup::FromConfig(cfg);
-  if (entry->adjust) entry->adjust(setup);
-  const scenario::ScenarioSpec spec = entry->make();
+  const scenario::PreparedScenario prepared = scenario::PrepareScenario(
+      o.name, loop::LoadBenchConfig(o.config.empty() ? loop::DefaultBenchConfigPath() : o.config));
+  const scenario::ScenarioKind kind = prepared.entry->kind;
+  const loop::BenchSetup& setup = prepared.setup;
+  const scenario::ScenarioSpec& spec = prepared.spec;
   scenario::RunOptions run;
   run.controller = control::ParseAxleControllerKind(o.controller);
   run.seed = o.seed;
   run.stop = o.stop;
   TerminalProgress progress("scenario " + o.name, o.quiet);
-  if (entry->kind != scenario::ScenarioKind::kSingleRun) run.progress = &progress;
+  if (kind != scenario::ScenarioKind::kSingleRun) run.progress = &progress;
   if (!(o.rate_hz > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  run.record_every = std::max(1, static_cast<int>(std::llround(1.0 / (o.rate_hz * setup.step_s))));
-  switch (entry->kind) {
+  run.record_every = scenario::RecordEvery(o.rate_hz, setup.step_s);
+  switch (kind) {
     case scenario::ScenarioKind::kSingleRun:
       return RunSingle(setup, spec, o, run);
     case scenario::ScenarioKind::kDelaySweep:

@@ -26,6 +26,7 @@
 #include "velbench/report/replay_json.hpp"
 #include "velbench/report/run_verdict.hpp"
 #include "velbench/report/scenario_json.hpp"
+#include "velbench/vehicle/street_model.hpp"
 #include "velbench/vehicle/vehicle_config.hpp"
 
 namespace velbench::python {
@@ -48,10 +49,11 @@ vehicle::VehicleParams VehicleOrDefault(const Vehicle& v) {
   return v ? *v : vehicle::LoadVehicle(vehicle::DefaultVehiclePath());
 }
 
-double RecordInterval(double rate_hz) {
+double CheckedRate(double rate_hz) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw std::invalid_argument("record_rate_hz must be > 0");
-  return 1.0 / rate_hz;
+  return rate_hz;
 }
+double RecordInterval(double rate_hz) { return 1.0 / CheckedRate(rate_hz); }
 
 // The draws of a Monte Carlo study as columns (one row per draw; the CSV of `velbench scenario --csv`).
 core::TimeSeries DrawSeries(const std::vector<scenario::DelayDraw>& draws) {
@@ -76,18 +78,15 @@ core::TimeSeries DrawSeries(const std::vector<scenario::UncertaintyDraw>& draws)
 
 RunOutput Scenario(const std::string& name, const Config& config, const std::string& controller, std::uint64_t seed,
                    double record_rate_hz, bool record, int draws) {
-  const scenario::ScenarioEntry* entry = scenario::FindScenario(name);
-  if (entry == nullptr) throw std::invalid_argument("unknown scenario '" + name + "' (velbench.scenarios())");
-  loop::BenchSetup setup = loop::BenchSetup::FromConfig(ConfigOrDefault(config));
-  if (entry->adjust) entry->adjust(setup);
-  const scenario::ScenarioSpec spec = entry->make();
+  const scenario::PreparedScenario prepared = scenario::PrepareScenario(name, ConfigOrDefault(config));
+  const loop::BenchSetup& setup = prepared.setup;
+  const scenario::ScenarioSpec& spec = prepared.spec;
   scenario::RunOptions run;
   run.controller = control::ParseAxleControllerKind(controller);
   run.seed = seed;
-  const double interval_s = RecordInterval(record_rate_hz);
-  run.record_every = std::max(1, static_cast<int>(std::llround(interval_s / setup.step_s)));
+  run.record_every = scenario::RecordEvery(CheckedRate(record_rate_hz), setup.step_s);
   RunOutput out;
-  switch (entry->kind) {
+  switch (prepared.entry->kind) {
     case scenario::ScenarioKind::kSingleRun:
       out.first = report::ScenarioRunJson(scenario::RunScenario(setup, spec, run, record ? &out.second : nullptr));
       break;
@@ -111,17 +110,11 @@ RunOutput Scenario(const std::string& name, const Config& config, const std::str
 
 RunOutput Street(const std::string& cycle_name, const Vehicle& vehicle_in, const std::string& mode,
                  const std::string& integrator, double step_s, double record_rate_hz) {
-  if (mode != "backward" && mode != "forward") throw std::invalid_argument("mode must be backward or forward");
-  if (integrator != "fixed" && integrator != "arkode")
-    throw std::invalid_argument("integrator must be fixed or arkode");
+  vehicle::StreetOptions opt = vehicle::StreetOptionsFromText(mode, integrator);
   const io::DriveCycle cycle = io::LoadDriveCycle(cycle_name);
   const vehicle::VehicleParams v = VehicleOrDefault(vehicle_in);
-  vehicle::StreetOptions opt;
-  opt.mode = mode == "forward" ? vehicle::StreetOptions::Mode::kForward : vehicle::StreetOptions::Mode::kBackward;
-  opt.wheel_integrator = integrator == "arkode" ? vehicle::StreetOptions::WheelIntegrator::kArkode
-                                                : vehicle::StreetOptions::WheelIntegrator::kFixed;
   opt.step_s = step_s;
-  opt.record_interval_s = std::max(step_s, RecordInterval(record_rate_hz));
+  opt.record_interval_s = vehicle::StreetRecordInterval(CheckedRate(record_rate_hz), step_s);
   RunOutput out;
   const vehicle::StreetSummary s = vehicle::StreetModel(v, opt).Run(cycle, &out.second);
   out.first = report::StreetJson(s);
@@ -179,10 +172,7 @@ RunOutput Roller(const std::string& cycle_name, const Vehicle& vehicle_in, const
 RunOutput NarxEvaluate(const std::string& model_file, const std::string& data_file) {
   const narx::NarxModel m = narx::LoadNarxModel(model_file);
   const narx::NarxData d = narx::LoadNarxCsv(data_file);
-  if (std::abs(d.sample_period_s - m.sample_period_s) > 1e-6 * m.sample_period_s)
-    throw narx::NarxDataError(data_file, 0,
-                              "sample period " + std::to_string(d.sample_period_s) + " s differs from the model's " +
-                                  std::to_string(m.sample_period_s) + " s (the model must run at its own rate)");
+  narx::CheckSamplePeriod(m, d, data_file);
   const auto free_run = narx::SimulateFreeRun(m, d);
   const auto one_step = narx::SimulateOneStep(m, d);
   RunOutput out;

@@ -66,6 +66,13 @@ NarxMetrics Metrics(const std::vector<double>& y, const std::vector<double>& yha
   return {FitPercent(y, yhat), Pearson(y, yhat), Rmse(y, yhat)};
 }
 
+void CheckSamplePeriod(const NarxModel& model, const NarxData& data, const std::string& data_file) {
+  if (std::abs(data.sample_period_s - model.sample_period_s) > 1e-6 * model.sample_period_s)
+    throw NarxDataError(data_file, 0,
+                        "sample period " + std::to_string(data.sample_period_s) + " s differs from the model's " +
+                            std::to_string(model.sample_period_s) + " s (the model must run at its own rate)");
+}
+
 std::vector<double> SimulateFreeRun(const NarxModel& model, const NarxData& data) {
   NarxEvaluator ev(model);
   ev.Reset(data.me_nm.empty() ? 0.0 : data.me_nm[0]);

@@ -4,7 +4,10 @@
 #include "velbench/control/design.hpp"
 #include "velbench/core/random.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace velbench::scenario {
 namespace {
@@ -129,6 +132,25 @@ const ScenarioEntry* FindScenario(const std::string& name) {
   for (const auto& e : ScenarioLibrary())
     if (e.name == name) return &e;
   return nullptr;
+}
+
+PreparedScenario PrepareScenario(const std::string& name, const loop::BenchConfig& cfg) {
+  const ScenarioEntry* entry = FindScenario(name);
+  if (entry == nullptr) {
+    std::string known;
+    for (const auto& e : ScenarioLibrary()) known += (known.empty() ? "" : ", ") + e.name;
+    throw std::invalid_argument("unknown scenario '" + name + "' (one of: " + known + ")");
+  }
+  PreparedScenario p;
+  p.entry = entry;
+  p.setup = loop::BenchSetup::FromConfig(cfg);
+  if (entry->adjust) entry->adjust(p.setup);
+  p.spec = entry->make();
+  return p;
+}
+
+int RecordEvery(double rate_hz, double step_s) {
+  return std::max(1, static_cast<int>(std::llround(1.0 / (rate_hz * step_s))));
 }
 
 std::vector<DelayDraw> RunDelaySweep(const loop::BenchSetup& setup, const ScenarioSpec& base, const RunOptions& options,

@@ -348,6 +348,18 @@ void StreetRun::Finish() {
 
 double StreetSummary::BalanceResidual() const { return EnergyBalanceResidual(energy); }
 
+StreetOptions StreetOptionsFromText(const std::string& mode, const std::string& integrator) {
+  if (mode != "backward" && mode != "forward") throw std::invalid_argument("mode must be backward or forward");
+  if (integrator != "fixed" && integrator != "arkode")
+    throw std::invalid_argument("integrator must be fixed or arkode");
+  StreetOptions o;
+  o.mode = mode == "forward" ? StreetOptions::Mode::kForward : StreetOptions::Mode::kBackward;
+  o.wheel_integrator = integrator == "arkode" ? WheelIntegrator::kArkode : WheelIntegrator::kFixed;
+  return o;
+}
+
+double StreetRecordInterval(double rate_hz, double step_s) { return std::max(step_s, 1.0 / rate_hz); }
+
 StreetModel::StreetModel(const VehicleParams& vehicle, const StreetOptions& options) : v_(vehicle), o_(options) {
   if (!(o_.step_s > 0.0) || o_.step_s > 1.0) throw std::invalid_argument("street model step must be in (0, 1] s");
   if (o_.record_interval_s < 0.0) throw std::invalid_argument("record interval must be >= 0");

@@ -47,6 +47,11 @@ struct NarxMetrics {
 };
 NarxMetrics Metrics(const std::vector<double>& y, const std::vector<double>& yhat);
 
+/// Throws NarxDataError(data_file, 0, "sample period ... differs from the model's ...") unless the
+/// data's sample period is the model's (within 1e-6 of it): the model must run at its own rate.
+/// `velbench narx eval` and velbench.narx_evaluate check this before they simulate.
+void CheckSamplePeriod(const NarxModel& model, const NarxData& data, const std::string& data_file);
+
 /// Free run from Reset(me[0]) over the whole record.
 std::vector<double> SimulateFreeRun(const NarxModel& model, const NarxData& data);
 /// One step ahead with the measured M_e history (me_prev = me[t-1], me[0] at t = 0).

@@ -5,13 +5,15 @@
 // listed in docs/scenarios.md.
 //
 // Usage:
-//   const ScenarioEntry* e = FindScenario("torque-inversion");
-//   loop::BenchSetup setup = ...; e->adjust(setup); ScenarioSpec spec = e->make();
+//   PreparedScenario p = PrepareScenario("torque-inversion", loop::LoadBenchConfig(path));
+//   RunOptions run; run.record_every = RecordEvery(1000.0, p.setup.step_s);
+//   switch (p.entry->kind) { case ScenarioKind::kSingleRun: RunScenario(p.setup, p.spec, run); ... }
 
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "velbench/loop/bench_config.hpp"
 #include "velbench/scenario/scenario_runner.hpp"
 
 namespace velbench::scenario {
@@ -28,6 +30,22 @@ struct ScenarioEntry {
 
 const std::vector<ScenarioEntry>& ScenarioLibrary();
 const ScenarioEntry* FindScenario(const std::string& name);  ///< nullptr if unknown
+
+/// A named scenario ready to run: its entry (kind), the bench with the entry's changes, its spec.
+struct PreparedScenario {
+  const ScenarioEntry* entry = nullptr;  ///< never nullptr once prepared
+  loop::BenchSetup setup;
+  ScenarioSpec spec;
+};
+
+/// The bench of `cfg` with the scenario's adjustments and its references and events (what
+/// `velbench scenario NAME`, velbench.run_scenario and a sweep's scenario points run).
+/// Throws std::invalid_argument "unknown scenario 'NAME' (one of: ...)" for a name not in the library.
+PreparedScenario PrepareScenario(const std::string& name, const loop::BenchConfig& cfg);
+
+/// RunOptions::record_every for a series sampled at `rate_hz` (> 0) on a loop of step `step_s`:
+/// the nearest whole number of steps, at least 1.
+int RecordEvery(double rate_hz, double step_s);
 
 /// S1 (4.3.4): 0 -> 104.7 rad/s between 0.5 and 0.9 s (raised-cosine acceleration), powertrain
 /// moment +500 N·m per side (M_drive = +1000 N·m), inverted to -500 N·m per side at t = 4 s.

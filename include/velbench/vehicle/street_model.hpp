@@ -82,6 +82,14 @@ struct StreetOptions {
   core::ProgressSink* progress = nullptr;
 };
 
+/// The options of `velbench replay --model street --mode M --integrator I` (velbench.run_street,
+/// a sweep's street points): mode "backward" or "forward", integrator "fixed" or "arkode"; the rest
+/// default. Throws std::invalid_argument "mode must be backward or forward" ("integrator must be ...").
+StreetOptions StreetOptionsFromText(const std::string& mode, const std::string& integrator = "fixed");
+
+/// StreetOptions::record_interval_s for rows at `rate_hz` (> 0), not closer than the model step.
+double StreetRecordInterval(double rate_hz, double step_s);
+
 /// Energies over the run (J). Balance: battery_j = wheel_j + every loss_*_j + aux_j.
 struct StreetEnergy {
   double wheel_j = 0.0;                                  ///< integral of P_mech (powertrain power at the wheels)
