@@ -160,6 +160,19 @@ def test_sigint_then_rerun_skips_the_rows_written_and_completes(tmp_path):
     assert all(rows[h] == first[h] for h in first)
 
 
+def test_a_failing_point_is_a_row_and_the_others_keep_their_metrics(tmp_path):
+    # 253.15 K passes the vehicle file's range but not the battery model (singular below 260.8 K):
+    # the first point fails at run time, the second runs.
+    spec = write(tmp_path, "street.yaml", "study: street\nvehicles: [nissan_leaf_40kwh]\ncycles: [nedc]\n"
+                 "grid:\n  ambient_K: {values: [253.15, 298.15]}\n")
+    code, summary = sweep(spec, out=str(tmp_path / "street.parquet"), workers=1, quiet=True)
+    assert code == 0 and summary["counts"]["failed"] == 1
+    rows = sorted(read_results(summary["out"]).to_pylist(), key=lambda r: r["index"])
+    assert [r["status"] for r in rows] == ["error", "ok"]
+    assert "Battery" in rows[0]["error"] and rows[0]["consumption_wh_per_km"] is None
+    assert rows[1]["consumption_wh_per_km"] > 0 and rows[1]["error"] is None
+
+
 @pytest.mark.parametrize(
     "text, line, key",
     [

@@ -80,7 +80,11 @@ class ResultStore:
             return
         name = f"part-{time.time_ns():020d}-{uuid.uuid4().hex[:8]}.parquet"
         tmp = os.path.join(self.directory, "." + name + ".tmp")
-        pq.write_table(_typed(pa.Table.from_pylist(self.rows)), tmp)
+        # Every column of every row: from_pylist alone takes the first row's keys, and an error
+        # row (no metrics) first would drop the metric columns of the whole part.
+        columns = dict.fromkeys(key for row in self.rows for key in row)
+        table = pa.Table.from_pylist([{key: row.get(key) for key in columns} for row in self.rows])
+        pq.write_table(_typed(table), tmp)
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
         os.replace(tmp, os.path.join(self.directory, name))
