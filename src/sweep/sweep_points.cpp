@@ -131,24 +131,19 @@ std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec) {
 namespace {
 
 nlohmann::json RunScenarioPoint(const SweepPoint& p) {
-  const scenario::ScenarioEntry* entry = scenario::FindScenario(p.scenario);
-  if (entry == nullptr) throw std::invalid_argument("unknown scenario '" + p.scenario + "'");
-  loop::BenchSetup setup = loop::BenchSetup::FromConfig(loop::LoadBenchConfig(p.config, p.overrides));
-  if (entry->adjust) entry->adjust(setup);
-  scenario::ScenarioSpec spec = entry->make();
-  if (p.duration_s > 0.0) spec.duration_s = p.duration_s;
+  scenario::PreparedScenario prepared =
+      scenario::PrepareScenario(p.scenario, loop::LoadBenchConfig(p.config, p.overrides));
+  if (p.duration_s > 0.0) prepared.spec.duration_s = p.duration_s;
   scenario::RunOptions run;
   run.controller = control::ParseAxleControllerKind(p.controller);
   run.seed = p.seed;
   run.record_every = 0;
-  return report::ScenarioRunJson(scenario::RunScenario(setup, spec, run));
+  return report::ScenarioRunJson(scenario::RunScenario(prepared.setup, prepared.spec, run));
 }
 
 nlohmann::json RunStreetPoint(const SweepPoint& p) {
   const vehicle::VehicleParams v = vehicle::LoadVehicleConfig(p.config, p.overrides);
-  vehicle::StreetOptions options;
-  options.mode =
-      p.street_mode == "forward" ? vehicle::StreetOptions::Mode::kForward : vehicle::StreetOptions::Mode::kBackward;
+  vehicle::StreetOptions options = vehicle::StreetOptionsFromText(p.street_mode);
   options.record_interval_s = 0.0;
   return report::StreetJson(vehicle::StreetModel(v, options).Run(io::LoadDriveCycle(p.cycle)));
 }
