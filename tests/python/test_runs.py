@@ -135,3 +135,17 @@ def test_unknown_scenario_and_controller_are_value_errors():
     with pytest.raises(ValueError):
         velbench.run_scenario("torque-inversion", controller="PID")
     assert "torque-inversion" in velbench.scenarios()
+
+
+def test_narx_data_at_another_sample_period_fails_as_the_cli_does(tmp_path, root):
+    import subprocess
+    data = tmp_path / "at_50_hz.csv"
+    rows = [f"{0.02 * k:.2f},{0.1 * k},{min(100.0, k)},{k},{0.5 * k}" for k in range(200)]
+    data.write_text("t_s,vx_m_s,pedal_pct,omega_rad_s,me_nm\n" + "\n".join(rows) + "\n")
+    model = os.path.join(root, "config", "narx", "virtual_vcu.narx")
+    out = subprocess.run([os.environ.get("VELBENCH_CLI", f"{root}/build/release/velbench"), "narx", "eval",
+                          "--model", model, "--data", str(data)], capture_output=True, text=True, check=False)
+    assert out.returncode != 0
+    with pytest.raises(RuntimeError, match="differs from the model's") as error:
+        velbench.narx_evaluate(model, str(data))
+    assert str(error.value) in out.stderr
