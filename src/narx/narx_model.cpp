@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "velbench/core/fnv1a.hpp"
 #include "velbench/io/text_fields.hpp"
 
 namespace velbench::narx {
@@ -75,15 +76,6 @@ double NarxModel::Output(const Regressors& r) const {
 NarxFileError::NarxFileError(const std::string& file, int line, const std::string& message)
     : std::runtime_error(io::ErrorText(file, line, message)), file_(file), line_(line) {}
 
-std::uint64_t Fnv1a64(const char* data, std::size_t size) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 namespace {
 
 constexpr std::string_view kMagic = "velbench-narx";
@@ -143,9 +135,7 @@ std::string FormatNarxModel(const NarxModel& m) {
     AppendNumbers(out, m.dilation[i].data(), kRegressors);
     out += "\n";
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a64(out.data(), out.size())));
-  out += std::string("checksum fnv1a64 ") + hex + "\n";
+  out += "checksum fnv1a64 " + core::Fnv1a64Hex(out) + "\n";
   return out;
 }
 
@@ -450,7 +440,7 @@ void NarxParser::ReadChecksum(const Line& l, const WordList& w) {
   const auto res = std::from_chars(w[2].data(), w[2].data() + w[2].size(), stored, 16);
   if (res.ec != std::errc() || res.ptr != w[2].data() + w[2].size())
     throw NarxFileError(file_, l.number, "bad checksum " + io::Quote(w[2]));
-  const std::uint64_t actual = Fnv1a64(text_.data(), l.begin);
+  const std::uint64_t actual = core::Fnv1a64(std::string_view(text_).substr(0, l.begin));
   if (actual != stored) {
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(actual));

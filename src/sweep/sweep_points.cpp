@@ -6,12 +6,12 @@
 #include <numbers>
 
 #include "sweep_internal.hpp"
+#include "velbench/core/fnv1a.hpp"
 #include "velbench/control/controller_kind.hpp"
 #include "velbench/core/random.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/loop/bench_setup.hpp"
-#include "velbench/narx/narx_model.hpp"
 #include "velbench/report/scenario_json.hpp"
 #include "velbench/report/replay_json.hpp"
 #include "velbench/scenario/scenario_library.hpp"
@@ -44,9 +44,7 @@ std::string Hash(const SweepPoint& p) {
     o.erase("line");
   }
   const std::string text = j.dump();
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(narx::Fnv1a64(text.data(), text.size())));
-  return hex;
+  return core::Fnv1a64Hex(text);
 }
 
 // Grid point `g` (mixed radix, the first axis slowest) as overrides.

@@ -7,7 +7,6 @@
 // evaluator (narx_evaluator.hpp) gives finite moments for inputs within the limits, free run and
 // one step.
 
-#include <cinttypes>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,6 +14,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
+#include "velbench/core/fnv1a.hpp"
 #include "velbench/narx/narx_evaluator.hpp"
 #include "velbench/narx/narx_model.hpp"
 
@@ -30,9 +30,7 @@ std::string WithChecksum(std::string text) {
        at = at == 0 ? std::string::npos : text.rfind(key, at - 1)) {
     if (at != 0 && text[at - 1] != '\n' && text[at - 1] != '\r') continue;
     if (text.size() - at < key.size() + 16) return text;
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016" PRIx64, narx::Fnv1a64(text.data(), at));
-    text.replace(at + key.size(), 16, hex, 16);
+    text.replace(at + key.size(), 16, core::Fnv1a64Hex(std::string_view(text).substr(0, at)));
     return text;
   }
   return text;

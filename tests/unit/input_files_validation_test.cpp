@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "velbench/core/fnv1a.hpp"
 #include "velbench/can/can_bus.hpp"
 #include "velbench/fit/fit_log.hpp"
 #include "velbench/io/candump_log.hpp"
@@ -97,9 +98,7 @@ std::vector<std::string> ShippedNarxLines() {
 std::string Sign(const std::vector<std::string>& lines, const std::string& ending = "\n") {
   std::string body;
   for (const auto& l : lines) body += l + ending;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(narx::Fnv1a64(body.data(), body.size())));
-  return body + "checksum fnv1a64 " + hex + ending;
+  return body + "checksum fnv1a64 " + core::Fnv1a64Hex(body) + ending;
 }
 
 // Replaces word `index` (0 = the key) of the line starting with `key`; returns its 1-based line.

@@ -11,6 +11,7 @@
 #include <new>
 #include <sstream>
 
+#include "velbench/core/fnv1a.hpp"
 #include "velbench/core/random.hpp"
 #include "velbench/narx/narx_data.hpp"
 #include "velbench/narx/narx_evaluator.hpp"
@@ -280,11 +281,7 @@ std::string ErrorOf(const std::string& text) {
   return "(no error)";
 }
 
-std::string WithChecksum(std::string body) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(Fnv1a64(body.data(), body.size())));
-  return body + "checksum fnv1a64 " + hex + "\n";
-}
+std::string WithChecksum(std::string body) { return body + "checksum fnv1a64 " + core::Fnv1a64Hex(body) + "\n"; }
 
 TEST(NarxFile, ErrorsNameFileAndLine) {
   const std::string good = FormatNarxModel(RandomModel(3, 21));

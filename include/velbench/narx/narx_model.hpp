@@ -140,7 +140,4 @@ NarxModel ParseNarxModel(const std::string& text, const std::string& file_name);
 void SaveNarxModel(const NarxModel& model, const std::string& path);
 NarxModel LoadNarxModel(const std::string& path);
 
-/// FNV-1a 64-bit hash (the file checksum).
-std::uint64_t Fnv1a64(const char* data, std::size_t size);
-
 }  // namespace velbench::narx
