@@ -129,11 +129,7 @@ int WriteReport(const std::string& report, const std::string& csv, const nlohman
 
 // The references of a run and what came with them: level 2/3 from the street model on a cycle
 // (level 3 with the NARX powertrain), level 1 from a maneuver file with an optional pedal log.
-struct ReplayInputs {
-  replay::BenchReferences refs;
-  std::optional<io::CandumpReadResult> pedal_log;
-  std::optional<io::CandumpPedalStats> pedal_stats;
-};
+using ReplayInputs = replay::ManeuverInputs;
 
 ReplayInputs LoadReferences(const ReplayOptions& o, const vehicle::VehicleParams& vehicle) {
   ReplayInputs in;
@@ -152,20 +148,11 @@ ReplayInputs LoadReferences(const ReplayOptions& o, const vehicle::VehicleParams
   }
   const std::string path = o.maneuver.empty() ? o.cycle : o.maneuver;
   if (path.empty()) throw std::invalid_argument("replay --level 1: --maneuver FILE (or --cycle FILE) is required");
-  io::Maneuver maneuver = io::LoadManeuverCsv(path);
-  if (!o.pedal_log.empty()) {
-    const auto dot = o.pedal_signal.find('.');
-    if (dot == std::string::npos)
-      throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + o.pedal_signal + "'");
-    const io::DbcDatabase dbc = io::LoadDbc(o.dbc.empty() ? io::ConfigPath("can/velbench.dbc") : o.dbc);
-    in.pedal_log = io::ReadCandumpLog(o.pedal_log);
-    in.pedal_stats = io::ApplyCandumpPedal(maneuver, *in.pedal_log, dbc, o.pedal_signal.substr(0, dot),
-                                           o.pedal_signal.substr(dot + 1));
-    if (!in.pedal_stats->coverage_warning.empty()) {
-      std::fprintf(stderr, "velbench: WARNING: %s\n", in.pedal_stats->coverage_warning.c_str());
-    }
+  const replay::PedalLogSource pedal{o.pedal_log, o.dbc, o.pedal_signal};
+  in = replay::LoadManeuverInputs(vehicle, path, o.pedal_log.empty() ? nullptr : &pedal, 1e-3);
+  if (in.pedal_stats && !in.pedal_stats->coverage_warning.empty()) {
+    std::fprintf(stderr, "velbench: WARNING: %s\n", in.pedal_stats->coverage_warning.c_str());
   }
-  in.refs = replay::ManeuverReferences(vehicle, maneuver, 1e-3);
   return in;
 }
 
@@ -210,12 +197,7 @@ void PrintJson(nlohmann::json j, const ReplayOptions& o, const ReplayInputs& in,
   j["incomplete_logs"] = Json(incomplete);
   if (!o.report.empty()) j["report"] = o.report;
   if (in.pedal_log) {
-    j["pedal_log"] = {{"path", o.pedal_log},
-                      {"frames", in.pedal_log->frames.size()},
-                      {"malformed_lines", in.pedal_log->malformed_lines},
-                      {"covered_from_s", in.pedal_stats->covered_from_s},
-                      {"covered_to_s", in.pedal_stats->covered_to_s},
-                      {"coverage_warning", in.pedal_stats->coverage_warning}};
+    j["pedal_log"] = report::PedalLogJson(o.pedal_log, in);
   }
   std::cout << SummaryJsonText(j) << "\n";
 }

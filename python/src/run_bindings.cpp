@@ -14,7 +14,6 @@
 #include "bindings.hpp"
 #include "velbench/control/controller_kind.hpp"
 #include "velbench/io/drive_cycle.hpp"
-#include "velbench/io/maneuver_file.hpp"
 #include "velbench/loop/bench_config.hpp"
 #include "velbench/loop/bench_setup.hpp"
 #include "velbench/narx/narx_data.hpp"
@@ -122,19 +121,32 @@ RunOutput Street(const std::string& cycle_name, const Vehicle& vehicle_in, const
   return out;
 }
 
+// A level-1 pedal from a CAN log: the log, its DBC (none: the shipped one) and MESSAGE.SIGNAL.
+struct PedalLogArgs {
+  std::optional<std::string> log, dbc, signal;
+};
+
 RunOutput BenchReplay(int level, const std::optional<std::string>& cycle, const std::optional<std::string>& maneuver,
-                      const std::optional<std::string>& narx, const Config& config, const Vehicle& vehicle_in,
-                      double record_rate_hz) {
+                      const std::optional<std::string>& narx, const PedalLogArgs& pedal_args, const Config& config,
+                      const Vehicle& vehicle_in, double record_rate_hz) {
   if (level < 1 || level > 3) throw std::invalid_argument("run_bench_replay: level must be 1, 2 or 3");
   if ((level == 3) != narx.has_value())
     throw std::invalid_argument("run_bench_replay: narx=FILE goes with level 3 (and only there)");
   if ((level == 1) != maneuver.has_value() || (level >= 2) != cycle.has_value())
     throw std::invalid_argument("run_bench_replay: level 1 takes maneuver=FILE, levels 2 and 3 cycle=NAME|FILE");
+  if (!pedal_args.log && (pedal_args.dbc || pedal_args.signal))
+    throw std::invalid_argument("run_bench_replay: dbc= and pedal_signal= go with pedal_log=FILE");
+  if (pedal_args.log && level != 1) throw std::invalid_argument("run_bench_replay: pedal_log=FILE is for level 1");
   const vehicle::VehicleParams v = VehicleOrDefault(vehicle_in);
   const loop::BenchSetup setup = loop::BenchSetup::FromConfig(ConfigOrDefault(config));
-  replay::BenchReferences refs;
+  replay::ManeuverInputs in;
+  replay::BenchReferences& refs = in.refs;
   if (level == 1) {
-    refs = replay::ManeuverReferences(v, io::LoadManeuverCsv(*maneuver), 1e-3);
+    replay::PedalLogSource pedal;
+    if (pedal_args.log) pedal.log = *pedal_args.log;
+    if (pedal_args.dbc) pedal.dbc = *pedal_args.dbc;
+    if (pedal_args.signal) pedal.signal = *pedal_args.signal;
+    in = replay::LoadManeuverInputs(v, *maneuver, pedal_args.log ? &pedal : nullptr, 1e-3);
   } else {
     std::optional<replay::NarxMotorModel> model;
     if (level == 3) model.emplace(replay::LoadNarxMotorModel(*narx, vehicle::StreetOptions{}.load_step_s));
@@ -146,6 +158,7 @@ RunOutput BenchReplay(int level, const std::optional<std::string>& cycle, const 
   replay::VelReplayResult r = replay::RunVelReplay(setup, v, refs, opt);
   RunOutput out;
   out.first = report::VelReplayJson(r, control::ToString(opt.controller), setup.step_s);
+  if (in.pedal_log) out.first["pedal_log"] = report::PedalLogJson(*pedal_args.log, in);
   report::JudgeRun(out.first, replay::CheckReplayResult(r), {r.interrupted, r.tripped, r.trip_reason});
   out.second = std::move(r.series);
   return out;
@@ -237,16 +250,26 @@ void BindReplays(nb::module_& m) {
   m.def(
       "run_bench_replay",
       [](int level, const std::optional<std::string>& cycle, const std::optional<std::string>& maneuver,
-         const std::optional<std::string>& narx, const Config& config, const Vehicle& vehicle, double record_rate_hz) {
-        return WithoutGil([&] { return BenchReplay(level, cycle, maneuver, narx, config, vehicle, record_rate_hz); });
+         const std::optional<std::string>& narx, const Config& config, const Vehicle& vehicle, double record_rate_hz,
+         const std::optional<std::string>& pedal_log, const std::optional<std::string>& dbc,
+         const std::optional<std::string>& pedal_signal) {
+        const PedalLogArgs pedal{pedal_log, dbc, pedal_signal};
+        return WithoutGil(
+            [&] { return BenchReplay(level, cycle, maneuver, narx, pedal, config, vehicle, record_rate_hz); });
       },
       nb::arg("level"), nb::arg("cycle") = nb::none(), nb::arg("maneuver") = nb::none(), nb::arg("narx") = nb::none(),
       nb::arg("config") = nb::none(), nb::arg("vehicle") = nb::none(), nb::arg("record_rate_hz") = 100.0,
+      nb::arg("pedal_log") = nb::none(), nb::arg("dbc") = nb::none(), nb::arg("pedal_signal") = nb::none(),
       "The VEL bench follows references (`velbench replay --bench vel --json`): level 1 a maneuver\n"
       "file, level 2 a drive cycle through the street model, level 3 the same with a NARX motor\n"
-      "model (narx=FILE). (summary with metrics, targets and 'valid', series).\n\n"
+      "model (narx=FILE). (summary with metrics, targets and 'valid', series).\n"
+      "Level 1 can take its pedal from a vehicle CAN log (`--pedal-log`): pedal_log=candump log,\n"
+      "dbc=FILE (default config/can/velbench.dbc), pedal_signal='MESSAGE.SIGNAL' (default\n"
+      "'VCU_Pedal.AccelPedal'); the summary's 'pedal_log' then says what the log covered (its\n"
+      "'coverage_warning' is the warning the CLI prints).\n\n"
       "    >>> s, series = velbench.run_bench_replay(2, cycle='wltc_class1')\n"
-      "    >>> s['metrics']['wheel_speed_fl']['pearson']\n");
+      "    >>> s['metrics']['wheel_speed_fl']['pearson']\n"
+      "    >>> s, _ = velbench.run_bench_replay(1, maneuver='launch.csv', pedal_log='launch.log')\n");
   m.def(
       "run_roller",
       [](const std::string& cycle, const Vehicle& vehicle, const std::string& friction, bool compare_street,

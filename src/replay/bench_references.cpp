@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "velbench/io/config_path.hpp"
+#include "velbench/io/dbc.hpp"
 #include "velbench/vehicle/powertrain.hpp"
 
 namespace velbench::replay {
@@ -88,6 +90,23 @@ BenchReferences ManeuverReferences(const vehicle::VehicleParams& vehicle, const 
                                     : pedal * vehicle::MaxMotorTorque(pt, ratio * w_mean) * ratio * pt.gear_efficiency);
   }
   return r;
+}
+
+ManeuverInputs LoadManeuverInputs(const vehicle::VehicleParams& vehicle, const std::string& maneuver_path,
+                                  const PedalLogSource* pedal, double step_s) {
+  ManeuverInputs in;
+  io::Maneuver maneuver = io::LoadManeuverCsv(maneuver_path);
+  if (pedal != nullptr) {
+    const auto dot = pedal->signal.find('.');
+    if (dot == std::string::npos)
+      throw std::invalid_argument("--pedal-signal must be MESSAGE.SIGNAL, got '" + pedal->signal + "'");
+    const io::DbcDatabase dbc = io::LoadDbc(pedal->dbc.empty() ? io::ConfigPath("can/velbench.dbc") : pedal->dbc);
+    in.pedal_log = io::ReadCandumpLog(pedal->log);
+    in.pedal_stats = io::ApplyCandumpPedal(maneuver, *in.pedal_log, dbc, pedal->signal.substr(0, dot),
+                                           pedal->signal.substr(dot + 1));
+  }
+  in.refs = ManeuverReferences(vehicle, maneuver, step_s);
+  return in;
 }
 
 }  // namespace velbench::replay

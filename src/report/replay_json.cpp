@@ -147,4 +147,13 @@ nlohmann::json RollerSummaryJson(const roller::RollerSummary& s, const roller::R
   return j;
 }
 
+nlohmann::json PedalLogJson(const std::string& path, const replay::ManeuverInputs& in) {
+  return {{"path", path},
+          {"frames", in.pedal_log->frames.size()},
+          {"malformed_lines", in.pedal_log->malformed_lines},
+          {"covered_from_s", in.pedal_stats->covered_from_s},
+          {"covered_to_s", in.pedal_stats->covered_to_s},
+          {"coverage_warning", in.pedal_stats->coverage_warning}};
+}
+
 }  // namespace velbench::report

@@ -104,6 +104,30 @@ def test_bench_replay_levels_equal_the_cli(cli, root):
         assert summary["level"] == level and len(series["t_s"]) > 100
 
 
+def test_bench_replay_level_1_pedal_from_a_can_log_equals_the_cli(cli, root):
+    maneuver = os.path.join(root, "config", "maneuvers", "example_launch.csv")
+    log = os.path.join(root, "config", "maneuvers", "example_pedal.log")
+    dbc = os.path.join(root, "config", "can", "velbench.dbc")
+    expected = cli("replay", "--bench", "vel", "--level", "1", "--maneuver", maneuver, "--pedal-log", log,
+                   "--dbc", dbc, "--pedal-signal", "VCU_Pedal.AccelPedal", "--quiet")
+    summary, _ = velbench.run_bench_replay(1, maneuver=maneuver, pedal_log=log, dbc=dbc,
+                                           pedal_signal="VCU_Pedal.AccelPedal")
+    assert same_run(summary, expected)
+    assert summary["pedal_log"]["path"] == log and summary["pedal_log"]["frames"] > 0
+    default_dbc, _ = velbench.run_bench_replay(1, maneuver=maneuver, pedal_log=log)
+    assert same_run(default_dbc, summary)
+    without_log, _ = velbench.run_bench_replay(1, maneuver=maneuver)
+    assert "pedal_log" not in without_log
+
+
+def test_bench_replay_pedal_log_arguments_are_checked(root):
+    maneuver = os.path.join(root, "config", "maneuvers", "example_launch.csv")
+    with pytest.raises(ValueError, match="pedal_log"):
+        velbench.run_bench_replay(2, cycle="wltc_class1", pedal_log="x.log")
+    with pytest.raises(ValueError, match="pedal_log"):
+        velbench.run_bench_replay(1, maneuver=maneuver, dbc="x.dbc")
+
+
 def test_bench_replay_rejects_a_level_without_its_input():
     with pytest.raises(ValueError, match="narx"):
         velbench.run_bench_replay(3, cycle="wltc_class1")

@@ -20,11 +20,13 @@
 //   BenchReferences refs = StreetReferences(vehicle, io::LoadDriveCycle("wltc_class3b"), 1e-3, nullptr, &street);
 //   BenchReferences refs1 = ManeuverReferences(vehicle, io::LoadManeuver("launch.csv"), 1e-3);
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "velbench/core/progress.hpp"
 #include "velbench/core/stop_token.hpp"
+#include "velbench/io/candump_log.hpp"
 #include "velbench/io/drive_cycle.hpp"
 #include "velbench/io/maneuver_file.hpp"
 #include "velbench/vehicle/street_model.hpp"
@@ -65,5 +67,26 @@ BenchReferences StreetReferences(const vehicle::VehicleParams& vehicle, const io
 /// moment and pedal likewise). Vehicle speed: the file's column, else the mean reference wheel
 /// speed times r_e.
 BenchReferences ManeuverReferences(const vehicle::VehicleParams& vehicle, const io::Maneuver& maneuver, double step_s);
+
+/// Level 1 with the pedal from a vehicle CAN log (`velbench replay --level 1 --pedal-log LOG
+/// --dbc DBC --pedal-signal MESSAGE.SIGNAL`, velbench.run_bench_replay(pedal_log=...)).
+struct PedalLogSource {
+  std::string log;                              ///< candump log
+  std::string dbc;                              ///< empty: config/can/velbench.dbc
+  std::string signal = "VCU_Pedal.AccelPedal";  ///< MESSAGE.SIGNAL of the pedal in the DBC
+};
+
+/// The references of a maneuver file and, with a pedal log, what the log gave.
+struct ManeuverInputs {
+  BenchReferences refs;
+  std::optional<io::CandumpReadResult> pedal_log;    ///< set with a pedal log
+  std::optional<io::CandumpPedalStats> pedal_stats;  ///< its coverage (coverage_warning: the caller reports it)
+};
+
+/// The maneuver file `maneuver_path` with its pedal replaced by the log's signal when `pedal` is
+/// given (io::ApplyCandumpPedal), as ManeuverReferences at `step_s`. Throws std::invalid_argument
+/// for a signal that is not MESSAGE.SIGNAL, the io errors for unreadable files.
+ManeuverInputs LoadManeuverInputs(const vehicle::VehicleParams& vehicle, const std::string& maneuver_path,
+                                  const PedalLogSource* pedal, double step_s);
 
 }  // namespace velbench::replay

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "velbench/replay/bench_references.hpp"
 #include "velbench/replay/vel_replay.hpp"
 #include "velbench/roller/roller_dyno.hpp"
 #include "velbench/vehicle/street_model.hpp"
@@ -24,6 +25,9 @@ nlohmann::json StreetJson(const vehicle::StreetSummary& s);
 /// A replay on the VEL bench with `controller` (its name) at `step_s`, against the dissertation's
 /// targets where it has some; "energy" with the bench energy's balance residual.
 nlohmann::json VelReplayJson(const replay::VelReplayResult& r, const std::string& controller, double step_s);
+
+/// The "pedal_log" of a level-1 replay whose pedal came from the CAN log `path` (replay::LoadManeuverInputs).
+nlohmann::json PedalLogJson(const std::string& path, const replay::ManeuverInputs& in);
 
 /// A replay on the roller dynamometer run with `opt` (ch. 3).
 nlohmann::json RollerSummaryJson(const roller::RollerSummary& s, const roller::RollerOptions& opt);
