@@ -30,7 +30,7 @@ std::string WithChecksum(std::string text) {
        at = at == 0 ? std::string::npos : text.rfind(key, at - 1)) {
     if (at != 0 && text[at - 1] != '\n' && text[at - 1] != '\r') continue;
     if (text.size() - at < key.size() + 16) return text;
-    text.replace(at + key.size(), 16, core::Fnv1a64Hex(std::string_view(text).substr(0, at)));
+    text.replace(at + key.size(), 16, velbench::core::Fnv1a64Hex(std::string_view(text).substr(0, at)));
     return text;
   }
   return text;
