@@ -26,6 +26,7 @@ def load(spec_path):
 def connect(scheduler, workers):
     """A Client of the cluster at `scheduler`, or of an embedded LocalCluster (`workers` processes,
     default one per core, one thread each). Returns (client, cluster or None)."""
+    import dask
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
@@ -33,14 +34,19 @@ def connect(scheduler, workers):
         if workers:
             client.wait_for_workers(workers, timeout=120)
         return client, None
-    cluster = LocalCluster(
-        n_workers=workers or os.cpu_count() or 1,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",  # the embedded cluster listens on loopback only
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    # Every task is a root task: with the default worker-saturation (1.1) a worker gets its next
+    # point only after a round trip through the scheduler; "inf" queues the window's points on the
+    # workers. An external `dask scheduler` takes the same setting from
+    # DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION=inf (or its dask config file).
+    with dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}):
+        cluster = LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",  # the embedded cluster listens on loopback only
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
     return Client(cluster), cluster
 
 
@@ -62,9 +68,11 @@ def run_points(client, points, results, quiet=False, window=None):
     """Submits `points` (a window ahead of the results, so SIGINT stops submitting at once) and
     adds each row to `results` as it completes. Returns the number of failed points.
 
-    Tasks go out with client.map and come back with client.gather in batches (whatever finished
-    since the last look): one message for many tasks, which halves the client's and the
-    scheduler's time per point against one submit and one result at a time."""
+    Tasks go out with client.map a quarter of the window at a time as others finish, and their
+    rows come back with one client.gather for a quarter of the window (or whatever finished
+    within 0.5 s): one update_graph and one round trip to the workers for many points instead
+    of one for each as_completed batch (one or two tasks). With the embedded cluster's
+    worker-saturation "inf" (connect) this halves the client's and scheduler's CPU a point."""
     from dask.distributed import as_completed
 
     workers = max(1, len(client.scheduler_info().get("workers", {})))
@@ -72,6 +80,8 @@ def run_points(client, points, results, quiet=False, window=None):
     todo = list(reversed(points))  # pop() from the end: the points in order
     by_key = {}
     pending = as_completed([], with_results=False)
+    finished = []  # done or failed, rows not yet fetched
+    last_gather = [time.monotonic()]
 
     def submit(n):
         batch = [todo.pop() for _ in range(min(n, len(todo)))]
@@ -99,16 +109,27 @@ def run_points(client, points, results, quiet=False, window=None):
             f.release()
         bar.update(len(rows))
         bar.set_postfix(failed=failed, refresh=False)
+        last_gather[0] = time.monotonic()
+
+    def fetch(last=False):
+        due = len(finished) >= window // 4 or time.monotonic() - last_gather[0] >= 0.5
+        if finished and (last or due):
+            batch = finished[:]
+            finished.clear()
+            record(batch)
 
     try:
         submit(window)
         for batch in pending.batches():
-            before = len(by_key)
-            record(batch)
-            submit(before - len(by_key))
+            finished.extend(batch)
+            free = window - (len(by_key) - len(finished))  # points to submit to keep the window full
+            if free >= window // 4:  # in chunks: one update_graph for many points
+                submit(free)
+            fetch(last=not pending.count())
+        fetch(last=True)
     except KeyboardInterrupt:
         client.cancel(list(pending.futures))
-        ready = []
+        ready = finished[:]
         while pending.has_ready():  # finished before the signal: keep them
             ready.append(pending.queue.get_nowait())
         record([f for f in ready if f.status in ("finished", "error")])  # the rest: rerun next time
