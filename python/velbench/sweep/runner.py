@@ -64,6 +64,73 @@ def _error_row(point, error):
     return row
 
 
+class _PointRunner:
+    """The state of one run_points call: the points still to submit, the futures in flight (by
+    key: their point), the finished ones whose rows are not fetched yet, the progress bar."""
+
+    def __init__(self, client, points, results, quiet, window):
+        from dask.distributed import as_completed
+
+        self.client, self.results = client, results
+        self.window = window
+        self.todo = list(reversed(points))  # pop() from the end: the points in order
+        self.by_key = {}
+        self.pending = as_completed([], with_results=False)
+        self.finished = []  # done or failed, rows not yet fetched
+        self.last_gather = time.monotonic()
+        self.failed = 0
+        self.bar = _progress(len(points), quiet)
+
+    def submit(self, n):
+        batch = [self.todo.pop() for _ in range(min(n, len(self.todo)))]
+        if batch:
+            keys = [f"velbench-sweep-{p['hash']}" for p in batch]
+            self.by_key.update(zip(keys, batch))
+            self.pending.update(self.client.map(run_point, batch, key=keys, pure=False))
+
+    def record(self, batch):
+        done = [f for f in batch if f.status == "finished"]
+        errors = [f for f in batch if f.status == "error"]
+        # Neither: its result was lost with a worker after it finished; Dask runs it again.
+        self.pending.update(f for f in batch if f.status not in ("finished", "error"))
+        rows = self.client.gather(done) if done else []
+        rows += [_error_row(self.by_key[f.key], f.exception()) for f in errors]
+        for row in rows:
+            self.results.add(row)
+            self.failed += row["status"] != "ok"
+        for f in done + errors:
+            self.by_key.pop(f.key, None)
+            f.release()
+        self.bar.update(len(rows))
+        self.bar.set_postfix(failed=self.failed, refresh=False)
+        self.last_gather = time.monotonic()
+
+    def fetch(self, last=False):
+        due = len(self.finished) >= self.window // 4 or time.monotonic() - self.last_gather >= 0.5
+        if self.finished and (last or due):
+            batch = self.finished[:]
+            self.finished.clear()
+            self.record(batch)
+
+    def run(self):
+        self.submit(self.window)
+        for batch in self.pending.batches():
+            self.finished.extend(batch)
+            free = self.window - (len(self.by_key) - len(self.finished))  # to keep the window full
+            if free >= self.window // 4:  # in chunks: one update_graph for many points
+                self.submit(free)
+            self.fetch(last=not self.pending.count())
+        self.fetch(last=True)
+
+    def interrupt(self):
+        """After SIGINT: cancel what runs, keep the rows of what finished before it."""
+        self.client.cancel(list(self.pending.futures))
+        ready = self.finished[:]
+        while self.pending.has_ready():
+            ready.append(self.pending.queue.get_nowait())
+        self.record([f for f in ready if f.status in ("finished", "error")])  # the rest: rerun next time
+
+
 def run_points(client, points, results, quiet=False, window=None):
     """Submits `points` (a window ahead of the results, so SIGINT stops submitting at once) and
     adds each row to `results` as it completes. Returns the number of failed points.
@@ -73,71 +140,17 @@ def run_points(client, points, results, quiet=False, window=None):
     within 0.5 s): one update_graph and one round trip to the workers for many points instead
     of one for each as_completed batch (one or two tasks). With the embedded cluster's
     worker-saturation "inf" (connect) this halves the client's and scheduler's CPU a point."""
-    from dask.distributed import as_completed
-
     workers = max(1, len(client.scheduler_info().get("workers", {})))
-    window = window or max(32, 8 * workers)
-    todo = list(reversed(points))  # pop() from the end: the points in order
-    by_key = {}
-    pending = as_completed([], with_results=False)
-    finished = []  # done or failed, rows not yet fetched
-    last_gather = [time.monotonic()]
-
-    def submit(n):
-        batch = [todo.pop() for _ in range(min(n, len(todo)))]
-        if batch:
-            keys = [f"velbench-sweep-{p['hash']}" for p in batch]
-            by_key.update(zip(keys, batch))
-            pending.update(client.map(run_point, batch, key=keys, pure=False))
-
-    failed = 0
-    bar = _progress(len(points), quiet)
-
-    def record(batch):
-        nonlocal failed
-        done = [f for f in batch if f.status == "finished"]
-        errors = [f for f in batch if f.status == "error"]
-        # Neither: its result was lost with a worker after it finished; Dask runs it again.
-        pending.update(f for f in batch if f.status not in ("finished", "error"))
-        rows = client.gather(done) if done else []
-        rows += [_error_row(by_key[f.key], f.exception()) for f in errors]
-        for row in rows:
-            results.add(row)
-            failed += row["status"] != "ok"
-        for f in done + errors:
-            by_key.pop(f.key, None)
-            f.release()
-        bar.update(len(rows))
-        bar.set_postfix(failed=failed, refresh=False)
-        last_gather[0] = time.monotonic()
-
-    def fetch(last=False):
-        due = len(finished) >= window // 4 or time.monotonic() - last_gather[0] >= 0.5
-        if finished and (last or due):
-            batch = finished[:]
-            finished.clear()
-            record(batch)
-
+    runner = _PointRunner(client, points, results, quiet, window or max(32, 8 * workers))
     try:
-        submit(window)
-        for batch in pending.batches():
-            finished.extend(batch)
-            free = window - (len(by_key) - len(finished))  # points to submit to keep the window full
-            if free >= window // 4:  # in chunks: one update_graph for many points
-                submit(free)
-            fetch(last=not pending.count())
-        fetch(last=True)
+        runner.run()
     except KeyboardInterrupt:
-        client.cancel(list(pending.futures))
-        ready = finished[:]
-        while pending.has_ready():  # finished before the signal: keep them
-            ready.append(pending.queue.get_nowait())
-        record([f for f in ready if f.status in ("finished", "error")])  # the rest: rerun next time
+        runner.interrupt()
         raise SweepInterrupted() from None
     finally:
-        bar.close()
+        runner.bar.close()
         results.flush()
-    return failed
+    return runner.failed
 
 
 def default_out(spec_path):
