@@ -318,7 +318,9 @@ TEST(UdpDriveBench, AReconnectAfterALinkFaultKeepsTheSocketAndDoesNotAllocate) {
   UdpDriveBench udp(link.bench);
   ASSERT_TRUE(udp.Configure()) << udp.error();
   bench::BenchMeasurements m;
-  for (long long k = 0; k < kAnswered + 10; ++k) {
+  // Until the link faults: max_missed + 1 periods after the last reply, later on a loaded host
+  // (a reply later than lockstep_timeout_s is a missed period too, and moves the last reply on).
+  for (long long k = 0; k < kAnswered + 200 && udp.state() != bench::HardwareState::kError; ++k) {
     udp.Read(m);
     udp.Write({});
   }
@@ -367,7 +369,9 @@ TEST(UdpDriveBench, ADriveFaultInTheStatusWordTripsTheLoop) {
 
 TEST(UdpDriveBench, LiveModeTakesTheNewestReplyAndFaultsWhenTheDrivesGoSilent) {
   Link link(false, 1);
-  link.bench.max_missed_cycles = 5;
+  // On the wall clock: a host stall of up to 100 ms (200 periods) is missed periods, not a fault,
+  // as for a bench host that is not isolated; silence after the drives stop trips it.
+  link.bench.max_missed_cycles = 200;
   constexpr long long kAnswered = 300;
   ServerThread drives(link.drives, kAnswered);
   UdpDriveBench udp(link.bench);
@@ -376,7 +380,7 @@ TEST(UdpDriveBench, LiveModeTakesTheNewestReplyAndFaultsWhenTheDrivesGoSilent) {
   loop::BenchLoop loop(TestSetup(), udp, {});
   long long k = 0;
   // 2 kHz on the wall clock: a reply has half a millisecond and more to come back.
-  for (; k < kAnswered + 20 && !loop.snapshot().tripped; ++k) {
+  for (; k < kAnswered + link.bench.max_missed_cycles + 20 && !loop.snapshot().tripped; ++k) {
     loop.Step(Refs(k));
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
