@@ -81,7 +81,7 @@ void WriteDelaySweepCsv(const std::string& path, const std::vector<scenario::Del
 
 int RunDelaySweep(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
                   const scenario::RunOptions& run, TerminalProgress& progress) {
-  const int requested_draws = o.draws > 0 ? o.draws : 200;
+  const int requested_draws = o.draws > 0 ? o.draws : scenario::kDefaultDelayDraws;
   const auto result = scenario::RunDelaySweep(setup, spec, run, requested_draws);
   progress.Done();
   const scenario::DelaySweepSummary s = scenario::SummarizeDelaySweep(result, requested_draws);
@@ -138,7 +138,7 @@ void PrintUncertainty(const scenario::UncertaintySummary& s, const scenario::Run
 
 int RunUncertainty(const loop::BenchSetup& setup, const scenario::ScenarioSpec& spec, const ScenarioCommandOptions& o,
                    const scenario::RunOptions& run, TerminalProgress& progress) {
-  const int draws = o.draws > 0 ? o.draws : 50;
+  const int draws = o.draws > 0 ? o.draws : scenario::kDefaultUncertaintyDrawsPerGroup;
   const auto result = scenario::RunParameterUncertainty(setup, spec, run, draws);
   progress.Done();
   if (!o.csv.empty()) WriteUncertaintyCsv(o.csv, result);

@@ -22,6 +22,7 @@
 
 #include "velbench/core/time_series.hpp"
 #include "velbench/io/config_reader.hpp"
+#include "velbench/loop/bench_config.hpp"
 
 namespace velbench::python {
 
@@ -37,6 +38,8 @@ nb::dict SeriesToPython(core::TimeSeries&& series);
 /// {dotted key: value} as overrides: a value's YAML text (str as is, bool true/false, numbers
 /// shortest round trip, lists/tuples as flow sequences); source "override" (line 0).
 io::ConfigOverrides OverridesFromPython(const std::optional<nb::dict>& overrides);
+/// The configuration a call was given, else config/bench/default.yaml (call without the GIL).
+loop::BenchConfig ConfigOrDefault(const std::optional<loop::BenchConfig>& config);
 
 void BindConfig(nb::module_& m);  ///< ConfigError, BenchConfig, Vehicle, load_*, analyze
 void BindRuns(nb::module_& m);    ///< run_scenario, run_street, run_bench_replay, run_roller, narx_evaluate

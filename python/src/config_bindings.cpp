@@ -57,7 +57,7 @@ nb::object Analyze(const std::optional<loop::BenchConfig>& config, const std::ve
   nlohmann::json j;
   {
     nb::gil_scoped_release no_gil;
-    const loop::BenchConfig cfg = config ? *config : loop::LoadBenchConfig(loop::DefaultBenchConfigPath());
+    const loop::BenchConfig cfg = ConfigOrDefault(config);
     j = report::AnalysisJson(cfg, report::AnalyzeBenchConfig(cfg, extra_delay_s));
   }
   return SummaryToPython(std::move(j));

@@ -96,4 +96,8 @@ io::ConfigOverrides OverridesFromPython(const std::optional<nb::dict>& overrides
   return out;
 }
 
+loop::BenchConfig ConfigOrDefault(const std::optional<loop::BenchConfig>& config) {
+  return config ? *config : loop::LoadBenchConfig(loop::DefaultBenchConfigPath());
+}
+
 }  // namespace velbench::python

@@ -41,9 +41,6 @@ nb::tuple ToPython(RunOutput&& out) {
   return nb::make_tuple(SummaryToPython(std::move(out.first)), SeriesToPython(std::move(out.second)));
 }
 
-loop::BenchConfig ConfigOrDefault(const Config& config) {
-  return config ? *config : loop::LoadBenchConfig(loop::DefaultBenchConfigPath());
-}
 vehicle::VehicleParams VehicleOrDefault(const Vehicle& v) {
   return v ? *v : vehicle::LoadVehicle(vehicle::DefaultVehiclePath());
 }
@@ -90,14 +87,14 @@ RunOutput Scenario(const std::string& name, const Config& config, const std::str
       out.first = report::ScenarioRunJson(scenario::RunScenario(setup, spec, run, record ? &out.second : nullptr));
       break;
     case scenario::ScenarioKind::kDelaySweep: {
-      const int n = draws > 0 ? draws : 200;
+      const int n = draws > 0 ? draws : scenario::kDefaultDelayDraws;
       const auto result = scenario::RunDelaySweep(setup, spec, run, n);
       out.first = report::DelaySweepJson(run, result, scenario::SummarizeDelaySweep(result, n));
       out.second = DrawSeries(result);
       break;
     }
     case scenario::ScenarioKind::kParameterUncertainty: {
-      const int n = draws > 0 ? draws : 50;
+      const int n = draws > 0 ? draws : scenario::kDefaultUncertaintyDrawsPerGroup;
       const auto result = scenario::RunParameterUncertainty(setup, spec, run, n);
       out.first = report::UncertaintyJson(run, n, scenario::SummarizeParameterUncertainty(result, n));
       out.second = DrawSeries(result);

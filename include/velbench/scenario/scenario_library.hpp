@@ -59,6 +59,11 @@ void ScalePlant(loop::BenchSetup& setup, double J_Pt2W_scale, double K_Ax_scale)
 
 // --- Monte Carlo -----------------------------------------------------------------------------
 
+/// Draws when none are asked for (`velbench scenario --draws`, velbench.run_scenario(draws=)):
+/// the delay sweep's draws and the parameter uncertainty's draws per group.
+constexpr int kDefaultDelayDraws = 200;
+constexpr int kDefaultUncertaintyDrawsPerGroup = 50;
+
 struct DelayDraw {
   double T_m_s = 0.0;
   RunSummary run;
