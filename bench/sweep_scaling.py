@@ -2,20 +2,24 @@
 # SPDX-License-Identifier: Apache-2.0
 """Sweep scaling (docs/PERFORMANCE.md "Sweeps on Dask"): a torque-inversion Monte Carlo of
 `--points` points (default 1000; LQI*, 10 s scenario, K_Ax and the powertrain inertias drawn)
-run three ways in one process, one after the other:
+run three ways, one after the other, in each of `--rounds` rounds (default 3):
 
-  bare     the points one after the other in this process, no Dask: run_sweep_point's own C++
-           wall time (`wall_s`: configuration, design, simulation) and the loop's time around it;
-  1 worker an embedded LocalCluster with one worker process (threads_per_worker=1);
+  bare      the points one after the other in this process, no Dask: run_sweep_point's own C++
+            wall time (`wall_s`: configuration, design, simulation) and the loop's time around it;
+  1 worker  an embedded LocalCluster (velbench.sweep.runner.connect) with one worker process;
   2 workers the same with two.
 
-Reported: the sweep's wall time from the first submission to the last row (the cluster's start
-apart), the per-point overhead of the sweep against the bare C++ run,
+Reported a round: the sweep's wall time from the first submission to the last row (the
+cluster's start apart), the per-point overhead of the sweep against the same round's bare C++ run,
   overhead = (workers * T_sweep / points - mean bare wall_s) / mean bare wall_s,
 the parallel efficiency T_1 / (2 T_2), and Dask's own cost a task on the same cluster (as many
-tasks that do nothing, wall time per task). Targets (issue 18): efficiency >= 85 %, overhead <= 5 %.
+tasks that do nothing, wall time per task); the verdict is on the median over the rounds. This
+machine's cores run the same code at two speeds that switch within seconds (the C++ run takes
+~15 or ~26 ms; docs/PERFORMANCE.md), so a round is three runs in the same minute and the median
+of several rounds is the figure, with each round printed beside it. Targets (issue 18):
+efficiency >= 85 %, overhead <= 5 %.
 
-    python3 bench/sweep_scaling.py [--points 1000] [--json]
+    python3 bench/sweep_scaling.py [--points 1000] [--rounds 3] [--json]
 """
 import argparse
 import json
@@ -109,13 +113,48 @@ def on_dask(points, workers):
     return {"workers": workers, "startup_s": started, "wall_s": wall,
             "cxx_mean_s": statistics.mean(r["wall_s"] for r in rows.rows),
             "task_mean_s": statistics.mean(r["task_s"] for r in rows.rows),
+            "cpu_mean_s": statistics.mean(r["cpu_s"] for r in rows.rows),
             "scheduler_cpu_per_point_s": scheduler_cpu / len(points), "load_before": load,
             "noop_task_s": noop_s}
+
+
+def one_round(points):
+    bare_loop_s, walls = bare(points)
+    cxx = statistics.mean(walls)
+    runs = [on_dask(points, 1), on_dask(points, 2)]
+    for r in runs:
+        r["per_point_s"] = r["workers"] * r["wall_s"] / len(points)
+        r["overhead"] = (r["per_point_s"] - cxx) / cxx
+        # against the CPU time of the same tasks' C++ runs: the host's speed of the minute cancels
+        r["overhead_cpu"] = (r["per_point_s"] - r["cpu_mean_s"]) / r["cpu_mean_s"]
+    return {
+        "bare_loop_s": bare_loop_s, "bare_cxx_mean_s": cxx, "bare_cxx_median_s": statistics.median(walls),
+        "bare_binding_overhead": (bare_loop_s / len(points) - cxx) / cxx,
+        "runs": runs, "efficiency": runs[0]["wall_s"] / (2 * runs[1]["wall_s"]),
+        "efficiency_cpu": (runs[0]["wall_s"] / runs[0]["cpu_mean_s"]) / (2 * runs[1]["wall_s"] / runs[1]["cpu_mean_s"]),
+    }
+
+
+def print_round(i, n, r):
+    print(f"round {i}: bare {r['bare_loop_s']:.2f} s, C++ run {1e3 * r['bare_cxx_mean_s']:.2f} ms a point "
+          f"(median {1e3 * r['bare_cxx_median_s']:.2f} ms; binding call {100 * r['bare_binding_overhead']:+.2f} %)")
+    print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker (CPU) | overhead "
+          "| overhead against the C++ CPU | client+scheduler CPU a point | no-op task | load before |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for w in r["runs"]:
+        print(f"| {w['workers']} | {w['startup_s']:.2f} s | {w['wall_s']:.2f} s | {1e3 * w['per_point_s']:.2f} ms | "
+              f"{1e3 * w['cxx_mean_s']:.2f} ms ({1e3 * w['cpu_mean_s']:.2f} ms) | {100 * w['overhead']:+.2f} % | "
+              f"{100 * w['overhead_cpu']:+.2f} % | "
+              f"{1e3 * w['scheduler_cpu_per_point_s']:.2f} ms | {1e3 * w['noop_task_s']:.2f} ms | "
+              f"{w['load_before']:.2f} |")
+    print(f"parallel efficiency 1 -> 2 workers: {100 * r['efficiency']:.1f} % "
+          f"(against the C++ CPU: {100 * r['efficiency_cpu']:.1f} %)", flush=True)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=1000)
+    parser.add_argument("--rounds", type=int, default=3, help="bare, 1 and 2 workers this many times")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args()
     from velbench._velbench import expand_sweep, load_sweep_spec
@@ -125,32 +164,30 @@ def main():
         with open(path, "w") as f:
             f.write(SPEC.format(points=args.points))
         points = expand_sweep(load_sweep_spec(path))
-    bare_loop_s, walls = bare(points)
-    cxx = statistics.mean(walls)
-    runs = [on_dask(points, 1), on_dask(points, 2)]
-    for r in runs:
-        r["per_point_s"] = r["workers"] * r["wall_s"] / len(points)
-        r["overhead"] = (r["per_point_s"] - cxx) / cxx
-    result = {
-        "points": len(points), "cores": os.cpu_count(), "bare_loop_s": bare_loop_s, "bare_cxx_mean_s": cxx,
-        "bare_binding_overhead": (bare_loop_s / len(points) - cxx) / cxx,
-        "runs": runs, "efficiency": runs[0]["wall_s"] / (2 * runs[1]["wall_s"]),
+    if not args.json:
+        print(f"{len(points)} points of torque-inversion (10 s, LQI*), {os.cpu_count()} cores, {args.rounds} rounds")
+    rounds = []
+    for i in range(1, args.rounds + 1):
+        rounds.append(one_round(points))
+        if not args.json:
+            print_round(i, len(points), rounds[-1])
+    median = {
+        "efficiency": statistics.median(r["efficiency"] for r in rounds),
+        "overhead_1_worker": statistics.median(r["runs"][0]["overhead"] for r in rounds),
+        "overhead_2_workers": statistics.median(r["runs"][1]["overhead"] for r in rounds),
+        "efficiency_cpu": statistics.median(r["efficiency_cpu"] for r in rounds),
+        "overhead_cpu_1_worker": statistics.median(r["runs"][0]["overhead_cpu"] for r in rounds),
     }
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(json.dumps({"points": len(points), "cores": os.cpu_count(), "rounds": rounds, "median": median}, indent=2))
         return 0
-    print(f"{len(points)} points of torque-inversion (10 s, LQI*), {os.cpu_count()} cores")
-    print(f"bare: {bare_loop_s:.2f} s in this process, C++ run {1e3 * cxx:.2f} ms a point "
-          f"(binding call {100 * result['bare_binding_overhead']:+.2f} %)")
-    print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker | overhead "
-          "| client+scheduler CPU a point | no-op task | load before |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for r in runs:
-        print(f"| {r['workers']} | {r['startup_s']:.2f} s | {r['wall_s']:.2f} s | {1e3 * r['per_point_s']:.2f} ms | "
-              f"{1e3 * r['cxx_mean_s']:.2f} ms | {100 * r['overhead']:+.2f} % | "
-              f"{1e3 * r['scheduler_cpu_per_point_s']:.2f} ms | {1e3 * r['noop_task_s']:.2f} ms | "
-              f"{r['load_before']:.2f} |")
-    print(f"parallel efficiency 1 -> 2 workers: {100 * result['efficiency']:.1f} %")
+    ok = median["efficiency"] >= 0.85 and median["overhead_1_worker"] <= 0.05
+    print(f"median of {len(rounds)} rounds: efficiency {100 * median['efficiency']:.1f} % (target >= 85 %), "
+          f"overhead 1 worker {100 * median['overhead_1_worker']:+.2f} % (target <= 5 %), "
+          f"2 workers {100 * median['overhead_2_workers']:+.2f} %: {'PASS' if ok else 'FAIL'}")
+    ok = median["efficiency_cpu"] >= 0.85 and median["overhead_cpu_1_worker"] <= 0.05
+    print(f"against the C++ CPU time of the same tasks: efficiency {100 * median['efficiency_cpu']:.1f} %, "
+          f"overhead 1 worker {100 * median['overhead_cpu_1_worker']:+.2f} %: {'PASS' if ok else 'FAIL'}")
     return 0
 
 

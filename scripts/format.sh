@@ -23,5 +23,11 @@ if [[ "${1:-}" == "--check" ]]; then
   done
   exit $status
 fi
-if (($#)); then files=("$@"); fi
+if (($#)); then
+  files=()
+  for f in "$@"; do  # clang-format takes a .py file for C++ and mangles it: C++ files only
+    case "$f" in *.cpp | *.hpp) files+=("$f") ;; *) echo "format: skipped (not C++): $f" >&2 ;; esac
+  done
+  ((${#files[@]})) || exit 0
+fi
 "$CLANG_FORMAT" -i "${files[@]}"

@@ -17,7 +17,7 @@ from velbench.sweep import read_results, sweep
 from velbench.sweep.store import part_files
 
 TIMEOUT_S = 120
-IGNORED = {"wall_s", "task_s"}  # wall times differ run to run
+IGNORED = {"wall_s", "task_s", "cpu_s"}  # times differ run to run
 
 SMALL_GRID = """\
 study: scenario
@@ -79,15 +79,19 @@ def wait_until(predicate, what, timeout=TIMEOUT_S):
 @pytest.fixture
 def cluster():
     """A `dask scheduler` and two `dask worker` processes (no nanny: the pid is the worker) on
-    127.0.0.1. Yields (address, [worker processes])."""
+    127.0.0.1, each with two task threads and VELBENCH_SWEEP_SIMULATIONS=1. Yields (address,
+    [worker processes])."""
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     procs = [subprocess.Popen(dask + ["--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    worker = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-nanny",
+    # the layout docs/sweeps.md gives for a cluster: two task threads, one simulation a worker
+    worker = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "2", "--no-nanny",
               "--no-dashboard", "--host", "127.0.0.1"]
-    workers = [subprocess.Popen(worker, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
+    env = dict(os.environ, VELBENCH_SWEEP_SIMULATIONS="1")
+    workers = [subprocess.Popen(worker, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+               for _ in range(2)]
     procs += workers
     try:
         yield address, workers
@@ -193,3 +197,61 @@ def test_bad_spec_fails_before_any_task_naming_file_line_and_key(tmp_path, text,
     assert f"{spec}:{line}: {key}:" in stderr
     assert not out.exists(), "the output was created: the sweep started"
     assert time.monotonic() - start < 30  # no cluster was started
+
+
+@pytest.mark.parametrize("env_value, most", [("1", 1), (None, 4)])
+def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_value, most):
+    """Four task threads and VELBENCH_SWEEP_SIMULATIONS=1: one C++ run at a time; unset: four."""
+    import threading
+
+    import velbench._velbench as native
+    import velbench.sweep.tasks as tasks
+
+    if env_value is None:
+        monkeypatch.delenv("VELBENCH_SWEEP_SIMULATIONS", raising=False)
+    else:
+        monkeypatch.setenv("VELBENCH_SWEEP_SIMULATIONS", env_value)
+    monkeypatch.setattr(tasks, "_SIMULATIONS", tasks._simulation_slots())  # as a worker's import makes it
+    point = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
+                                                      "sweeps", "delay_boundary.yaml")))[0]
+    running, peak, lock = [0], [0], threading.Lock()
+    all_in = threading.Barrier(4, timeout=2)
+
+    def fake_run(p):
+        with lock:
+            running[0] += 1
+            peak[0] = max(peak[0], running[0])
+        try:
+            all_in.wait()  # with one slot the others never arrive: BrokenBarrierError after 2 s
+        except threading.BrokenBarrierError:
+            pass
+        with lock:
+            running[0] -= 1
+        return {"metrics": {"stable": True}, "wall_s": 0.0}
+
+    monkeypatch.setattr(native, "run_sweep_point", fake_run)
+    rows = []
+    threads = [threading.Thread(target=lambda: rows.append(tasks.run_point(point))) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=20)
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+    assert peak[0] == most
+
+
+def test_the_embedded_cluster_gives_each_worker_two_threads_and_one_simulation():
+    from velbench.sweep.runner import connect
+
+    client, cluster = connect(None, 1)
+    try:
+        def slots():
+            import velbench.sweep.tasks as tasks
+
+            return type(tasks._SIMULATIONS).__name__, getattr(tasks._SIMULATIONS, "_initial_value", None)
+
+        assert list(client.run(slots).values()) == [("BoundedSemaphore", 1)]
+        assert [w["nthreads"] for w in client.scheduler_info()["workers"].values()] == [2]
+    finally:
+        client.close()
+        cluster.close()

@@ -2,13 +2,29 @@
 """Runs a sweep's points as Dask tasks and streams the rows into the Parquet dataset."""
 import logging
 import os
+import pickle
 import sys
 import time
 
 from velbench._velbench import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK  # core/exit_codes.hpp
 
 from . import report, store
-from .tasks import point_inputs, run_point
+from .tasks import point_inputs, run_point_packed
+
+# The embedded LocalCluster's Dask settings (connect). Every task is a root task: with the default
+# worker-saturation (1.1) a worker gets its next point only after a round trip through the
+# scheduler; "inf" queues the window's points on the workers. The worker's statistical profiler
+# (a stack sample every 10 ms) and the 20 ms / 100 ms / 500 ms health, memory and system monitors
+# take 5 % of a core a process even when idle, on the cores the points run on; they feed Dask's
+# dashboard, which the embedded cluster does not serve. An external `dask scheduler` / `dask
+# worker` takes the same settings from its environment (docs/sweeps.md, "Clusters").
+EMBEDDED_CONFIG = {
+    "distributed.scheduler.worker-saturation": float("inf"),
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 class SweepInterrupted(Exception):
@@ -25,7 +41,7 @@ def load(spec_path):
 
 def connect(scheduler, workers):
     """A Client of the cluster at `scheduler`, or of an embedded LocalCluster (`workers` processes,
-    default one per core, one thread each). Returns (client, cluster or None)."""
+    default one per core, each running one point at a time). Returns (client, cluster or None)."""
     import dask
     from dask.distributed import Client, LocalCluster
 
@@ -34,20 +50,20 @@ def connect(scheduler, workers):
         if workers:
             client.wait_for_workers(workers, timeout=120)
         return client, None
-    # Every task is a root task: with the default worker-saturation (1.1) a worker gets its next
-    # point only after a round trip through the scheduler; "inf" queues the window's points on the
-    # workers. An external `dask scheduler` takes the same setting from
-    # DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION=inf (or its dask config file).
-    with dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}):
+    with dask.config.set(EMBEDDED_CONFIG):  # the worker processes inherit it
         cluster = LocalCluster(
             n_workers=workers or os.cpu_count() or 1,
-            threads_per_worker=1,
+            # one simulation at a time a worker, a second thread to take the next point in while
+            # it runs (tasks._simulation_slots)
+            threads_per_worker=2,
+            env={"VELBENCH_SWEEP_SIMULATIONS": "1"},
             processes=True,
             host="127.0.0.1",  # the embedded cluster listens on loopback only
             dashboard_address=None,
             silence_logs=logging.ERROR,
         )
-    return Client(cluster), cluster
+    # rows are fetched from the workers directly, not relayed by the scheduler
+    return Client(cluster, direct_to_workers=True), cluster
 
 
 def _progress(total, quiet):
@@ -60,24 +76,22 @@ def _error_row(point, error):
     """The row of a task that itself failed: its worker died more often than
     distributed.scheduler.allowed-failures allows (KilledWorker), or it was lost."""
     row = point_inputs(point)
-    row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None, task_s=None)
+    row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None, task_s=None, cpu_s=None)
     return row
 
 
 class _PointRunner:
     """The state of one run_points call: the points still to submit, the futures in flight (by
-    key: their point), the finished ones whose rows are not fetched yet, the progress bar."""
+    key, with their points), the progress bar. The futures' states are read every `poll_s` in
+    this thread (a Future's status is an attribute): as_completed's coroutine and condition
+    variable a future cost the client more CPU a point than the rest of its work."""
 
-    def __init__(self, client, points, results, quiet, window):
-        from dask.distributed import as_completed
-
+    def __init__(self, client, points, results, quiet, window, poll_s=0.02):
         self.client, self.results = client, results
-        self.window = window
+        self.window, self.poll_s = window, poll_s
         self.todo = list(reversed(points))  # pop() from the end: the points in order
-        self.by_key = {}
-        self.pending = as_completed([], with_results=False)
-        self.finished = []  # done or failed, rows not yet fetched
-        self.last_gather = time.monotonic()
+        self.by_key = {}  # in flight: key -> point
+        self.futures = {}  # in flight: key -> future
         self.failed = 0
         self.bar = _progress(len(points), quiet)
 
@@ -86,49 +100,54 @@ class _PointRunner:
         if batch:
             keys = [f"velbench-sweep-{p['hash']}" for p in batch]
             self.by_key.update(zip(keys, batch))
-            self.pending.update(self.client.map(run_point, batch, key=keys, pure=False))
+            self.futures.update(zip(keys, self.client.map(run_point_packed, batch, key=keys, pure=False)))
+
+    def ready(self):
+        """Finished or failed. A future whose result went with a killed worker is "pending" or
+        "lost" again: it stays in flight and Dask runs it again."""
+        return [f for f in self.futures.values() if f.status in ("finished", "error")]
 
     def record(self, batch):
-        done = [f for f in batch if f.status == "finished"]
-        errors = [f for f in batch if f.status == "error"]
-        # Neither: its result was lost with a worker after it finished; Dask runs it again.
-        self.pending.update(f for f in batch if f.status not in ("finished", "error"))
-        rows = self.client.gather(done) if done else []
-        rows += [_error_row(self.by_key[f.key], f.exception()) for f in errors]
+        # out of flight before the rows are added: a SIGINT in here loses some of these rows
+        # (the rerun runs their points), it never writes one twice
+        status = {f.key: f.status for f in batch}
+        batch = [f for f in batch if status[f.key] in ("finished", "error")]  # not lost since ready()
+        points = {f.key: self.by_key.pop(f.key) for f in batch}
+        for f in batch:
+            del self.futures[f.key]
+        done = [f for f in batch if status[f.key] == "finished"]
+        errors = [f for f in batch if status[f.key] == "error"]
+        rows = [pickle.loads(packed) for packed in self.client.gather(done)] if done else []
+        rows += [_error_row(points[f.key], f.exception()) for f in errors]
         for row in rows:
             self.results.add(row)
             self.failed += row["status"] != "ok"
-        for f in done + errors:
-            self.by_key.pop(f.key, None)
+        for f in batch:
             f.release()
         self.bar.update(len(rows))
         self.bar.set_postfix(failed=self.failed, refresh=False)
-        self.last_gather = time.monotonic()
-
-    def fetch(self, last=False):
-        due = len(self.finished) >= self.window // 4 or time.monotonic() - self.last_gather >= 0.5
-        if self.finished and (last or due):
-            batch = self.finished[:]
-            self.finished.clear()
-            self.record(batch)
 
     def run(self):
         self.submit(self.window)
-        for batch in self.pending.batches():
-            self.finished.extend(batch)
-            free = self.window - (len(self.by_key) - len(self.finished))  # to keep the window full
-            if free >= self.window // 4:  # in chunks: one update_graph for many points
+        last_record = time.monotonic()
+        while self.futures:
+            time.sleep(self.poll_s)
+            ready = self.ready()
+            # one gather for a quarter of the window, or for what finished within 0.5 s, or the last
+            due = len(ready) >= self.window // 4 or time.monotonic() - last_record >= 0.5
+            if ready and (due or len(ready) == len(self.futures)):
+                self.record(ready)
+                last_record = time.monotonic()
+            free = self.window - len(self.futures)
+            if free >= self.window // 4 or not self.futures:  # in chunks: one update_graph for many points
                 self.submit(free)
-            self.fetch(last=not self.pending.count())
-        self.fetch(last=True)
 
     def interrupt(self):
         """After SIGINT: cancel what runs, keep the rows of what finished before it."""
-        self.client.cancel(list(self.pending.futures))
-        ready = self.finished[:]
-        while self.pending.has_ready():
-            ready.append(self.pending.queue.get_nowait())
-        self.record([f for f in ready if f.status in ("finished", "error")])  # the rest: rerun next time
+        ready = self.ready()
+        keys = {f.key for f in ready}
+        self.client.cancel([f for key, f in self.futures.items() if key not in keys])
+        self.record(ready)  # the rest: rerun next time
 
 
 def run_points(client, points, results, quiet=False, window=None):
@@ -136,12 +155,12 @@ def run_points(client, points, results, quiet=False, window=None):
     adds each row to `results` as it completes. Returns the number of failed points.
 
     Tasks go out with client.map a quarter of the window at a time as others finish, and their
-    rows come back with one client.gather for a quarter of the window (or whatever finished
-    within 0.5 s): one update_graph and one round trip to the workers for many points instead
-    of one for each as_completed batch (one or two tasks). With the embedded cluster's
-    worker-saturation "inf" (connect) this halves the client's and scheduler's CPU a point."""
+    rows (pickled on the worker: one frame, not one serialization a column) come back with one
+    client.gather for a quarter of the window or whatever finished within 0.5 s: one
+    update_graph and one round trip to the workers for many points. The window, 32 points a
+    worker (64 at least), keeps the workers' queues full between the client's polls."""
     workers = max(1, len(client.scheduler_info().get("workers", {})))
-    runner = _PointRunner(client, points, results, quiet, window or max(32, 8 * workers))
+    runner = _PointRunner(client, points, results, quiet, window or max(64, 32 * workers))
     try:
         runner.run()
     except KeyboardInterrupt:
