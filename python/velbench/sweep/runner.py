@@ -84,7 +84,7 @@ class _PointRunner:
     """The state of one run_points call: the points still to submit, the futures in flight (by
     key, with their points), the progress bar. The futures' states are read every `poll_s` in
     this thread (a Future's status is an attribute): as_completed's coroutine and condition
-    variable a future cost the client more CPU a point than the rest of its work."""
+    variable a future were a third of the client's event-loop CPU a point (docs/PERFORMANCE.md)."""
 
     def __init__(self, client, points, results, quiet, window, poll_s=0.02):
         self.client, self.results = client, results
