@@ -280,10 +280,14 @@ TEST(UdpDriveBench, MissedCyclesFaultTheBenchAfterMaxMissedPlusOnePeriods) {
   ASSERT_TRUE(udp.Activate()) << udp.error();
   loop::BenchLoop loop(TestSetup(), udp, {});
   long long allocations = 0;
-  for (long long k = 0; k < kAnswered + 10; ++k) {
+  // Until 5 periods past the trip, not a fixed count: a reply that came after its period's
+  // timeout (a slow sanitizer build) lets the server answer a burst past kAnswered, and the trip
+  // comes that much later.
+  for (long long k = 0, tripped = -1; k < kAnswered + 100 && (tripped < 0 || k < tripped + 5); ++k) {
     const long long before = testing::ThreadAllocations();
     loop.Step(Refs(k));
     if (k >= 10) allocations += testing::ThreadAllocations() - before;
+    if (tripped < 0 && loop.monitor().trip_step() >= 0) tripped = k;
   }
   EXPECT_EQ(allocations, 0) << "missed cycles and the fault do not allocate";
   drives.Stop();
