@@ -135,7 +135,7 @@ def one_round(points):
     }
 
 
-def print_round(i, n, r):
+def print_round(i, r):
     print(f"round {i}: bare {r['bare_loop_s']:.2f} s, C++ run {1e3 * r['bare_cxx_mean_s']:.2f} ms a point "
           f"(median {1e3 * r['bare_cxx_median_s']:.2f} ms; binding call {100 * r['bare_binding_overhead']:+.2f} %)")
     print("| workers | cluster start | sweep wall | per point x workers | C++ run on the worker (CPU) | overhead "
@@ -170,7 +170,7 @@ def main():
     for i in range(1, args.rounds + 1):
         rounds.append(one_round(points))
         if not args.json:
-            print_round(i, len(points), rounds[-1])
+            print_round(i, rounds[-1])
     median = {
         "efficiency": statistics.median(r["efficiency"] for r in rounds),
         "overhead_1_worker": statistics.median(r["runs"][0]["overhead"] for r in rounds),

@@ -90,8 +90,7 @@ class _PointRunner:
         self.client, self.results = client, results
         self.window, self.poll_s = window, poll_s
         self.todo = list(reversed(points))  # pop() from the end: the points in order
-        self.by_key = {}  # in flight: key -> point
-        self.futures = {}  # in flight: key -> future
+        self.in_flight = {}  # key -> (point, future)
         self.failed = 0
         self.bar = _progress(len(points), quiet)
 
@@ -99,22 +98,20 @@ class _PointRunner:
         batch = [self.todo.pop() for _ in range(min(n, len(self.todo)))]
         if batch:
             keys = [f"velbench-sweep-{p['hash']}" for p in batch]
-            self.by_key.update(zip(keys, batch))
-            self.futures.update(zip(keys, self.client.map(run_point_packed, batch, key=keys, pure=False)))
+            futures = self.client.map(run_point_packed, batch, key=keys, pure=False)
+            self.in_flight.update(zip(keys, zip(batch, futures)))
 
     def ready(self):
         """Finished or failed. A future whose result went with a killed worker is "pending" or
         "lost" again: it stays in flight and Dask runs it again."""
-        return [f for f in self.futures.values() if f.status in ("finished", "error")]
+        return [f for _, f in self.in_flight.values() if f.status in ("finished", "error")]
 
     def record(self, batch):
         # out of flight before the rows are added: a SIGINT in here loses some of these rows
         # (the rerun runs their points), it never writes one twice
         status = {f.key: f.status for f in batch}
         batch = [f for f in batch if status[f.key] in ("finished", "error")]  # not lost since ready()
-        points = {f.key: self.by_key.pop(f.key) for f in batch}
-        for f in batch:
-            del self.futures[f.key]
+        points = {f.key: self.in_flight.pop(f.key)[0] for f in batch}
         done = [f for f in batch if status[f.key] == "finished"]
         errors = [f for f in batch if status[f.key] == "error"]
         rows = [pickle.loads(packed) for packed in self.client.gather(done)] if done else []
@@ -130,23 +127,23 @@ class _PointRunner:
     def run(self):
         self.submit(self.window)
         last_record = time.monotonic()
-        while self.futures:
+        while self.in_flight:
             time.sleep(self.poll_s)
             ready = self.ready()
             # one gather for a quarter of the window, or for what finished within 0.5 s, or the last
             due = len(ready) >= self.window // 4 or time.monotonic() - last_record >= 0.5
-            if ready and (due or len(ready) == len(self.futures)):
+            if ready and (due or len(ready) == len(self.in_flight)):
                 self.record(ready)
                 last_record = time.monotonic()
-            free = self.window - len(self.futures)
-            if free >= self.window // 4 or not self.futures:  # in chunks: one update_graph for many points
+            free = self.window - len(self.in_flight)
+            if free >= self.window // 4 or not self.in_flight:  # in chunks: one update_graph for many points
                 self.submit(free)
 
     def interrupt(self):
         """After SIGINT: cancel what runs, keep the rows of what finished before it."""
         ready = self.ready()
         keys = {f.key for f in ready}
-        self.client.cancel([f for key, f in self.futures.items() if key not in keys])
+        self.client.cancel([f for key, (_, f) in self.in_flight.items() if key not in keys])
         self.record(ready)  # the rest: rerun next time
 
 
