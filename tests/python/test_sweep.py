@@ -199,45 +199,69 @@ def test_bad_spec_fails_before_any_task_naming_file_line_and_key(tmp_path, text,
     assert time.monotonic() - start < 30  # no cluster was started
 
 
-@pytest.mark.parametrize("env_value, most", [("1", 1), (None, 4)])
-def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_value, most):
-    """Four task threads and VELBENCH_SWEEP_SIMULATIONS=1: one C++ run at a time; unset: four."""
+@pytest.mark.parametrize("env_value", ["1", "2", None])
+def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_value):
+    """Four task threads, three real points each: VELBENCH_SWEEP_SIMULATIONS=N holds the C++ runs
+    to N at once (the slot's own count of holders); unset: no slot, the four run side by side."""
     import threading
 
-    import velbench._velbench as native
     import velbench.sweep.tasks as tasks
 
     if env_value is None:
         monkeypatch.delenv("VELBENCH_SWEEP_SIMULATIONS", raising=False)
     else:
         monkeypatch.setenv("VELBENCH_SWEEP_SIMULATIONS", env_value)
-    monkeypatch.setattr(tasks, "_SIMULATIONS", tasks._simulation_slots())  # as a worker's import makes it
-    point = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
-                                                      "sweeps", "delay_boundary.yaml")))[0]
-    running, peak, lock = [0], [0], threading.Lock()
-    all_in = threading.Barrier(4, timeout=2)
-
-    def fake_run(p):
-        with lock:
-            running[0] += 1
-            peak[0] = max(peak[0], running[0])
-        try:
-            all_in.wait()  # with one slot the others never arrive: BrokenBarrierError after 2 s
-        except threading.BrokenBarrierError:
-            pass
-        with lock:
-            running[0] -= 1
-        return {"metrics": {"stable": True}, "wall_s": 0.0}
-
-    monkeypatch.setattr(native, "run_sweep_point", fake_run)
+    monkeypatch.setattr(tasks, "_SLOTS", {})
+    slots = tasks.simulation_slots()  # read at the task, after the module was imported
+    points = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
+                                                       "sweeps", "delay_boundary.yaml")))[:12]
     rows = []
-    threads = [threading.Thread(target=lambda: rows.append(tasks.run_point(point))) for _ in range(4)]
+    threads = [threading.Thread(target=lambda i=i: rows.extend(tasks.run_point(p) for p in points[i::4]))
+               for i in range(4)]
     for t in threads:
         t.start()
     for t in threads:
-        t.join(timeout=20)
-    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
-    assert peak[0] == most
+        t.join(timeout=120)
+    assert len(rows) == 12 and all(r["status"] == "ok" for r in rows)
+    assert all(0 < r["cpu_s"] <= r["wall_s"] * 1.05 + 1e-3 and r["task_s"] >= r["wall_s"] for r in rows)
+    if env_value is None:
+        assert slots is None
+    else:
+        assert (slots.count, slots.peak) == (int(env_value), int(env_value))
+
+
+SCRIPT_IMPORTING_THE_SWEEP = """\
+import sys
+from velbench._velbench import expand_sweep, load_sweep_spec
+from velbench.sweep import runner, tasks  # at the top: each spawned worker imports this first
+
+
+class Rows(list):
+    add = list.append
+
+    def flush(self):
+        pass
+
+
+if __name__ == "__main__":
+    client, cluster = runner.connect(None, 1)
+    try:
+        runner.run_points(client, expand_sweep(load_sweep_spec(sys.argv[1]))[:8], Rows(), quiet=True)
+        print(list(client.run(lambda: tasks.simulation_slots().peak).values()))
+    finally:
+        client.close()
+        cluster.close()
+"""
+
+
+def test_a_script_that_imports_the_sweep_at_the_top_still_gets_one_simulation_a_worker(tmp_path):
+    """Spawn imports the user's script in each worker before the nanny sets the worker's
+    environment: the slot is made at the first task, so the worker still simulates one at a time."""
+    script = write(tmp_path, "study.py", SCRIPT_IMPORTING_THE_SWEEP)
+    spec = write(tmp_path, "grid.yaml", SMALL_GRID)
+    done = subprocess.run([sys.executable, script, spec], capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split("\n")[-2] == "[1]"
 
 
 def test_the_embedded_cluster_gives_each_worker_two_threads_and_one_simulation():
@@ -248,9 +272,9 @@ def test_the_embedded_cluster_gives_each_worker_two_threads_and_one_simulation()
         def slots():
             import velbench.sweep.tasks as tasks
 
-            return type(tasks._SIMULATIONS).__name__, getattr(tasks._SIMULATIONS, "_initial_value", None)
+            return tasks.simulation_slots().count
 
-        assert list(client.run(slots).values()) == [("BoundedSemaphore", 1)]
+        assert list(client.run(slots).values()) == [1]
         assert [w["nthreads"] for w in client.scheduler_info()["workers"].values()] == [2]
     finally:
         client.close()

@@ -54,7 +54,7 @@ def connect(scheduler, workers):
         cluster = LocalCluster(
             n_workers=workers or os.cpu_count() or 1,
             # one simulation at a time a worker, a second thread to take the next point in while
-            # it runs (tasks._simulation_slots)
+            # it runs (tasks.simulation_slots)
             threads_per_worker=2,
             env={"VELBENCH_SWEEP_SIMULATIONS": "1"},
             processes=True,

@@ -1,6 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
 """The Dask task of a sweep: one point in, one row out (runs on the workers)."""
-import contextlib
 import math
 import os
 import pickle
@@ -8,18 +7,27 @@ import threading
 import time
 
 
-def _simulation_slots():
-    """At most VELBENCH_SWEEP_SIMULATIONS points simulate at once in this process; unset: as many
-    as the worker has threads. The embedded cluster (runner.connect) gives each worker two task
-    threads and one simulation: while one point's C++ run has the core, the other thread takes
-    the next point in and the finished one out (Dask's bookkeeping, 1-3 ms a task), so the
-    simulations follow each other without waiting for Dask. Read once, when the worker first
-    imports this module: the nanny sets the worker's environment before that."""
+_SLOTS = {}  # VELBENCH_SWEEP_SIMULATIONS's value -> its SimulationSlots, made at the first task
+_SLOTS_LOCK = threading.Lock()
+
+
+def simulation_slots():
+    """At most VELBENCH_SWEEP_SIMULATIONS points simulate at once in this process; unset (None): as
+    many as the worker has threads. The embedded cluster (runner.connect) gives each worker two
+    task threads and one simulation: while one point's C++ run has the core, the other thread
+    takes the next point in and the finished one out (Dask's bookkeeping, 1-3 ms a task), and
+    waits for the slot in C++ without the GIL, so its run starts the moment the last one ends.
+    Read at each task, not at import: a worker process may import this module (with the user's
+    script, as multiprocessing's spawn does) before its nanny sets the variable."""
     count = os.environ.get("VELBENCH_SWEEP_SIMULATIONS")
-    return threading.BoundedSemaphore(int(count)) if count else contextlib.nullcontext()
+    if not count:
+        return None
+    with _SLOTS_LOCK:
+        if count not in _SLOTS:
+            from velbench._velbench import SimulationSlots
 
-
-_SIMULATIONS = _simulation_slots()
+            _SLOTS[count] = SimulationSlots(int(count))
+        return _SLOTS[count]
 
 
 def _value(text):
@@ -66,19 +74,20 @@ def run_point(point):
     from velbench._velbench import run_sweep_point  # imported on the worker
 
     row = point_inputs(point)
+    start = time.perf_counter()
     try:
-        with _SIMULATIONS:  # the slot for the C++ run only; the rest overlaps the other thread's run
-            start, cpu_start = time.perf_counter(), time.thread_time()
-            result = run_sweep_point(point)
+        result = run_sweep_point(point, simulation_slots())  # the C++ run in a slot, without the GIL
     except Exception as error:  # noqa: BLE001  (any failure of a point is recorded, not fatal)
-        row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None)
+        row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None, cpu_s=None)
+        waited = 0.0
     else:
         metrics = _flatten(result["metrics"])
         for key, value in metrics.items():
             row.setdefault(key, value)  # the inputs win: controller, seed, scenario
-        row.update(status="ok", error=None, wall_s=result["wall_s"])
-    row["task_s"] = time.perf_counter() - start
-    row["cpu_s"] = time.thread_time() - cpu_start  # task_s - cpu_s: the time the thread waited for a core
+        row.update(status="ok", error=None, wall_s=result["wall_s"], cpu_s=result["cpu_s"])
+        waited = result["slot_wait_s"]
+    # the task's time from taking the slot to its row; wall_s - cpu_s: the C++ run's wait for a core
+    row["task_s"] = time.perf_counter() - start - waited
     return row
 
 
