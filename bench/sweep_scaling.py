@@ -16,8 +16,8 @@ the parallel efficiency T_1 / (2 T_2), and Dask's own cost a task on the same cl
 tasks that do nothing, wall time per task); the verdict is on the median over the rounds. This
 machine's cores have run the same code at two speeds that switched within seconds (the C++ run
 took ~15 or ~26 ms on 2026-12-18 at 05:30; docs/PERFORMANCE.md), so a round is three runs in the
-same minute and the median of several rounds is the figure, with each round printed beside it. Targets (issue 18):
-efficiency >= 85 %, overhead <= 5 %.
+same minute and the median of several rounds is the figure, with each round printed beside it.
+Targets (issue 18): efficiency >= 85 %, overhead <= 5 %.
 
     python3 bench/sweep_scaling.py [--points 1000] [--rounds 3] [--json]
 """

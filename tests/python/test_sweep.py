@@ -202,7 +202,7 @@ def test_bad_spec_fails_before_any_task_naming_file_line_and_key(tmp_path, text,
 @pytest.mark.parametrize("env_value", ["1", "2", None])
 def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_value):
     """Four task threads, three real points each: VELBENCH_SWEEP_SIMULATIONS=N holds the C++ runs
-    to N at once (the slot's own count of holders); unset: no slot, the four run side by side."""
+    to N at once (the slot's own count of holders); unset: no slot at all."""
     import threading
 
     import velbench.sweep.tasks as tasks

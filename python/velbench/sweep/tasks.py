@@ -79,15 +79,16 @@ def run_point(point):
         result = run_sweep_point(point, simulation_slots())  # the C++ run in a slot, without the GIL
     except Exception as error:  # noqa: BLE001  (any failure of a point is recorded, not fatal)
         row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None)
-        result = {"cpu_s": None, "slot_wait_s": 0.0}
+        waited, cpu = 0.0, None
     else:
         metrics = _flatten(result["metrics"])
         for key, value in metrics.items():
             row.setdefault(key, value)  # the inputs win: controller, seed, scenario
         row.update(status="ok", error=None, wall_s=result["wall_s"])
+        waited, cpu = result["slot_wait_s"], result["cpu_s"]
     # the task's time from taking the slot to its row; wall_s - cpu_s: the C++ run's wait for a core
-    row["task_s"] = time.perf_counter() - start - result["slot_wait_s"]
-    row["cpu_s"] = result["cpu_s"]
+    row["task_s"] = time.perf_counter() - start - waited
+    row["cpu_s"] = cpu
     return row
 
 
