@@ -4,12 +4,20 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <ctime>
+#include <deque>
+#include <exception>
+#include <functional>
 #include <mutex>
+#include <thread>
+#include <vector>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "bindings.hpp"
 #include "velbench/sweep/sweep.hpp"
@@ -27,45 +35,6 @@ nlohmann::json PointJson(const nb::dict& point) {
   return nlohmann::json::parse(nb::cast<std::string>(dumps(point)));
 }
 
-// At most `count` points of this process simulate at once (velbench/sweep/tasks.py sizes it from
-// VELBENCH_SWEEP_SIMULATIONS). run_sweep_point takes a slot and gives it back with the GIL released:
-// a thread waiting for the slot starts its C++ run the moment the last one ends, without waiting
-// for the GIL while the finished thread turns its result into a row. Any thread may use it.
-class SimulationSlots {
- public:
-  explicit SimulationSlots(int count) : count_(count) {
-    if (count < 1) throw nb::value_error("SimulationSlots: count must be at least 1");
-  }
-  int count() const { return count_; }
-  /// The most slots held at once so far (a test's evidence that `count` bounds the runs).
-  int peak() const {
-    const std::lock_guard lock(mutex_);
-    return peak_;
-  }
-  /// Blocks until a slot is free (call without the GIL); returns the seconds it waited.
-  double Acquire() {
-    const auto start = std::chrono::steady_clock::now();
-    std::unique_lock lock(mutex_);
-    freed_.wait(lock, [this] { return busy_ < count_; });
-    peak_ = std::max(peak_, ++busy_);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
-  void Release() {
-    {
-      const std::lock_guard lock(mutex_);
-      --busy_;
-    }
-    freed_.notify_one();
-  }
-
- private:
-  const int count_;
-  mutable std::mutex mutex_;
-  std::condition_variable freed_;
-  int busy_ = 0;
-  int peak_ = 0;
-};
-
 // The calling thread's CPU time [s] (CLOCK_THREAD_CPUTIME_ID).
 double ThreadCpuSeconds() {
   timespec t{};
@@ -73,31 +42,117 @@ double ThreadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// A slot held for one scope (none if `slots` is null).
-class SlotHold {
+// The threads that simulate this process's points: at most `count` at once
+// (velbench/sweep/tasks.py sizes it from VELBENCH_SWEEP_SIMULATIONS). run_sweep_point hands its C++
+// run to one of them and waits with the GIL released; a run queued behind another starts the
+// moment it ends, without waiting for the GIL while the finished caller turns its result into a
+// row. Each simulation thread runs point after point, so it keeps its core's caches and is not
+// moved between cores with the callers (Dask's task threads). Any thread may call Run.
+class SimulationSlots {
  public:
-  explicit SlotHold(SimulationSlots* slots) : slots_(slots), waited_s_(slots != nullptr ? slots->Acquire() : 0.0) {}
-  ~SlotHold() {
-    if (slots_ != nullptr) slots_->Release();
+  explicit SimulationSlots(int count) : count_(count), owner_pid_(getpid()) {
+    if (count < 1) throw nb::value_error("SimulationSlots: count must be at least 1");
+    try {
+      for (int i = 0; i < count; ++i) threads_.emplace_back([this] { Serve(); });
+    } catch (...) {  // no thread left running on a half-made object
+      Stop();
+      throw;
+    }
   }
-  SlotHold(const SlotHold&) = delete;
-  SlotHold& operator=(const SlotHold&) = delete;
-  double waited_s() const { return waited_s_; }
+  ~SimulationSlots() { Stop(); }
+  SimulationSlots(const SimulationSlots&) = delete;
+  SimulationSlots& operator=(const SimulationSlots&) = delete;
+  int count() const { return count_; }
+  /// The most runs at once so far (a test's evidence that `count` bounds the runs).
+  int peak() const {
+    const std::lock_guard lock(mutex_);
+    return peak_;
+  }
+  /// Runs `job` on a simulation thread and blocks until it has run (call without the GIL); an
+  /// exception of `job` is rethrown here. Returns the seconds it waited for a thread.
+  double Run(const std::function<void()>& job) {
+    // a forked child has the object but not its threads: a run would wait for ever
+    if (getpid() != owner_pid_)
+      throw std::runtime_error("SimulationSlots: made in another process (fork); make one here");
+    Job j;
+    j.run = &job;
+    j.queued_at = std::chrono::steady_clock::now();
+    std::unique_lock lock(mutex_);
+    queue_.push_back(&j);
+    queued_.notify_one();
+    done_.wait(lock, [&j] { return j.done; });
+    if (j.error) std::rethrow_exception(j.error);
+    return j.waited_s;
+  }
 
  private:
-  SimulationSlots* slots_;
-  double waited_s_;
+  struct Job {
+    const std::function<void()>* run = nullptr;
+    std::chrono::steady_clock::time_point queued_at{};
+    double waited_s = 0.0;
+    bool done = false;
+    std::exception_ptr error;
+  };
+  // Lets the threads finish what is queued, then joins them.
+  void Stop() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    queued_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  void Serve() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      queued_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping, nothing left
+      Job* j = queue_.front();
+      queue_.pop_front();
+      j->waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - j->queued_at).count();
+      peak_ = std::max(peak_, ++busy_);
+      lock.unlock();
+      try {
+        (*j->run)();
+      } catch (...) {
+        j->error = std::current_exception();
+      }
+      lock.lock();
+      --busy_;
+      j->done = true;
+      done_.notify_all();
+    }
+  }
+
+  const int count_;
+  const pid_t owner_pid_;
+  mutable std::mutex mutex_;
+  std::condition_variable queued_, done_;
+  std::deque<Job*> queue_;
+  int busy_ = 0;
+  int peak_ = 0;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;  // last: started once the rest is made
 };
 
-// RunSweepPoint in a slot (if any), with the GIL released; adds "cpu_s" (this thread's CPU time in
-// the run) and "slot_wait_s" (the time it waited for the slot) to the result.
+// RunSweepPoint on a simulation thread of `slots` (if any; else on this thread), with the GIL
+// released; adds "cpu_s" (the running thread's CPU time in the run) and "slot_wait_s" (the time it
+// waited for a simulation thread) to the result.
 nlohmann::json RunInSlot(const sweep::SweepPoint& p, SimulationSlots* slots) {
   const nb::gil_scoped_release no_gil;
-  const SlotHold slot(slots);  // given back before the GIL is taken again (reverse order)
-  const double cpu_start = ThreadCpuSeconds();
-  nlohmann::json result = sweep::RunSweepPoint(p);
-  result["cpu_s"] = ThreadCpuSeconds() - cpu_start;
-  result["slot_wait_s"] = slot.waited_s();
+  nlohmann::json result;
+  const std::function<void()> run = [&] {
+    const double cpu_start = ThreadCpuSeconds();
+    result = sweep::RunSweepPoint(p);
+    result["cpu_s"] = ThreadCpuSeconds() - cpu_start;
+  };
+  double waited_s = 0.0;
+  if (slots != nullptr) {
+    waited_s = slots->Run(run);
+  } else {
+    run();
+  }
+  result["slot_wait_s"] = waited_s;
   return result;
 }
 
@@ -139,15 +194,16 @@ void BindSweep(nb::module_& m) {
       "    >>> points = expand_sweep(spec)\n"
       "    >>> points[0]['hash']  # 16 hex digits over the point's inputs\n");
   nb::class_<SimulationSlots>(m, "SimulationSlots",
-                              "At most `count` points of this process simulate at once (run_sweep_point's slots).\n\n"
+                              "`count` threads that simulate this process's points, one at a time each\n"
+                              "(run_sweep_point(point, slots) hands its run to one and waits).\n\n"
                               "    >>> slots = SimulationSlots(1)\n"
                               "    >>> run_sweep_point(points[0], slots)['cpu_s'] > 0\n"
                               "    True\n"
                               "    >>> slots.peak\n"
                               "    1\n")
       .def(nb::init<int>(), nb::arg("count"))
-      .def_prop_ro("count", &SimulationSlots::count, "the slots")
-      .def_prop_ro("peak", &SimulationSlots::peak, "the most held at once so far");
+      .def_prop_ro("count", &SimulationSlots::count, "the simulation threads")
+      .def_prop_ro("peak", &SimulationSlots::peak, "the most runs at once so far");
   m.def(
       "run_sweep_point",
       [](const nb::dict& point, SimulationSlots* slots) {
@@ -155,8 +211,8 @@ void BindSweep(nb::module_& m) {
         return JsonToPython(RunInSlot(p, slots));
       },
       nb::arg("point"), nb::arg("slots").none() = nb::none(),
-      "Runs one point (GIL released; in one of `slots` if given): {'metrics': {...}, 'wall_s': the\n"
-      "C++ run's wall time, 'cpu_s': its thread's CPU time, 'slot_wait_s': the wait for a slot}.\n"
+      "Runs one point (GIL released; on a thread of `slots` if given): {'metrics': {...}, 'wall_s':\n"
+      "the C++ run's wall time, 'cpu_s': its thread's CPU time, 'slot_wait_s': the wait for a thread}.\n"
       "A bad value raises velbench.ConfigError at the spec's line.\n\n"
       "    >>> run_sweep_point(points[0])['metrics']['stable']\n");
 }

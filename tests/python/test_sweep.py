@@ -230,6 +230,66 @@ def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_val
         assert (slots.count, slots.peak) == (int(env_value), int(env_value))
 
 
+def _threads():
+    return len(os.listdir("/proc/self/task"))
+
+
+def test_the_simulation_threads_are_made_once_rethrow_a_failure_and_are_joined(tmp_path):
+    """SimulationSlots(2) starts two threads of its own, and points run on them without a thread
+    a point. A point that fails raises in the caller, and the threads run on. Dropping the slots
+    joins their threads."""
+    import gc
+
+    from velbench._velbench import SimulationSlots, run_sweep_point
+
+    spec = write(tmp_path, "street.yaml", "study: street\nvehicles: [nissan_leaf_40kwh]\ncycles: [nedc]\n"
+                 "grid:\n  ambient_K: {values: [253.15, 298.15]}\n")
+    failing, fine = expand_sweep(load_sweep_spec(spec))  # 253.15 K: the battery model fails at run time
+    before = _threads()
+    slots = SimulationSlots(2)
+    assert _threads() == before + 2
+    with pytest.raises(Exception, match="Battery"):
+        run_sweep_point(failing, slots)
+    results = [run_sweep_point(fine, slots) for _ in range(3)]
+    assert all(r["metrics"]["consumption_wh_per_km"] > 0 and r["slot_wait_s"] >= 0 for r in results)
+    assert _threads() == before + 2 and slots.peak == 1
+    del slots
+    gc.collect()
+    assert _threads() == before
+
+
+def test_a_forked_child_gets_simulation_threads_of_its_own(monkeypatch):
+    """A forked child has its parent's SimulationSlots but not their threads: running on them is
+    an error, not a wait for ever, and tasks.simulation_slots() makes the child its own."""
+    import velbench.sweep.tasks as tasks
+    from velbench._velbench import run_sweep_point
+
+    monkeypatch.setenv("VELBENCH_SWEEP_SIMULATIONS", "1")
+    monkeypatch.setattr(tasks, "_SLOTS", {})
+    parents = tasks.simulation_slots()
+    point = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
+                                                      "sweeps", "delay_boundary.yaml")))[0]
+    read, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: report in one byte, exit without pytest's teardown
+        code = b"?"
+        try:
+            try:
+                run_sweep_point(point, parents)
+                code = b"r"  # ran on threads it does not have
+            except RuntimeError as error:
+                code = b"e" if "fork" in str(error) else b"m"
+            own = tasks.simulation_slots()
+            if own is not parents and run_sweep_point(point, own)["cpu_s"] > 0:
+                code += b"o"
+        finally:
+            os.write(write_end, code)
+            os._exit(0)
+    os.close(write_end)
+    _, status = os.waitpid(pid, 0)
+    assert os.read(read, 8) == b"eo" and status == 0
+
+
 SCRIPT_IMPORTING_THE_SWEEP = """\
 import sys
 from velbench._velbench import expand_sweep, load_sweep_spec

@@ -7,27 +7,30 @@ import threading
 import time
 
 
-_SLOTS = {}  # VELBENCH_SWEEP_SIMULATIONS's value -> its SimulationSlots, made at the first task
+_SLOTS = {}  # (pid, VELBENCH_SWEEP_SIMULATIONS's value) -> its SimulationSlots, made at the first task
 _SLOTS_LOCK = threading.Lock()
 
 
 def simulation_slots():
     """At most VELBENCH_SWEEP_SIMULATIONS points simulate at once in this process; unset (None): as
     many as the worker has threads. The embedded cluster (runner.connect) gives each worker two
-    task threads and one simulation: while one point's C++ run has the core, the other thread
-    takes the next point in and the finished one out (Dask's bookkeeping, 1-3 ms a task), and
-    waits for the slot in C++ without the GIL, so its run starts the moment the last one ends.
-    Read at each task, not at import: a worker process may import this module (with the user's
-    script, as multiprocessing's spawn does) before its nanny sets the variable."""
+    task threads and one simulation thread: while one point's C++ run has a core, the other task
+    thread takes the next point in and the finished one out (Dask's bookkeeping, 1-3 ms a task).
+    The C++ runs go to the simulation thread (SimulationSlots), which runs point after point and
+    so keeps its core's caches; a run handed over while the last one ends starts at once, without
+    the GIL. Read at each task, not at import: a worker process may import this module (with the
+    user's script, as multiprocessing's spawn does) before its nanny sets the variable. Made
+    anew in a forked child, which does not have its parent's threads."""
     count = os.environ.get("VELBENCH_SWEEP_SIMULATIONS")
     if not count:
         return None
+    key = (os.getpid(), count)
     with _SLOTS_LOCK:
-        if count not in _SLOTS:
+        if key not in _SLOTS:
             from velbench._velbench import SimulationSlots
 
-            _SLOTS[count] = SimulationSlots(int(count))
-        return _SLOTS[count]
+            _SLOTS[key] = SimulationSlots(int(count))
+        return _SLOTS[key]
 
 
 def _value(text):
@@ -76,7 +79,7 @@ def run_point(point):
     row = point_inputs(point)
     start = time.perf_counter()
     try:
-        result = run_sweep_point(point, simulation_slots())  # the C++ run in a slot, without the GIL
+        result = run_sweep_point(point, simulation_slots())  # on the simulation thread, without the GIL
     except Exception as error:  # noqa: BLE001  (any failure of a point is recorded, not fatal)
         row.update(status="error", error=f"{type(error).__name__}: {error}", wall_s=None)
         waited, cpu = 0.0, None
@@ -86,7 +89,7 @@ def run_point(point):
             row.setdefault(key, value)  # the inputs win: controller, seed, scenario
         row.update(status="ok", error=None, wall_s=result["wall_s"])
         waited, cpu = result["slot_wait_s"], result["cpu_s"]
-    # the task's time from taking the slot to its row; wall_s - cpu_s: the C++ run's wait for a core
+    # the task's time from its run's start to its row; wall_s - cpu_s: the C++ run's wait for a core
     row["task_s"] = time.perf_counter() - start - waited
     row["cpu_s"] = cpu
     return row
