@@ -17,6 +17,7 @@ from velbench.sweep import read_results, sweep
 from velbench.sweep.store import part_files
 
 TIMEOUT_S = 120
+DELAY_BOUNDARY = os.path.join(os.path.dirname(__file__), "..", "..", "config", "sweeps", "delay_boundary.yaml")
 IGNORED = {"wall_s", "task_s", "cpu_s"}  # times differ run to run
 
 SMALL_GRID = """\
@@ -202,7 +203,7 @@ def test_bad_spec_fails_before_any_task_naming_file_line_and_key(tmp_path, text,
 @pytest.mark.parametrize("env_value", ["1", "2", None])
 def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_value):
     """Four task threads, three real points each: VELBENCH_SWEEP_SIMULATIONS=N holds the C++ runs
-    to N at once (the slot's own count of holders); unset: no slot at all."""
+    to N at once (the slots' own count of runs at once); unset: no slots at all."""
     import threading
 
     import velbench.sweep.tasks as tasks
@@ -213,8 +214,7 @@ def test_a_worker_runs_at_most_its_simulation_slots_at_once(monkeypatch, env_val
         monkeypatch.setenv("VELBENCH_SWEEP_SIMULATIONS", env_value)
     monkeypatch.setattr(tasks, "_SLOTS", {})
     slots = tasks.simulation_slots()  # read at the task, after the module was imported
-    points = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
-                                                       "sweeps", "delay_boundary.yaml")))[:12]
+    points = expand_sweep(load_sweep_spec(DELAY_BOUNDARY))[:12]
     rows = []
     threads = [threading.Thread(target=lambda i=i: rows.extend(tasks.run_point(p) for p in points[i::4]))
                for i in range(4)]
@@ -267,8 +267,7 @@ def test_a_forked_child_gets_simulation_threads_of_its_own(monkeypatch):
     monkeypatch.setenv("VELBENCH_SWEEP_SIMULATIONS", "1")
     monkeypatch.setattr(tasks, "_SLOTS", {})
     parents = tasks.simulation_slots()
-    point = expand_sweep(load_sweep_spec(os.path.join(os.path.dirname(__file__), "..", "..", "config",
-                                                      "sweeps", "delay_boundary.yaml")))[0]
+    point = expand_sweep(load_sweep_spec(DELAY_BOUNDARY))[0]
     read, write_end = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child: report in one byte, exit without pytest's teardown
