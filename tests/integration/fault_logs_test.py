@@ -203,7 +203,7 @@ def daemon_args(daemon, tmp, can_option, extra=()):
     return [daemon, "--config", cfg, "--clock", "sim", "--auto-start", "--json", *extra]
 
 
-DAEMON_DROP = {"compute_us", "wakeup_us", "loop_allocations", "warnings", "incomplete_logs"}
+DAEMON_DROP = {"compute_us", "wakeup_us", "loop_allocations", "warnings", "incomplete_logs", "lcm"}
 
 
 def disk_full_daemon(daemon, tmp):
@@ -216,6 +216,9 @@ def disk_full_daemon(daemon, tmp):
     assert limited.returncode == EXIT_LOG_INCOMPLETE, (limited.returncode, limited.stderr)
     c, j = json_out(clean), json_out(limited)
     assert figures(j, DAEMON_DROP) == figures(c, DAEMON_DROP), "the maneuver's figures changed"
+    # how many messages the publisher thread dropped depends on its scheduling; what was offered not
+    offered = [r["lcm"]["published"] + r["lcm"]["dropped"] for r in (c, j)]
+    assert offered[0] == offered[1] and j["lcm"]["errors"] == c["lcm"]["errors"], (c["lcm"], j["lcm"])
     assert j["exit_reason"] == "end of the CAN log" and j["overruns"] == 0, j  # as the clean run ended
     [entry] = j["incomplete_logs"]
     assert entry["path"] == out and "EFBIG" in entry["error"], entry
